@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.22)
+project(mmprint VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MMPRINT_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(MMPRINT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(MMPRINT_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(MMPRINT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+include(cmake/MmprintWarnings.cmake)
+
+if(MMPRINT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(core)
+
+if(MMPRINT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MMPRINT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(MMPRINT_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
