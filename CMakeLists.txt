@@ -27,6 +27,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(gcode)
 
 if(MMPRINT_BUILD_TESTS)
   enable_testing()
