@@ -28,6 +28,7 @@ find_package(CLI11 REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(gcode)
+add_subdirectory(host)
 
 if(MMPRINT_BUILD_TESTS)
   enable_testing()

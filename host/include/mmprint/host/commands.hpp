@@ -1,0 +1,33 @@
+// The `mmprint` commands. Each returns the process exit code; only main() exits.
+#pragma once
+
+#include <string>
+
+namespace mmprint::host {
+
+// Exit codes shared by every command.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitUsage = 1,      // bad command line, or a bad --config file
+  kExitInput = 2,      // the G-code (or the file being checked) is bad
+  kExitInterrupted = 130,
+  kExitInternal = 70,  // a bug: please report it
+};
+
+struct CheckOptions {
+  std::string file;        // G-code file, "-" = standard input
+  std::string moves_csv;   // --moves (empty: none)
+  std::string config;      // --config (empty: built-in defaults)
+  bool strict = false;
+  bool quiet = false;      // no progress display
+};
+int run_check(const CheckOptions& options);
+
+int run_config_show(const std::string& config_file);
+int run_config_check(const std::string& config_file);
+
+// Set by SIGINT/SIGTERM; long commands poll it and stop cleanly.
+bool interrupted();
+void install_signal_handlers();
+
+}  // namespace mmprint::host

@@ -1,0 +1,37 @@
+// A one-line progress display on standard error, shown only when it is a terminal.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace mmprint::host {
+
+class Progress {
+ public:
+  // total: the amount of work (bytes, rows) when known.
+  Progress(std::string label, std::optional<std::uint64_t> total, bool enabled);
+  ~Progress();  // clears the line
+
+  // Cheap to call often: redraws at most 5 times a second.
+  void update(std::uint64_t done) {
+    if (enabled_ && ++calls_ % 4096 == 0) redraw(done);
+  }
+  void clear();
+
+ private:
+  void redraw(std::uint64_t done);
+
+  std::string label_;
+  std::optional<std::uint64_t> total_;
+  bool enabled_;
+  bool shown_ = false;
+  std::uint64_t calls_ = 0;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+// True when standard error is a terminal.
+bool stderr_is_terminal();
+
+}  // namespace mmprint::host

@@ -1,0 +1,188 @@
+// mmprint check: read a G-code file as the machine would, report what it would do.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "mmprint/core/config.hpp"
+#include "mmprint/core/error.hpp"
+#include "mmprint/core/units.hpp"
+#include "mmprint/gcode/reader.hpp"
+#include "mmprint/host/atomic_file.hpp"
+#include "mmprint/host/commands.hpp"
+#include "mmprint/host/diagnostics.hpp"
+#include "mmprint/host/job_stats.hpp"
+#include "mmprint/host/progress.hpp"
+#include "mmprint/host/text.hpp"
+
+namespace mmprint::host {
+
+namespace {
+
+// Rounds away the noise below the printed precision so that no "-0.000000000" appears.
+inline double clean(double v, double quantum) { return std::abs(v) < quantum / 2 ? 0.0 : v; }
+
+// The --moves CSV: line, kind, x, y, z [m world], e [mm cumulative], feed [m/s].
+class MovesCsv {
+ public:
+  explicit MovesCsv(const std::string& path) : file_(path) {
+    buffer_.append(std::string_view("line,kind,x,y,z,e,feed\n"));
+  }
+  void add(const Move& m) {
+    fmt::format_to(std::back_inserter(buffer_), "{},{},{:.9f},{:.9f},{:.9f},{:.6f},{:.6f}\n",
+                   m.line, to_string(m.kind), clean(m.end.x(), 1e-9), clean(m.end.y(), 1e-9),
+                   clean(m.end.z(), 1e-9), clean(units::m_to_mm(m.e), 1e-6), m.feed);
+    if (buffer_.size() > (1 << 16)) flush();
+  }
+  void commit() {
+    flush();
+    file_.commit();
+  }
+
+ private:
+  void flush() {
+    file_.write(std::string_view(buffer_.data(), buffer_.size()));
+    buffer_.clear();
+  }
+  AtomicFile file_;
+  fmt::memory_buffer buffer_;
+};
+
+std::string mm(double metres) { return fmt::format("{:.3f}", units::m_to_mm(metres)); }
+
+void print_report(const gcode::Reader& reader, const JobStats& s, const DiagnosticLog& log,
+                  bool halted) {
+  const gcode::SlicerInfo& info = reader.interpreter().slicer_info();
+  std::string title = reader.name();
+  if (!info.generator.empty()) title += " — " + info.generator;
+  fmt::print("{}\n", title);
+  const auto row = [](const char* key, const std::string& value) {
+    fmt::print("  {:<15} {}\n", key, value);
+  };
+  row("lines", format_count(reader.lines()));
+  const auto& k = s.moves_by_kind;
+  row("moves", fmt::format("{}: {} extrude, {} travel, {} retract, {} unretract{}",
+                           format_count(s.moves()), format_count(k[1]), format_count(k[0]),
+                           format_count(k[2]), format_count(k[3]),
+                           s.arc_chords ? fmt::format(" ({} of them arc chords)",
+                                                      format_count(s.arc_chords))
+                                        : std::string()));
+  std::string filament = fmt::format("{} mm net ({} pushed, {} retracted)", mm(s.filament_net),
+                                     mm(s.filament_pushed), mm(s.filament_retracted));
+  if (info.filament) filament += fmt::format("; the slicer says {} mm", mm(*info.filament));
+  row("filament", filament);
+  row("distance", fmt::format("{:.3f} m: {:.3f} m extruding, {:.3f} m travel",
+                              s.extrude_distance + s.travel_distance, s.extrude_distance,
+                              s.travel_distance));
+  if (s.has_extrusion()) {
+    const Eigen::Vector3d size = s.box_max - s.box_min;
+    row("extrusion box", fmt::format("X {} … {}  Y {} … {}  Z {} … {} mm (world)",
+                                     mm(s.box_min.x()), mm(s.box_max.x()), mm(s.box_min.y()),
+                                     mm(s.box_max.y()), mm(s.box_min.z()), mm(s.box_max.z())));
+    row("size", fmt::format("{} × {} × {} mm", mm(size.x()), mm(size.y()), mm(size.z())));
+  } else {
+    row("extrusion box", "none: the file extrudes nothing");
+  }
+  if (s.layers_tagged > 0)
+    row("layers", fmt::format("{} (from the slicer's layer tags)", s.layers_tagged));
+  else
+    row("layers", fmt::format("{} (from the extrusion heights)", s.layers_inferred));
+  std::string time = fmt::format("≈ {} (from {} at the programmed feeds to {} stopping after "
+                                 "every move)",
+                                 format_duration(s.time.estimate()),
+                                 format_duration(s.time.lower()), format_duration(s.time.upper()));
+  if (info.estimated_time)
+    time += fmt::format("; the slicer says {}", format_duration(*info.estimated_time));
+  row("print time", time);
+  std::string heat;
+  if (s.hotend_target) heat += fmt::format("hotend {:g} °C", *s.hotend_target);
+  if (s.bed_target) heat += fmt::format("{}bed {:g} °C", heat.empty() ? "" : ", ", *s.bed_target);
+  row("heaters", heat.empty() ? std::string("not set") : heat);
+  if (halted)
+    row("stopped", fmt::format("by M112 (emergency stop) at line {}: nothing after it runs",
+                               s.emergency_line));
+  const std::string notes = log.notes_summary();
+  if (!notes.empty()) row("skipped", notes + ": no effect on this machine");
+  if (log.warnings() == 0) {
+    row("warnings", "none");
+  } else {
+    row("warnings", format_count(log.warnings()));
+    for (const std::string& w : log.warning_lines()) fmt::print("    {}\n", w);
+  }
+}
+
+}  // namespace
+
+int run_check(const CheckOptions& o) {
+  Config config;
+  try {
+    config = o.config.empty() ? default_config() : load_config(o.config);
+  } catch (const Error& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return kExitUsage;
+  }
+  DiagnosticLog log;
+  gcode::Options options;
+  options.strict = o.strict;
+  options.on_diagnostic = [&log](const gcode::Diagnostic& d) { log.add(d); };
+
+  JobStats stats;
+  try {
+    std::unique_ptr<MovesCsv> csv;
+    gcode::Reader reader(gcode::open_source(o.file), o.file == "-" ? "<stdin>" : o.file, config,
+                         options);
+    if (!o.moves_csv.empty()) csv = std::make_unique<MovesCsv>(o.moves_csv);
+    Progress progress("check", reader.size(), !o.quiet && stderr_is_terminal());
+    while (const gcode::Item* item = reader.next()) {
+      if (item->type == gcode::Item::Type::move) {
+        stats.add(item->move);
+        if (csv) csv->add(item->move);
+      } else {
+        stats.add(item->action);
+      }
+      progress.update(reader.bytes_read());
+      if (interrupted()) {
+        progress.clear();
+        fmt::print(stderr, "{}: interrupted at line {}; no output written\n", reader.name(),
+                   reader.lines());
+        return kExitInterrupted;
+      }
+    }
+    stats.time.finish();
+    progress.clear();
+    if (csv) csv->commit();
+    print_report(reader, stats, log, reader.halted());
+  } catch (const InputError& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return kExitInput;
+  } catch (const Error& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return kExitInput;
+  }
+  return kExitOk;
+}
+
+int run_config_show(const std::string& file) {
+  try {
+    const Config c = file.empty() ? default_config() : load_config(file);
+    fmt::print("{}", to_yaml(c));
+  } catch (const Error& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return kExitUsage;
+  }
+  return kExitOk;
+}
+
+int run_config_check(const std::string& file) {
+  try {
+    (void)load_config(file);
+  } catch (const Error& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return kExitInput;
+  }
+  fmt::print("{}: ok\n", file);
+  return kExitOk;
+}
+
+}  // namespace mmprint::host

@@ -1,0 +1,150 @@
+#include "mmprint/host/job_stats.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mmprint::host {
+
+namespace {
+
+// Time to cover `d` starting at v0 and ending at v1 with cruise speed v and acceleration a
+// (v0, v1 <= v and reachable from each other within d).
+double trapezoid(double d, double v0, double v, double v1, double a) {
+  if (d <= 0) return 0;
+  if (a <= 0) return d / v;
+  const double d_acc = (v * v - v0 * v0) / (2 * a);
+  const double d_dec = (v * v - v1 * v1) / (2 * a);
+  if (d_acc + d_dec <= d) return (v - v0) / a + (d - d_acc - d_dec) / v + (v - v1) / a;
+  // No cruise: the peak speed vp where the two ramps meet.
+  const double vp = std::sqrt(std::max(0.0, a * d + 0.5 * (v0 * v0 + v1 * v1)));
+  return (vp - v0) / a + (vp - v1) / a;
+}
+
+}  // namespace
+
+void TimeEstimate::add(const Move& m, const MotionLimits& lim) {
+  Piece p;
+  const Eigen::Vector3d d = m.end - m.start;
+  const double len = d.norm();
+  if (len > 0) {
+    p.nozzle = true;
+    p.length = len;
+    p.dir = d / len;
+    const double xy = std::hypot(p.dir.x(), p.dir.y());
+    const double z = std::abs(p.dir.z());
+    double v = m.feed;
+    double a = m.accel > 0 ? m.accel : lim.max_accel_xy;
+    if (xy > 0) {
+      v = std::min(v, lim.max_velocity_xy / xy);
+      a = std::min(a, lim.max_accel_xy / xy);
+    }
+    if (z > 0) {
+      v = std::min(v, lim.max_velocity_z / z);
+      a = std::min(a, lim.max_accel_z / z);
+    }
+    if (m.de != 0) {
+      const double ratio = std::abs(m.de) / len;  // filament per nozzle path
+      v = std::min(v, lim.max_velocity_e / ratio);
+      a = std::min(a, lim.max_accel_e / ratio);
+    }
+    p.v = v;
+    p.a = a;
+  } else {
+    p.length = std::abs(m.de);
+    p.v = std::min(m.feed, lim.max_velocity_e);
+    p.a = std::min(m.accel > 0 ? m.accel : lim.max_accel_e, lim.max_accel_e);
+  }
+  if (p.length <= 0 || p.v <= 0) return;
+
+  // Junction speed with the previous move: the centripetal model of junction deviation,
+  // v² = a·δ·sin(θ/2) / (1 − sin(θ/2)), θ the angle between the two directions' reversal.
+  double junction = 0;
+  if (pending_ && pending_->nozzle && p.nozzle) {
+    const double cos_theta = -pending_->dir.dot(p.dir);
+    if (cos_theta < 0.999999) {
+      const double sin_half = std::sqrt(std::max(0.0, 0.5 * (1 - cos_theta)));
+      const double a = std::min(pending_->a, p.a);
+      junction = sin_half > 0.999999 ? 1e9 : std::sqrt(a * jd_ * sin_half / (1 - sin_half));
+    }
+    junction = std::min({junction, pending_->v, p.v});
+    // Reachable within the previous piece from its entry.
+    junction = std::min(junction, std::sqrt(pending_->entry * pending_->entry +
+                                            2 * pending_->a * pending_->length));
+  }
+  close(junction);
+  jd_ = lim.junction_deviation;
+  p.entry = junction;
+  pending_ = p;
+}
+
+void TimeEstimate::close(double exit) {
+  if (!pending_) return;
+  const Piece& p = *pending_;
+  double entry = p.entry;
+  // Keep the two ends reachable from each other within the piece.
+  const double reach = std::sqrt(exit * exit + 2 * p.a * p.length);
+  entry = std::min(entry, reach);
+  exit = std::min(exit, std::sqrt(entry * entry + 2 * p.a * p.length));
+  estimate_ += trapezoid(p.length, entry, p.v, exit, p.a);
+  lower_ += p.length / p.v;
+  upper_ += trapezoid(p.length, 0, p.v, 0, p.a);
+  pending_.reset();
+}
+
+void TimeEstimate::finish() { close(0); }
+
+std::uint64_t JobStats::moves() const {
+  std::uint64_t n = 0;
+  for (auto c : moves_by_kind) n += c;
+  return n;
+}
+
+void JobStats::add(const Move& m) {
+  ++moves_by_kind[static_cast<std::size_t>(m.kind)];
+  if (m.source == MoveSource::arc) ++arc_chords;
+  const double len = m.length();
+  if (m.kind == MoveKind::extrude) {
+    extrude_distance += len;
+    box_min = box_min.cwiseMin(m.start).cwiseMin(m.end);
+    box_max = box_max.cwiseMax(m.start).cwiseMax(m.end);
+  } else {
+    travel_distance += len;
+  }
+  if (m.de > 0) filament_pushed += m.de;
+  if (m.de < 0) filament_retracted -= m.de;
+  filament_net = m.e;
+  time.add(m, limits);
+}
+
+void JobStats::add(const Action& a) {
+  ++actions;
+  switch (a.kind) {
+    case ActionKind::dwell:
+      dwell += a.value;
+      time.add_dwell(a.value);
+      break;
+    case ActionKind::layer_change:
+      (a.inferred ? layers_inferred : layers_tagged)++;
+      break;
+    case ActionKind::temperature:
+      if (std::isfinite(a.value) && a.value > 0) {
+        auto& t = a.heater == Heater::bed ? bed_target : hotend_target;
+        t = std::max(t.value_or(0.0), a.value);
+      }
+      break;
+    case ActionKind::tool_change:
+      ++tool_changes;
+      break;
+    case ActionKind::emergency_stop:
+      emergency_stop = true;
+      emergency_line = a.line;
+      break;
+    case ActionKind::limits:
+      limits = a.limits;
+      break;
+    default:
+      break;
+  }
+}
+
+}  // namespace mmprint::host
