@@ -1,1 +1,46 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_library(mmprint_testing STATIC testing.cpp)
+target_include_directories(mmprint_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mmprint_testing PUBLIC mmprint::gcode mmprint::core GTest::gtest fmt::fmt)
+target_compile_definitions(mmprint_testing PUBLIC
+  MMPRINT_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  MMPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+function(mmprint_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE mmprint_testing mmprint::host GTest::gtest_main fmt::fmt)
+  mmprint_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+mmprint_test(test_lexer test_lexer.cpp)
+mmprint_test(test_interpreter test_interpreter.cpp)
+mmprint_test(test_arcs test_arcs.cpp)
+mmprint_test(test_golden test_golden.cpp)
+mmprint_test(test_config test_config.cpp)
+mmprint_test(test_job_stats test_job_stats.cpp)
+mmprint_test(test_cli test_cli.cpp)
+target_compile_definitions(test_cli PRIVATE MMPRINT_BINARY="$<TARGET_FILE:mmprint>")
+add_dependencies(test_cli mmprint)
+
+# The independent checker of ../shared/checks (written apart from this project) on parts
+# sliced by real slicers and on the golden cases: every G-code vertex reproduced, in order,
+# and the filament total. Skipped where the checker or PyYAML is not there.
+set(MMCHECK "${PROJECT_SOURCE_DIR}/../shared/checks/mmcheck.py" CACHE FILEPATH
+    "The contract checker of ../shared/checks")
+file(GLOB _golden_parts ${CMAKE_CURRENT_SOURCE_DIR}/gcode/*.gcode)
+# Where the reference deliberately differs (its docstring says so), the golden file decides:
+#   actions: M112 ends the job here, ref_path goes on; firmware_retract: ref_path ignores
+#   G10/G11, which do move filament; format_details: ref_path runs past the closing '%'.
+list(FILTER _golden_parts EXCLUDE REGEX "/(actions|firmware_retract|format_details)\\.gcode$")
+set(_parts ${PROJECT_SOURCE_DIR}/examples/parts/cube20.gcode
+           ${CMAKE_CURRENT_SOURCE_DIR}/parts/cube20_slic3r.gcode ${_golden_parts})
+foreach(part ${_parts})
+  get_filename_component(stem ${part} NAME_WE)
+  add_test(NAME mmcheck_moves.${stem}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mmcheck_moves.sh $<TARGET_FILE:mmprint> ${MMCHECK}
+                   ${part} ${CMAKE_CURRENT_BINARY_DIR}/mmcheck_${stem}.csv)
+  set_tests_properties(mmcheck_moves.${stem} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()

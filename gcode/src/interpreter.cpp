@@ -263,7 +263,7 @@ double Interpreter::feed_param(const Block& b) {
 void Interpreter::execute(const Block& b, std::uint64_t line) {
   line_ = line;
   if (b.percent) {
-    if (percent_ == Percent::none && line == 1) {
+    if (percent_ == Percent::none && !started_) {
       percent_ = Percent::open;
     } else if (percent_ == Percent::open) {
       percent_ = Percent::closed;
@@ -274,6 +274,7 @@ void Interpreter::execute(const Block& b, std::uint64_t line) {
     return;
   }
   if (!b.comment.empty()) comment(b.comment, line);
+  if (b.command_count > 0 || b.mask != 0) started_ = true;
   if (b.placeholders != 0) {
     for (int L = 0; L < 26; ++L)
       if ((b.placeholders >> L) & 1u)
@@ -422,14 +423,18 @@ void Interpreter::emit_move(const double target[3], double de, double feed, Move
 
   if (kind == MoveKind::extrude) {
     const double z = target[2];
-    if (layer_pending_ || (!layer_tags_ && z > last_extrude_z_ + 1e-6)) {
+    // Without slicer tags, a layer starts where extrusion first reaches a new height, at
+    // least kMinLayer above the last (so that a helix or a vase spiral is not a layer per
+    // chord).
+    constexpr double kMinLayer = 0.05;  // [mm]
+    if (layer_pending_ || (!layer_tags_ && z > last_extrude_z_ + kMinLayer - 1e-9)) {
       Action& a = push_action(ActionKind::layer_change);
       a.index = ++layer_index_;
       a.value = layer_pending_ ? kNaN : to_world(target).z();
       a.inferred = !layer_pending_;
       layer_pending_ = false;
+      last_extrude_z_ = z;
     }
-    last_extrude_z_ = std::max(last_extrude_z_, z);
   }
 
   Item& it = push(Item::Type::move);
@@ -631,6 +636,7 @@ void Interpreter::firmware_retract(const Block& b, const Command& c, bool retrac
     emit_move(pos_, -len, fw.speed, MoveSource::firmware_retract);
     retracted_ = true;
     retracted_by_ = len;
+    retracted_swap_ = swap;
     if (fw.zlift > 0) {
       double up[3] = {pos_[0], pos_[1], pos_[2] + units::m_to_mm(fw.zlift)};
       emit_move(up, 0.0, limits_.max_velocity_z, MoveSource::firmware_retract);
@@ -643,8 +649,8 @@ void Interpreter::firmware_retract(const Block& b, const Command& c, bool retrac
       emit_move(down, 0.0, limits_.max_velocity_z, MoveSource::firmware_retract);
       lifted_by_ = 0;
     }
-    emit_move(pos_, retracted_by_ + fw.unretract_extra, fw.unretract_speed,
-              MoveSource::firmware_retract);
+    emit_move(pos_, retracted_by_ + (retracted_swap_ ? swap_extra_ : fw.unretract_extra),
+              fw.unretract_speed, MoveSource::firmware_retract);
     retracted_ = false;
   }
 }
@@ -676,8 +682,8 @@ void Interpreter::command_m(const Block& b, const Command& c) {
   const auto percent = [&](char letter, double lo, double hi) {
     const double v = b.value(letter);
     if (!(v >= lo && v <= hi))
-      fail(b.column(letter), fmt::format("{} {}: {} must be from {} to {}", name_of(c), v, letter,
-                                         lo, hi));
+      fail(b.column(letter), fmt::format("{} {}{}: {} must be from {} to {}", name_of(c), letter,
+                                         v, letter, lo, hi));
     return v;
   };
   const auto temperature = [&](Heater heater, bool wait) {
@@ -796,15 +802,18 @@ void Interpreter::command_m(const Block& b, const Command& c) {
 
 void Interpreter::set_limits(const Block& b, const Command& c) {
   const MotionLimits& machine = config_.motion;
-  // A value from the file in mm/s or mm/s² (scaled by G20), capped at the machine's own.
-  const auto capped = [&](char L, double machine_max, const char* key, double per = 1.0) {
+  // A value from the file in `unit` (mm/s, mm/s², mm or mm/min; scaled by G20), capped at
+  // the machine's own limit.
+  const auto capped = [&](char L, double machine_max, const char* key, const char* unit,
+                          double per = 1.0) {
     const double v = b.value(L) * scale_ * units::mm * per;
     if (v < 0) fail(b.column(L), fmt::format("{} {} is negative", name_of(c), L));
     if (v > machine_max) {
+      const double shown = machine_max / units::mm / per;
       warn(b.column(L),
-           fmt::format("{} {}{} asks for {:g}, above this machine's {:g} ({}): using {:g}",
-                       name_of(c), L, b.value(L), v / units::mm / per, machine_max / units::mm / per,
-                       key, machine_max / units::mm / per),
+           fmt::format("{} {}{} asks for {:g} {}, above this machine's {:g} {} ({}): using {:g}",
+                       name_of(c), L, b.value(L), v / units::mm / per, unit, shown, unit, key,
+                       shown),
            fmt::format("{} {} capped", name_of(c), L));
       return machine_max;
     }
@@ -813,38 +822,38 @@ void Interpreter::set_limits(const Block& b, const Command& c) {
   switch (c.code) {
     case 201:  // max acceleration per axis [mm/s²]
       check_params(b, c, "XYZET");
-      if (b.has('X')) limits_.max_accel_xy = capped('X', machine.max_accel_xy, "motion.max_acceleration.xy");
+      if (b.has('X')) limits_.max_accel_xy = capped('X', machine.max_accel_xy, "motion.max_acceleration.xy", "mm/s²");
       if (b.has('Y'))
         limits_.max_accel_xy = std::min(b.has('X') ? limits_.max_accel_xy : machine.max_accel_xy,
-                                        capped('Y', machine.max_accel_xy, "motion.max_acceleration.xy"));
-      if (b.has('Z')) limits_.max_accel_z = capped('Z', machine.max_accel_z, "motion.max_acceleration.z");
-      if (b.has('E')) limits_.max_accel_e = capped('E', machine.max_accel_e, "motion.max_acceleration.e");
+                                        capped('Y', machine.max_accel_xy, "motion.max_acceleration.xy", "mm/s²"));
+      if (b.has('Z')) limits_.max_accel_z = capped('Z', machine.max_accel_z, "motion.max_acceleration.z", "mm/s²");
+      if (b.has('E')) limits_.max_accel_e = capped('E', machine.max_accel_e, "motion.max_acceleration.e", "mm/s²");
       break;
     case 203:  // max feed per axis [mm/s]
       check_params(b, c, "XYZET");
-      if (b.has('X')) limits_.max_velocity_xy = capped('X', machine.max_velocity_xy, "motion.max_velocity.xy");
+      if (b.has('X')) limits_.max_velocity_xy = capped('X', machine.max_velocity_xy, "motion.max_velocity.xy", "mm/s");
       if (b.has('Y'))
         limits_.max_velocity_xy =
             std::min(b.has('X') ? limits_.max_velocity_xy : machine.max_velocity_xy,
-                     capped('Y', machine.max_velocity_xy, "motion.max_velocity.xy"));
-      if (b.has('Z')) limits_.max_velocity_z = capped('Z', machine.max_velocity_z, "motion.max_velocity.z");
-      if (b.has('E')) limits_.max_velocity_e = capped('E', machine.max_velocity_e, "motion.max_velocity.e");
+                     capped('Y', machine.max_velocity_xy, "motion.max_velocity.xy", "mm/s"));
+      if (b.has('Z')) limits_.max_velocity_z = capped('Z', machine.max_velocity_z, "motion.max_velocity.z", "mm/s");
+      if (b.has('E')) limits_.max_velocity_e = capped('E', machine.max_velocity_e, "motion.max_velocity.e", "mm/s");
       break;
     case 204:  // accelerations in use [mm/s²]
       check_params(b, c, "PRTS");
       if (b.has('S'))
         limits_.accel_print = limits_.accel_travel =
-            capped('S', machine.max_accel_xy, "motion.max_acceleration.xy");
-      if (b.has('P')) limits_.accel_print = capped('P', machine.max_accel_xy, "motion.max_acceleration.xy");
-      if (b.has('T')) limits_.accel_travel = capped('T', machine.max_accel_xy, "motion.max_acceleration.xy");
-      if (b.has('R')) limits_.accel_retract = capped('R', machine.max_accel_e, "motion.max_acceleration.e");
+            capped('S', machine.max_accel_xy, "motion.max_acceleration.xy", "mm/s²");
+      if (b.has('P')) limits_.accel_print = capped('P', machine.max_accel_xy, "motion.max_acceleration.xy", "mm/s²");
+      if (b.has('T')) limits_.accel_travel = capped('T', machine.max_accel_xy, "motion.max_acceleration.xy", "mm/s²");
+      if (b.has('R')) limits_.accel_retract = capped('R', machine.max_accel_e, "motion.max_acceleration.e", "mm/s²");
       break;
     case 205:  // junction deviation [mm], minimum feeds [mm/s], jerk [mm/s]
       check_params(b, c, "XYZEJSTB");
       if (b.has('J'))
-        limits_.junction_deviation = capped('J', machine.junction_deviation, "motion.junction_deviation");
-      if (b.has('S')) limits_.min_feed_print = capped('S', machine.max_velocity_xy, "motion.max_velocity.xy");
-      if (b.has('T')) limits_.min_feed_travel = capped('T', machine.max_velocity_xy, "motion.max_velocity.xy");
+        limits_.junction_deviation = capped('J', machine.junction_deviation, "motion.junction_deviation", "mm");
+      if (b.has('S')) limits_.min_feed_print = capped('S', machine.max_velocity_xy, "motion.max_velocity.xy", "mm/s");
+      if (b.has('T')) limits_.min_feed_travel = capped('T', machine.max_velocity_xy, "motion.max_velocity.xy", "mm/s");
       if ((b.has('X') || b.has('Y') || b.has('Z') || b.has('E') || b.has('B')) && !jerk_noted_) {
         note(c.column, "M205 X/Y/Z/E (jerk) and B: the planner limits corners by junction "
                        "deviation instead",
@@ -858,15 +867,16 @@ void Interpreter::set_limits(const Block& b, const Command& c) {
       if (b.has('S')) fw.length = units::mm_to_m(std::clamp(length_param(b, 'S'), 0.0, 100.0));
       if (b.has('W')) fw.swap_length = units::mm_to_m(std::clamp(length_param(b, 'W'), 0.0, 500.0));
       if (b.has('Z')) fw.zlift = units::mm_to_m(std::clamp(length_param(b, 'Z'), 0.0, 100.0));
-      if (b.has('F')) fw.speed = capped('F', machine.max_velocity_e, "motion.max_velocity.e", 1.0 / 60.0);
+      if (b.has('F')) fw.speed = capped('F', machine.max_velocity_e, "motion.max_velocity.e", "mm/min", 1.0 / 60.0);
       return;
     }
     case 208: {  // firmware unretraction: S extra [mm], F feed [mm/min]
       check_params(b, c, "SFWR");
       FirmwareRetraction& fw = config_.gcode.retraction;
       if (b.has('S')) fw.unretract_extra = units::mm_to_m(std::clamp(length_param(b, 'S'), -100.0, 100.0));
+      if (b.has('W')) swap_extra_ = units::mm_to_m(std::clamp(length_param(b, 'W'), -100.0, 100.0));
       if (b.has('F'))
-        fw.unretract_speed = capped('F', machine.max_velocity_e, "motion.max_velocity.e", 1.0 / 60.0);
+        fw.unretract_speed = capped('F', machine.max_velocity_e, "motion.max_velocity.e", "mm/min", 1.0 / 60.0);
       return;
     }
     case 220:  // speed factor [%]
@@ -908,6 +918,7 @@ void Interpreter::comment(std::string_view s, std::uint64_t line) {
         a.value = kNaN;
         layer_pending_ = false;
       } else if (s == "LAYER_CHANGE") {  // PrusaSlicer: ;LAYER_CHANGE then ;Z:
+        if (!layer_tags_) layer_index_ = -1;  // tags take over from inferred layers
         layer_tags_ = true;
         layer_pending_ = true;
       }

@@ -44,8 +44,9 @@ bool check_comment(std::string_view s, std::size_t offset, LexError& err) {
 // the value and moves i past it. G-code has no exponent: "1e5" is the word 1 then E5.
 bool scan_number(std::string_view s, std::size_t& i, double& value, char letter,
                  std::size_t start_col, LexError& err) {
-  const std::size_t begin = i;
   const std::size_t n = s.size();
+  while (i < n && is_blank(s[i])) ++i;  // "X 10": Marlin and RepRap allow it
+  const std::size_t begin = i;
   bool negative = false;
   if (i < n && (s[i] == '+' || s[i] == '-')) {
     negative = s[i] == '-';
@@ -75,8 +76,7 @@ bool scan_number(std::string_view s, std::size_t& i, double& value, char letter,
     any = any || i > frac_begin;
   }
   if (!any) {
-    std::size_t j = begin;
-    while (j < n && is_blank(s[j])) ++j;
+    const std::size_t j = int_begin;  // after the sign
     std::string_view rest = s.substr(j, 3);
     char low[3] = {0, 0, 0};
     for (std::size_t k = 0; k < rest.size(); ++k) low[k] = static_cast<char>(rest[k] | 0x20);

@@ -29,7 +29,15 @@ const Item* Reader::next() {
         msg = "the file ends in the middle of a line (truncated?): " + msg;
       throw InputError({lines_.name(), line->number, lex_error_.column}, msg);
     }
-    if (!line->terminated) {
+    if (line->terminated) {
+      interp_.execute(block_, line->number);
+    } else {
+      try {
+        interp_.execute(block_, line->number);
+      } catch (const InputError& e) {
+        throw InputError(e.where(),
+                         "the file ends in the middle of a line (truncated?): " + e.message());
+      }
       if (options_.strict)
         throw InputError({lines_.name(), line->number, static_cast<std::uint32_t>(line->text.size() + 1)},
                          "the file does not end with a newline: it may be truncated (an error "
@@ -41,7 +49,6 @@ const Item* Reader::next() {
                               "the file does not end with a newline: it may be truncated",
                               "no final newline"});
     }
-    interp_.execute(block_, line->number);
   }
 }
 

@@ -147,9 +147,12 @@ class Interpreter {
   bool retracted_ = false;     // G10 state
   double retracted_by_ = 0;    // [m]
   double lifted_by_ = 0;       // [mm]
+  bool retracted_swap_ = false;  // the retraction was G10 S1
+  double swap_extra_ = 0;      // [m] extra filament after a swap retraction (M208 W)
   MotionLimits limits_;
   bool halted_ = false;
   Percent percent_ = Percent::none;
+  bool started_ = false;       // a line with words was executed (a '%' after it closes)
   std::uint64_t line_ = 0;     // the line being executed
   bool jerk_noted_ = false;
 
@@ -157,7 +160,7 @@ class Interpreter {
   bool layer_tags_ = false;
   bool layer_pending_ = false;
   int layer_index_ = -1;
-  double last_extrude_z_ = -1e300;  // [mm] native
+  double last_extrude_z_ = -1e300;  // [mm] native, where the current layer started
   double cura_total_time_ = -1;     // [s]
   SlicerInfo info_;
   enum class Footer : std::uint8_t { none, prusa, cura, slic3r } footer_ = Footer::none;

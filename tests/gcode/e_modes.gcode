@@ -1,0 +1,17 @@
+; M82/M83 and G90/G91, which set the E mode too (Marlin); G92 E resets
+G90
+M82
+G1 X1 E1 F600
+G1 X2 E1.5
+G92 E0
+G1 X3 E0.5
+M83
+G1 X4 E0.25
+G1 E-0.5 F1800
+G1 E0.5
+G90
+G1 X5 E0.75
+G91
+G1 X1 E0.25
+M82
+G1 X1 E1

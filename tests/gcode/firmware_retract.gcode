@@ -1,0 +1,15 @@
+; G10/G11 firmware retraction with M207/M208; repeated G10/G11 do nothing
+M83
+G1 X5 E1 F1200
+G10
+G10
+G1 X10 F6000
+G11
+G11
+M207 S2 F1800 Z0.5
+M208 S0.2 F1200
+G10
+G1 X15
+G11
+G10 S1
+G11

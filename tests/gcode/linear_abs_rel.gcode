@@ -1,0 +1,14 @@
+; G0/G1 absolute and relative, modal F, null moves
+G21
+G90
+G1 X10 Y20 Z0.3 F3000
+G0 X0
+G1 F1200
+G1 Y0
+G91
+G1 X5 Y5
+G1 Z-0.1
+G0 X-5
+G90
+G1 X10 Y10 Z0.2
+G1 X10 Y10

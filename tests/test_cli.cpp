@@ -1,0 +1,139 @@
+// The mmprint binary as a user meets it: exit codes, messages, --help, atomic outputs.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "testing.hpp"
+
+namespace fs = std::filesystem;
+using mmprint::testing::read_file;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+Result sh(const std::string& args, const std::string& stdin_text = "") {
+  static int counter = 0;
+  const fs::path dir = fs::temp_directory_path() / ("mmprint_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string tag = std::to_string(counter++);
+  const fs::path in = dir / ("in" + tag), out = dir / ("out" + tag), err = dir / ("err" + tag);
+  std::ofstream(in) << stdin_text;
+  const std::string cmd = std::string(MMPRINT_BINARY) + " " + args + " <" + in.string() + " >" +
+                          out.string() + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_file(out.string());
+  r.err = read_file(err.string());
+  return r;
+}
+
+fs::path temp(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("mmprint_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+const std::string kCube = std::string(MMPRINT_SOURCE_DIR) + "/examples/parts/cube20.gcode";
+
+}  // namespace
+
+TEST(Cli, HelpOnEveryCommand) {
+  for (const char* c : {"--help", "check --help", "config --help", "config show --help",
+                        "config check --help"}) {
+    const Result r = sh(c);
+    EXPECT_EQ(r.code, 0) << c;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << c << ": " << r.out;
+  }
+  EXPECT_NE(sh("--help").out.find("check"), std::string::npos);
+  EXPECT_EQ(sh("--version").out.substr(0, 8), "mmprint ");
+}
+
+TEST(Cli, UsageErrorsExitOne) {
+  EXPECT_EQ(sh("").code, 1);
+  EXPECT_EQ(sh("frobnicate").code, 1);
+  EXPECT_EQ(sh("check").code, 1);
+  EXPECT_EQ(sh("check a.gcode --no-such-flag").code, 1);
+}
+
+TEST(Cli, CheckABundledPart) {
+  const Result r = sh("check " + kCube);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("PrusaSlicer"), std::string::npos);
+  EXPECT_NE(r.out.find("layers"), std::string::npos);
+  EXPECT_NE(r.out.find("print time"), std::string::npos);
+  EXPECT_NE(r.out.find("warnings        none"), std::string::npos) << r.out;
+}
+
+TEST(Cli, CheckFromStandardInput) {
+  const Result r = sh("check -", "G1 X10 E1 F600\nG1 Y10 E2\n");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("<stdin>"), std::string::npos);
+  EXPECT_NE(r.out.find("2: 2 extrude"), std::string::npos) << r.out;
+}
+
+TEST(Cli, BadGcodeExitsTwoWithThePlace) {
+  const fs::path bad = temp("bad.gcode");
+  std::ofstream(bad) << "G1 X1\nG1 X1.2.3\n";
+  const fs::path out = temp("bad_moves.csv");
+  const Result r = sh("check " + bad.string() + " --moves " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, bad.string() + ":2:4: error: bad number for X: '1.2.3'\n");
+  EXPECT_FALSE(fs::exists(out)) << "no half-written output";
+  for (const auto& e : fs::directory_iterator(out.parent_path()))
+    EXPECT_EQ(e.path().string().find("bad_moves.csv.tmp"), std::string::npos) << e.path();
+  EXPECT_EQ(sh("check /nonexistent.gcode").code, 2);
+}
+
+TEST(Cli, StrictTurnsWarningsIntoErrors) {
+  const fs::path f = temp("warn.gcode");
+  std::ofstream(f) << "G1 X1\nM999\n";
+  Result r = sh("check " + f.string());
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find(f.string() + ":2:1: warning: unknown command M999: ignored"),
+            std::string::npos)
+      << r.out;
+  r = sh("check --strict " + f.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(":2:1: error: unknown command M999"), std::string::npos);
+}
+
+TEST(Cli, MovesCsvHasTheContractColumns) {
+  const fs::path out = temp("cube_moves.csv");
+  const Result r = sh("check -q " + kCube + " --moves " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(out);
+  std::string header, first;
+  std::getline(in, header);
+  std::getline(in, first);
+  EXPECT_EQ(header, "line,kind,x,y,z,e,feed");
+  EXPECT_EQ(std::count(first.begin(), first.end(), ','), 6);
+}
+
+TEST(Cli, ConfigShowAndCheck) {
+  Result r = sh("config show");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("arc_tolerance: 1.0e-05"), std::string::npos) << r.out;
+  const fs::path good = temp("good.yaml");
+  std::ofstream(good) << "part:\n  origin: [1, 2, 0]\n";
+  r = sh("config show --config " + good.string());
+  EXPECT_NE(r.out.find("origin: [1.0, 2.0, 0.0]"), std::string::npos) << r.out;
+  EXPECT_EQ(sh("config check " + good.string()).code, 0);
+  const fs::path bad = temp("bad.yaml");
+  std::ofstream(bad) << "part:\n  orign: [1, 2, 0]\n";
+  r = sh("config check " + bad.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(bad.string() + ":2:3: error: part.orign: unknown key"), std::string::npos)
+      << r.err;
+  r = sh("check " + kCube + " --config " + bad.string());
+  EXPECT_EQ(r.code, 1);
+}

@@ -1,0 +1,35 @@
+// Helpers shared by the test suites.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mmprint/core/config.hpp"
+#include "mmprint/gcode/reader.hpp"
+
+namespace mmprint::testing {
+
+struct Run {
+  std::vector<gcode::Item> items;
+  std::vector<gcode::Diagnostic> diagnostics;
+
+  std::vector<Move> moves() const;
+  std::vector<Action> actions(ActionKind kind) const;
+  std::vector<Action> actions() const;  // all but the limits snapshots
+  std::size_t warnings() const;
+};
+
+// Interprets G-code text completely; throws what the reader throws.
+Run run(std::string_view text, const Config& config = default_config(), bool strict = false);
+
+// The message of the InputError that `text` raises, as "LINE:COL: message"; "" if none.
+std::string error_of(std::string_view text, const Config& config = default_config(),
+                     bool strict = false);
+
+// A readable trace of the items, one per line (moves in mm, for golden files).
+std::string trace(const std::vector<gcode::Item>& items);
+
+std::string read_file(const std::string& path);
+
+}  // namespace mmprint::testing
