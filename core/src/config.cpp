@@ -39,7 +39,6 @@ Config default_config() { return Config{}; }
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // One key of the configuration: where it lives in Config, its unit, its range, its meaning.
 struct Field {
@@ -169,7 +168,10 @@ double read_number(const YAML::Node& n, const Field& f, const std::string& file)
 void check_keys(const YAML::Node& map, const std::string& prefix, const std::string& file,
                 const std::set<std::string>& leaves, const std::set<std::string>& sections) {
   for (auto it = map.begin(); it != map.end(); ++it) {
-    const std::string name = it->first.as<std::string>();
+    if (!it->first.IsScalar())
+      throw ConfigError(mark_of(it->first, file), prefix.empty() ? "(top level)" : prefix,
+                        fmt::format("keys must be plain names, got {}", describe(it->first)));
+    const std::string name = it->first.Scalar();
     const std::string key = prefix.empty() ? name : prefix + "." + name;
     if (leaves.count(key)) continue;
     if (sections.count(key)) {
@@ -206,7 +208,22 @@ YAML::Node find(const YAML::Node& node, std::string_view dotted) {
 
 }  // namespace
 
+namespace {
+Config parse_config_unchecked(std::string_view yaml_text, const std::string& name);
+}
+
 Config parse_config(std::string_view yaml_text, const std::string& name) {
+  try {
+    return parse_config_unchecked(yaml_text, name);
+  } catch (const YAML::Exception& e) {  // anything yaml-cpp throws that the checks missed
+    throw ConfigError({name, static_cast<std::uint64_t>(e.mark.line + 1),
+                       static_cast<std::uint32_t>(e.mark.column + 1)},
+                      "(yaml)", e.msg);
+  }
+}
+
+namespace {
+Config parse_config_unchecked(std::string_view yaml_text, const std::string& name) {
   YAML::Node root;
   try {
     root = YAML::Load(std::string(yaml_text));
@@ -250,9 +267,14 @@ Config parse_config(std::string_view yaml_text, const std::string& name) {
       for (int i = 0; i < f.count; ++i) dst[i] = read_number(n[i], f, name);
     }
   }
-  validate(cfg);
+  try {
+    validate(cfg);
+  } catch (const ConfigError& e) {
+    throw ConfigError({name, 0, 0}, e.key(), e.message());
+  }
   return cfg;
 }
+}  // namespace
 
 Config load_config(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);

@@ -41,9 +41,11 @@ class ConfigError : public Error {
  public:
   ConfigError(SourceLocation where, std::string key, std::string message);
   const std::string& key() const { return key_; }
+  const std::string& message() const { return message_; }
 
  private:
   std::string key_;
+  std::string message_;
 };
 
 }  // namespace mmprint
