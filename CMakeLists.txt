@@ -16,6 +16,12 @@ option(MMPRINT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitize
 
 include(cmake/MmprintWarnings.cmake)
 
+if(MMPRINT_BUILD_FUZZ)
+  # Coverage instrumentation and sanitizers for every library the fuzz targets link.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 if(MMPRINT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

@@ -1,0 +1,6 @@
+# libFuzzer targets; configure with clang and -DMMPRINT_BUILD_FUZZ=ON (scripts/test.sh does).
+foreach(target fuzz_gcode fuzz_config)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE mmprint::gcode mmprint::core)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()

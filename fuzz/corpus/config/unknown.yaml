@@ -1,0 +1,2 @@
+gcode:
+  arc_tolerence: 1
