@@ -1,0 +1,91 @@
+// G-code front end throughput: bytes -> lines -> words -> Moves and Actions.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <string>
+
+#include "gcode_generator.hpp"
+#include "mmprint/core/config.hpp"
+#include "mmprint/gcode/lexer.hpp"
+#include "mmprint/gcode/reader.hpp"
+
+namespace {
+
+const std::string& job() {
+  static const std::string text = [] {
+    std::string s;
+    mmprint::bench::generate_gcode(s, 1'000'000);
+    return s;
+  }();
+  return text;
+}
+
+std::uint64_t count_lines(const std::string& s) {
+  std::uint64_t n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+// The whole front end from memory: line splitting, lexing, interpretation, arc chords.
+void BM_ReaderFromMemory(benchmark::State& state) {
+  const std::string& text = job();
+  const mmprint::Config config = mmprint::default_config();
+  std::uint64_t items = 0;
+  for (auto _ : state) {
+    mmprint::gcode::Reader reader(mmprint::gcode::memory_source(text), "bench", config);
+    while (const mmprint::gcode::Item* it = reader.next()) {
+      benchmark::DoNotOptimize(it);
+      ++items;
+    }
+  }
+  const double lines = static_cast<double>(count_lines(text));
+  state.counters["lines/s"] = benchmark::Counter(lines * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["items/s"] = benchmark::Counter(static_cast<double>(items), benchmark::Counter::kIsRate);
+  state.SetBytesProcessed(static_cast<int64_t>(text.size()) * state.iterations());
+}
+BENCHMARK(BM_ReaderFromMemory)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// The same through a file: adds the read(2) calls (the file is in the page cache).
+void BM_ReaderFromFile(benchmark::State& state) {
+  const std::string& text = job();
+  const std::string path = "/tmp/mmprint_bench_gcode.gcode";
+  {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    std::fwrite(text.data(), 1, text.size(), f);
+    std::fclose(f);
+  }
+  const mmprint::Config config = mmprint::default_config();
+  for (auto _ : state) {
+    mmprint::gcode::Reader reader(mmprint::gcode::open_source(path), path, config);
+    while (const mmprint::gcode::Item* it = reader.next()) benchmark::DoNotOptimize(it);
+  }
+  std::remove(path.c_str());
+  const double lines = static_cast<double>(count_lines(text));
+  state.counters["lines/s"] = benchmark::Counter(lines * state.iterations(), benchmark::Counter::kIsRate);
+  state.SetBytesProcessed(static_cast<int64_t>(text.size()) * state.iterations());
+}
+BENCHMARK(BM_ReaderFromFile)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// The lexer alone, line by line.
+void BM_LexerOnly(benchmark::State& state) {
+  const std::string& text = job();
+  mmprint::gcode::Block block;
+  mmprint::gcode::LexError error;
+  std::uint64_t lines = 0;
+  for (auto _ : state) {
+    std::size_t pos = 0;
+    while (pos < text.size()) {
+      const std::size_t nl = text.find('\n', pos);
+      const std::string_view line(text.data() + pos, nl - pos);
+      benchmark::DoNotOptimize(mmprint::gcode::lex_line(line, block, error, &mmprint::gcode::is_opaque));
+      pos = nl + 1;
+      ++lines;
+    }
+  }
+  state.counters["lines/s"] = benchmark::Counter(static_cast<double>(lines), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_LexerOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
