@@ -84,10 +84,8 @@ void print_report(const gcode::Reader& reader, const JobStats& s, const Diagnost
   } else {
     row("extrusion box", "none: the file extrudes nothing");
   }
-  if (s.layers_tagged > 0)
-    row("layers", fmt::format("{} (from the slicer's layer tags)", s.layers_tagged));
-  else
-    row("layers", fmt::format("{} (from the extrusion heights)", s.layers_inferred));
+  row("layers", fmt::format("{} (from the {})", s.layers(),
+                            s.layers_tagged > 0 ? "slicer's layer tags" : "extrusion heights"));
   std::string time = fmt::format("≈ {} (from {} at the programmed feeds to {} stopping after "
                                  "every move)",
                                  format_duration(s.time.estimate()),

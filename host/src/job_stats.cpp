@@ -22,30 +22,26 @@ double trapezoid(double d, double v0, double v, double v1, double a) {
 
 }  // namespace
 
-void TimeEstimate::add(const Move& m, const MotionLimits& lim) {
+void TimeEstimate::add(const Move& m, const MotionLimits& lim) { add(m, m.length(), lim); }
+
+void TimeEstimate::add(const Move& m, double len, const MotionLimits& lim) {
   Piece p;
-  const Eigen::Vector3d d = m.end - m.start;
-  const double len = d.norm();
   if (len > 0) {
     p.nozzle = true;
     p.length = len;
-    p.dir = d / len;
-    const double xy = std::hypot(p.dir.x(), p.dir.y());
+    p.dir = (m.end - m.start) / len;
+    const double xy = std::sqrt(p.dir.x() * p.dir.x() + p.dir.y() * p.dir.y());
     const double z = std::abs(p.dir.z());
     double v = m.feed;
     double a = m.accel > 0 ? m.accel : lim.max_accel_xy;
-    if (xy > 0) {
-      v = std::min(v, lim.max_velocity_xy / xy);
-      a = std::min(a, lim.max_accel_xy / xy);
-    }
-    if (z > 0) {
-      v = std::min(v, lim.max_velocity_z / z);
-      a = std::min(a, lim.max_accel_z / z);
-    }
+    if (xy * v > lim.max_velocity_xy) v = lim.max_velocity_xy / xy;
+    if (xy * a > lim.max_accel_xy) a = lim.max_accel_xy / xy;
+    if (z * v > lim.max_velocity_z) v = lim.max_velocity_z / z;
+    if (z * a > lim.max_accel_z) a = lim.max_accel_z / z;
     if (m.de != 0) {
       const double ratio = std::abs(m.de) / len;  // filament per nozzle path
-      v = std::min(v, lim.max_velocity_e / ratio);
-      a = std::min(a, lim.max_accel_e / ratio);
+      if (ratio * v > lim.max_velocity_e) v = lim.max_velocity_e / ratio;
+      if (ratio * a > lim.max_accel_e) a = lim.max_accel_e / ratio;
     }
     p.v = v;
     p.a = a;
@@ -58,34 +54,32 @@ void TimeEstimate::add(const Move& m, const MotionLimits& lim) {
 
   // Junction speed with the previous move: the centripetal model of junction deviation,
   // v² = a·δ·sin(θ/2) / (1 − sin(θ/2)), θ the angle between the two directions' reversal.
-  double junction = 0;
+  double junction2 = 0;
   if (pending_ && pending_->nozzle && p.nozzle) {
-    const double cos_theta = -pending_->dir.dot(p.dir);
+    const Piece& q = *pending_;
+    const double cos_theta = -q.dir.dot(p.dir);
     if (cos_theta < 0.999999) {
       const double sin_half = std::sqrt(std::max(0.0, 0.5 * (1 - cos_theta)));
-      const double a = std::min(pending_->a, p.a);
-      junction = sin_half > 0.999999 ? 1e9 : std::sqrt(a * jd_ * sin_half / (1 - sin_half));
+      junction2 = sin_half > 0.999999 ? 1e18
+                                      : std::min(q.a, p.a) * jd_ * sin_half / (1 - sin_half);
     }
-    junction = std::min({junction, pending_->v, p.v});
-    // Reachable within the previous piece from its entry.
-    junction = std::min(junction, std::sqrt(pending_->entry * pending_->entry +
-                                            2 * pending_->a * pending_->length));
+    // At most either cruise speed, and reachable within the previous piece from its entry.
+    junction2 = std::min({junction2, q.v * q.v, p.v * p.v, q.entry2 + 2 * q.a * q.length});
   }
-  close(junction);
+  close(junction2);
   jd_ = lim.junction_deviation;
-  p.entry = junction;
+  p.entry2 = junction2;
   pending_ = p;
 }
 
-void TimeEstimate::close(double exit) {
+void TimeEstimate::close(double exit2) {
   if (!pending_) return;
   const Piece& p = *pending_;
-  double entry = p.entry;
   // Keep the two ends reachable from each other within the piece.
-  const double reach = std::sqrt(exit * exit + 2 * p.a * p.length);
-  entry = std::min(entry, reach);
-  exit = std::min(exit, std::sqrt(entry * entry + 2 * p.a * p.length));
-  estimate_ += trapezoid(p.length, entry, p.v, exit, p.a);
+  const double ramp = 2 * p.a * p.length;
+  const double entry2 = std::min(p.entry2, exit2 + ramp);
+  exit2 = std::min(exit2, entry2 + ramp);
+  estimate_ += trapezoid(p.length, std::sqrt(entry2), p.v, std::sqrt(exit2), p.a);
   lower_ += p.length / p.v;
   upper_ += trapezoid(p.length, 0, p.v, 0, p.a);
   pending_.reset();
@@ -113,7 +107,7 @@ void JobStats::add(const Move& m) {
   if (m.de > 0) filament_pushed += m.de;
   if (m.de < 0) filament_retracted -= m.de;
   filament_net = m.e;
-  time.add(m, limits);
+  time.add(m, len, limits);
 }
 
 void JobStats::add(const Action& a) {

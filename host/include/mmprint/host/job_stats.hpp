@@ -18,6 +18,7 @@ namespace mmprint::host {
 class TimeEstimate {
  public:
   void add(const Move& move, const MotionLimits& limits);
+  void add(const Move& move, double length, const MotionLimits& limits);  // length [m] known
   void add_dwell(double seconds) { dwell_ += seconds; }
   void finish();  // ends the last move at rest
 
@@ -26,15 +27,16 @@ class TimeEstimate {
   double upper() const { return upper_ + dwell_; }         // [s]
 
  private:
+  // Speeds are kept squared where only comparisons need them: fewer square roots.
   struct Piece {
     Eigen::Vector3d dir = Eigen::Vector3d::Zero();  // unit direction (zero for E-only)
     double length = 0;  // [m] of the nozzle path, or of filament for E-only moves
     double v = 0;       // [m/s] cruise speed
     double a = 0;       // [m/s²]
-    double entry = 0;   // [m/s]
+    double entry2 = 0;  // [m²/s²] entry speed squared
     bool nozzle = false;
   };
-  void close(double exit);
+  void close(double exit2);
 
   std::optional<Piece> pending_;
   double jd_ = 0;
@@ -63,6 +65,8 @@ struct JobStats {
   MotionLimits limits;
 
   std::uint64_t moves() const;
+  // The slicer's layer count where it tags layers, else the count from the extrusion heights.
+  int layers() const { return layers_tagged > 0 ? layers_tagged : layers_inferred; }
   bool has_extrusion() const { return box_min.x() <= box_max.x(); }
   void add(const Move& move);
   void add(const Action& action);
