@@ -92,7 +92,8 @@ TEST(Lexer, LineNumbersAndChecksums) {
   EXPECT_EQ(b.line_number, 12);
   EXPECT_TRUE(b.has_checksum);
   EXPECT_EQ(b.value('Y'), 20.0);
-  b = lex_ok(line + " ; comment after the checksum");
+  const std::string commented = line + " ; comment after the checksum";  // b views into it
+  b = lex_ok(commented);
   EXPECT_EQ(b.comment, " comment after the checksum");
 
   std::string wrong = "N12 G1 X10 Y21*" + line.substr(line.find('*') + 1);
