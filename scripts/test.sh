@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# Sets up (scripts/setup.sh) and runs every test:
+#   1. the GoogleTest suites and the contract checks (ctest) on the Release build;
+#   2. the same under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/);
+#   3. each libFuzzer target (clang, build-fuzz/) for MMPRINT_FUZZ_SECONDS (default 60) on
+#      its seed corpus.
+# Ends with one line "tests: N passed, M failed"; exits non-zero on any failure.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+jobs=$(nproc 2>/dev/null || echo 2)
+fuzz_seconds=${MMPRINT_FUZZ_SECONDS:-60}
+passed=0 failed=0
+
+ctest_run() {  # ctest_run BUILD_DIR LABEL
+  local log
+  log=$(mktemp)
+  ctest --test-dir "$1" --output-on-failure -j "$jobs" 2>&1 | tee "$log"
+  local line total fails
+  line=$(grep -E 'tests passed, [0-9]+ tests failed out of [0-9]+' "$log" | tail -1)
+  if [ -z "$line" ]; then
+    echo "test: $2: ctest did not finish" >&2
+    failed=$((failed + 1))
+  else
+    total=$(sed -E 's/.*out of ([0-9]+).*/\1/' <<<"$line")
+    fails=$(sed -E 's/.* ([0-9]+) tests failed.*/\1/' <<<"$line")
+    passed=$((passed + total - fails))
+    failed=$((failed + fails))
+  fi
+  rm -f "$log"
+}
+
+echo "== setup and Release build"
+scripts/setup.sh || { echo "tests: 0 passed, 1 failed"; exit 1; }
+echo "== tests (Release)"
+ctest_run build release
+
+echo "== tests under ASan + UBSan"
+if cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMMPRINT_SANITIZE=ON \
+      -DMMPRINT_BUILD_BENCH=OFF >/dev/null && cmake --build build-asan; then
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest_run build-asan sanitizers
+else
+  echo "test: the sanitizer build failed" >&2
+  failed=$((failed + 1))
+fi
+
+echo "== fuzzing (${fuzz_seconds} s per target)"
+if cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DMMPRINT_BUILD_FUZZ=ON -DMMPRINT_BUILD_TESTS=OFF -DMMPRINT_BUILD_BENCH=OFF >/dev/null &&
+   cmake --build build-fuzz; then
+  for target in gcode config; do
+    work=$(mktemp -d)
+    mkdir "$work/corpus"
+    if [ "$target" = gcode ]; then  # the golden cases and the bad corpus are the seeds
+      cp tests/gcode/*.gcode tests/gcode/bad/*.gcode "$work/corpus/"
+    else
+      cp fuzz/corpus/"$target"/* "$work/corpus/"
+    fi
+    if (cd "$work" && "$OLDPWD/build-fuzz/fuzz/fuzz_$target" -max_total_time="$fuzz_seconds" \
+          -timeout=10 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 corpus) >"$work/log" 2>&1; then
+      echo "fuzz_$target: ok ($(grep -Eo 'Done [0-9]+ runs in [0-9]+ second' "$work/log" | tail -1))"
+      passed=$((passed + 1))
+    else
+      tail -60 "$work/log"
+      echo "fuzz_$target: FAILED (the crashing input is above; artifacts in $work)"
+      failed=$((failed + 1))
+      continue
+    fi
+    rm -rf "$work"
+  done
+else
+  echo "test: the fuzz build failed" >&2
+  failed=$((failed + 1))
+fi
+
+echo "tests: ${passed} passed, ${failed} failed"
+[ "$failed" -eq 0 ]
