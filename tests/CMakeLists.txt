@@ -37,7 +37,8 @@ file(GLOB _golden_parts ${CMAKE_CURRENT_SOURCE_DIR}/gcode/*.gcode)
 #   G10/G11, which do move filament; format_details: ref_path runs past the closing '%'.
 list(FILTER _golden_parts EXCLUDE REGEX "/(actions|firmware_retract|format_details)\\.gcode$")
 set(_parts ${PROJECT_SOURCE_DIR}/examples/parts/cube20.gcode
-           ${CMAKE_CURRENT_SOURCE_DIR}/parts/cube20_slic3r.gcode ${_golden_parts})
+           ${CMAKE_CURRENT_SOURCE_DIR}/parts/cube20_slic3r.gcode
+           ${CMAKE_CURRENT_SOURCE_DIR}/parts/cube20_cura.gcode ${_golden_parts})
 foreach(part ${_parts})
   get_filename_component(stem ${part} NAME_WE)
   add_test(NAME mmcheck_moves.${stem}

@@ -41,26 +41,31 @@ struct Part {
   const char* generator;
   int layers;
   double top_z;  // [m] highest extrusion
+  std::size_t warnings;
 };
 
 }  // namespace
 
 TEST(RealParts, SlicedBySlicersOfDebian12) {
   const Part parts[] = {
-      {"examples/parts/cube20.gcode", "PrusaSlicer 2.5.0", 67, 20.1e-3},
-      {"tests/parts/cube20_slic3r.gcode", "Slic3r 1.3.0", 67, 20.15e-3},
-      {"tests/parts/ring_prusa_fwretract.gcode", "PrusaSlicer 2.5.0", 12, 3.1e-3},
+      {"examples/parts/cube20.gcode", "PrusaSlicer 2.5.0", 67, 20.1e-3, 0},
+      {"tests/parts/cube20_slic3r.gcode", "Slic3r 1.3.0", 67, 20.15e-3, 0},
+      {"tests/parts/ring_prusa_fwretract.gcode", "PrusaSlicer 2.5.0", 12, 3.1e-3, 0},
+      // CuraEngine alone leaves "Y{machine_depth}" in the Ender 3's end G-code: one warning.
+      {"tests/parts/cube20_cura.gcode", "Cura_SteamEngine 4.13.0", 100, 20.1e-3, 1},
   };
   for (const Part& p : parts) {
     SCOPED_TRACE(p.path);
     const Summary s = read_part(fs::path(MMPRINT_SOURCE_DIR) / p.path);
-    EXPECT_EQ(s.warnings, 0u);
+    EXPECT_EQ(s.warnings, p.warnings);
     EXPECT_EQ(s.info.generator, p.generator);
     EXPECT_EQ(s.stats.layers(), p.layers);
     EXPECT_NEAR(s.stats.box_max.z(), p.top_z, 1e-12);
-    // The slicer's filament figure leaves out the final retraction: within 0.5 %.
-    ASSERT_TRUE(s.info.filament.has_value());
-    EXPECT_NEAR(s.stats.filament_net, *s.info.filament, 5e-3 * *s.info.filament);
+    // The slicer's filament figure leaves out the final retraction: within 0.5 %. (CuraEngine
+    // alone writes placeholders for its figures; the Cura application fills them in.)
+    if (s.info.filament) {
+      EXPECT_NEAR(s.stats.filament_net, *s.info.filament, 5e-3 * *s.info.filament);
+    }
     // The first print-time estimate lies between its bounds and near the slicer's.
     EXPECT_LE(s.stats.time.lower(), s.stats.time.estimate());
     EXPECT_LE(s.stats.time.estimate(), s.stats.time.upper());
@@ -68,7 +73,7 @@ TEST(RealParts, SlicedBySlicersOfDebian12) {
       EXPECT_NEAR(s.stats.time.estimate(), *s.info.estimated_time, 0.15 * *s.info.estimated_time);
     }
     std::printf("%s: %d layers, %.1f mm filament (slicer %.1f), time %.0f s (slicer %s)\n", p.path,
-                p.layers, s.stats.filament_net * 1e3, *s.info.filament * 1e3,
+                p.layers, s.stats.filament_net * 1e3, s.info.filament.value_or(0) * 1e3,
                 s.stats.time.estimate(),
                 s.info.estimated_time ? std::to_string(*s.info.estimated_time).c_str() : "-");
   }

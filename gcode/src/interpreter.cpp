@@ -944,7 +944,9 @@ void Interpreter::comment(std::string_view s, std::uint64_t line) {
           a.value2 = std::max(0.0, cura_total_time_ - *t);
         }
       } else if (starts_with(s, "TIME:")) {
-        if (auto t = parse_leading_number(s.substr(5))) {
+        // CuraEngine writes 6666 as a placeholder that the Cura application replaces; a
+        // file sliced by CuraEngine alone keeps it.
+        if (auto t = parse_leading_number(s.substr(5)); t && *t != 6666) {
           cura_total_time_ = *t;
           info_.estimated_time = *t;
         }
