@@ -39,8 +39,10 @@ void BM_ReaderFromMemory(benchmark::State& state) {
     }
   }
   const double lines = static_cast<double>(count_lines(text));
-  state.counters["lines/s"] = benchmark::Counter(lines * state.iterations(), benchmark::Counter::kIsRate);
-  state.counters["items/s"] = benchmark::Counter(static_cast<double>(items), benchmark::Counter::kIsRate);
+  state.counters["lines/s"] =
+      benchmark::Counter(lines * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["items/s"] =
+      benchmark::Counter(static_cast<double>(items), benchmark::Counter::kIsRate);
   state.SetBytesProcessed(static_cast<int64_t>(text.size()) * state.iterations());
 }
 BENCHMARK(BM_ReaderFromMemory)->Unit(benchmark::kMillisecond)->MinTime(2.0);
@@ -61,7 +63,8 @@ void BM_ReaderFromFile(benchmark::State& state) {
   }
   std::remove(path.c_str());
   const double lines = static_cast<double>(count_lines(text));
-  state.counters["lines/s"] = benchmark::Counter(lines * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["lines/s"] =
+      benchmark::Counter(lines * state.iterations(), benchmark::Counter::kIsRate);
   state.SetBytesProcessed(static_cast<int64_t>(text.size()) * state.iterations());
 }
 BENCHMARK(BM_ReaderFromFile)->Unit(benchmark::kMillisecond)->MinTime(2.0);
@@ -77,12 +80,14 @@ void BM_LexerOnly(benchmark::State& state) {
     while (pos < text.size()) {
       const std::size_t nl = text.find('\n', pos);
       const std::string_view line(text.data() + pos, nl - pos);
-      benchmark::DoNotOptimize(mmprint::gcode::lex_line(line, block, error, &mmprint::gcode::is_opaque));
+      benchmark::DoNotOptimize(
+          mmprint::gcode::lex_line(line, block, error, &mmprint::gcode::is_opaque));
       pos = nl + 1;
       ++lines;
     }
   }
-  state.counters["lines/s"] = benchmark::Counter(static_cast<double>(lines), benchmark::Counter::kIsRate);
+  state.counters["lines/s"] =
+      benchmark::Counter(static_cast<double>(lines), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_LexerOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 

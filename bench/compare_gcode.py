@@ -66,17 +66,24 @@ def main():
         size_mb = os.path.getsize(job) / 1e6
 
         ours = min(run_measured([mmprint, 'check', '-q', job])[0] for _ in range(a.runs))
-        peer_runs = []
+        peer_runs, peer_walls = [], []
         for _ in range(a.runs):
+            t0 = time.perf_counter()
             out = subprocess.run(['node', os.path.join(peer_dir, 'run.js'), job], check=True,
                                  capture_output=True, text=True).stdout
+            peer_walls.append(time.perf_counter() - t0)
             peer_runs.append(json.loads(out.strip().splitlines()[-1]))
         peer = min(r['seconds'] for r in peer_runs)
+        peer_wall = min(peer_walls)
         print(f'## G-code front end: {lines:,} lines, {size_mb:.1f} MB (bench/gen_gcode)\n')
         print('| program | time [s] | lines/s | vs gcode-toolpath |')
         print('|---|---|---|---|')
         print(f'| mmprint check (end to end, process start to exit) | {ours:.3f} | {lines / ours / 1e6:.2f} M | {peer / ours:.1f}x |')
-        print(f'| gcode-toolpath 2.2.0 loadFromFile (node {subprocess.run(["node", "--version"], capture_output=True, text=True).stdout.strip()}) | {peer:.3f} | {lines / peer / 1e6:.3f} M | 1.0x |')
+        node = subprocess.run(["node", "--version"], capture_output=True, text=True).stdout.strip()
+        print(f'| gcode-toolpath 2.2.0, its loadFromFile alone (node {node}) | {peer:.3f} | {lines / peer / 1e6:.3f} M | 1.0x |')
+        print(f'| gcode-toolpath 2.2.0, end to end (node start to exit) | {peer_wall:.3f} | {lines / peer_wall / 1e6:.3f} M | {peer / peer_wall:.2f}x |')
+        print(f'\nmmprint check end to end is {peer / ours:.1f}x the peer\'s loadFromFile alone and '
+              f'{peer_wall / ours:.1f}x the peer end to end (best of {a.runs} runs each).')
 
         print('\n## Peak resident memory of `mmprint check`\n')
         print('| file | lines | wall [s] | lines/s | peak RSS [MiB] |')

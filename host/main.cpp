@@ -1,8 +1,8 @@
 // mmprint: the host program of a mobile 3D printer. This file only parses the command line
 // (CLI11) and hands over to the commands in host/src.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <exception>
 
 #include "mmprint/host/commands.hpp"
@@ -20,23 +20,26 @@ constexpr const char* kExitCodes =
 
 int main(int argc, char** argv) {
   using namespace mmprint::host;
-  CLI::App app{"mmprint — host program of a mobile 3D printer: a differential-drive platform "
-               "carrying a three-joint arm that holds the print head.",
-               "mmprint"};
+  CLI::App app{
+      "mmprint — host program of a mobile 3D printer: a differential-drive platform "
+      "carrying a three-joint arm that holds the print head.",
+      "mmprint"};
   app.set_version_flag("--version", std::string("mmprint ") + MMPRINT_VERSION);
   app.require_subcommand(1);
   app.footer(std::string("Run 'mmprint COMMAND --help' for a command's options.") + kExitCodes);
 
   CheckOptions check;
   CLI::App* check_cmd = app.add_subcommand(
-      "check", "Read a G-code file as the machine would; report moves, filament, extents, "
-               "layers, print time and every warning");
+      "check",
+      "Read a G-code file as the machine would; report moves, filament, extents, "
+      "layers, print time and every warning");
   check_cmd->add_option("file", check.file, "G-code file ('-' reads standard input)")
       ->required()
       ->type_name("FILE");
-  check_cmd->add_option("--moves", check.moves_csv,
-                        "Write the parsed moves as CSV: line,kind,x,y,z,e,feed (world m, e in mm "
-                        "of filament, feed in m/s)")
+  check_cmd
+      ->add_option("--moves", check.moves_csv,
+                   "Write the parsed moves as CSV: line,kind,x,y,z,e,feed (world m, e in mm "
+                   "of filament, feed in m/s)")
       ->type_name("OUT.csv");
   check_cmd->add_option("--config", check.config, "Robot configuration (YAML) over the defaults")
       ->type_name("F");
@@ -44,16 +47,14 @@ int main(int argc, char** argv) {
   check_cmd->add_flag("-q,--quiet", check.quiet, "No progress display");
   check_cmd->footer(kExitCodes);
 
-  CLI::App* config_cmd =
-      app.add_subcommand("config", "Show or validate the robot configuration");
+  CLI::App* config_cmd = app.add_subcommand("config", "Show or validate the robot configuration");
   config_cmd->require_subcommand(1);
   std::string show_file, check_file;
   CLI::App* show_cmd =
       config_cmd->add_subcommand("show", "Print the effective configuration as YAML");
   show_cmd->add_option("--config", show_file, "Configuration file over the defaults")
       ->type_name("F");
-  CLI::App* config_check_cmd =
-      config_cmd->add_subcommand("check", "Validate a configuration file");
+  CLI::App* config_check_cmd = config_cmd->add_subcommand("check", "Validate a configuration file");
   config_check_cmd->add_option("file", check_file, "Configuration file (YAML)")
       ->required()
       ->type_name("F");

@@ -29,7 +29,8 @@ ChordStats chords(const std::vector<Move>& arc, double cx, double cy, double r) 
   ChordStats s;
   for (const Move& m : arc) {
     const Eigen::Vector2d a(m.start.x() - cx, m.start.y() - cy), b(m.end.x() - cx, m.end.y() - cy);
-    s.max_radius_error = std::max({s.max_radius_error, std::abs(a.norm() - r), std::abs(b.norm() - r)});
+    s.max_radius_error =
+        std::max({s.max_radius_error, std::abs(a.norm() - r), std::abs(b.norm() - r)});
     s.max_sagitta = std::max(s.max_sagitta, r - (0.5 * (a + b)).norm());
     s.length += (m.end - m.start).norm();
   }

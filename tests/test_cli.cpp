@@ -48,8 +48,8 @@ const std::string kCube = std::string(MMPRINT_SOURCE_DIR) + "/examples/parts/cub
 }  // namespace
 
 TEST(Cli, HelpOnEveryCommand) {
-  for (const char* c : {"--help", "check --help", "config --help", "config show --help",
-                        "config check --help"}) {
+  for (const char* c :
+       {"--help", "check --help", "config --help", "config show --help", "config check --help"}) {
     const Result r = sh(c);
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c << ": " << r.out;

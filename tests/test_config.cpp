@@ -55,8 +55,9 @@ TEST(Config, WrongTypesAndRanges) {
             "robot.yaml:2:8: error: part.yaw: expected a number, got 'fast'");
   EXPECT_EQ(error_of("part:\n  origin: [1, 2]\n"),
             "robot.yaml:2:11: error: part.origin: expected a list of 3 numbers, got a list of 2");
-  EXPECT_NE(error_of("gcode:\n  arc_tolerance: 0\n").find("gcode.arc_tolerance: 0 [m] is out of range"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("gcode:\n  arc_tolerance: 0\n").find("gcode.arc_tolerance: 0 [m] is out of range"),
+      std::string::npos);
   EXPECT_NE(error_of("gcode:\n  arc_tolerance: -1\n").find("out of range"), std::string::npos);
   EXPECT_NE(error_of("gcode:\n  arc_tolerance: .nan\n").find("must be finite"), std::string::npos);
   EXPECT_NE(error_of("gcode:\n  extruders: 1.5\n").find("expected an integer"), std::string::npos);
@@ -70,7 +71,8 @@ TEST(Config, InconsistentValues) {
   EXPECT_NE(error_of("motion:\n  acceleration:\n    print: 5\n")
                 .find("motion.acceleration.print: 5 m/s^2 exceeds motion.max_acceleration.xy"),
             std::string::npos);
-  EXPECT_NE(error_of("gcode:\n  default_feed: 1.0\n").find("gcode.default_feed"), std::string::npos);
+  EXPECT_NE(error_of("gcode:\n  default_feed: 1.0\n").find("gcode.default_feed"),
+            std::string::npos);
 }
 
 TEST(Config, MissingFile) {

@@ -5,14 +5,13 @@
 // Bad corpus: each tests/gcode/bad/<case>.gcode says on its first line
 //   ; expect: LINE:COL: MESSAGE-START
 // and must fail with exactly that place and a message that starts that way.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-
-#include <fmt/format.h>
 
 #include "testing.hpp"
 

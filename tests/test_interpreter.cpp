@@ -28,7 +28,7 @@ TEST(Interpreter, LinearMovesAndFeed) {
   EXPECT_EQ(m[0].kind, MoveKind::travel);
   EXPECT_EQ(m[0].line, 1u);
   expect_at(m[1], 0, 20, 0.3);
-  EXPECT_NEAR(m[1].feed, 0.05, kEps);  // G0 shares the modal F (Marlin)
+  EXPECT_NEAR(m[1].feed, 0.05, kEps);         // G0 shares the modal F (Marlin)
   EXPECT_EQ(m[2].kind, MoveKind::unretract);  // E only, forward
   EXPECT_NEAR(m[2].de, 1 * kMm, kEps);
   EXPECT_EQ(m[2].start, m[2].end);
@@ -88,13 +88,14 @@ TEST(Interpreter, CumulativeFilamentAcrossG92) {
 }
 
 TEST(Interpreter, G92ShiftsAndHoming) {
-  const auto m = run("G1 X10 Y10 Z5\nG92 X0 Y0\nG1 X5 Y5\nG28 X\nG1 X1\nG28\nG92 Z1\nG1 Z2\n").moves();
-  expect_at(m[1], 15, 15, 5);   // machine frame: the G92 shift is undone
-  expect_at(m[2], 0, 15, 5);    // G28 X homes X only
+  const auto m =
+      run("G1 X10 Y10 Z5\nG92 X0 Y0\nG1 X5 Y5\nG28 X\nG1 X1\nG28\nG92 Z1\nG1 Z2\n").moves();
+  expect_at(m[1], 15, 15, 5);  // machine frame: the G92 shift is undone
+  expect_at(m[2], 0, 15, 5);   // G28 X homes X only
   EXPECT_EQ(m[2].source, MoveSource::home);
-  expect_at(m[3], 1, 15, 5);    // and cleared X's shift
-  expect_at(m[4], 0, 0, 0);     // G28 homes all
-  expect_at(m[5], 0, 0, 1);     // G92 Z1 at Z0, then Z2 is machine Z1
+  expect_at(m[3], 1, 15, 5);  // and cleared X's shift
+  expect_at(m[4], 0, 0, 0);   // G28 homes all
+  expect_at(m[5], 0, 0, 1);   // G92 Z1 at Z0, then Z2 is machine Z1
   // Prusa's G28 W homes all axes.
   expect_at(run("G1 X3 Y4 Z5\nG28 W\n").moves()[1], 0, 0, 0);
 }
@@ -126,9 +127,9 @@ TEST(Interpreter, SpeedAndFlowFactors) {
 }
 
 TEST(Interpreter, Actions) {
-  const auto r = run(
-      "G4 P500\nG4 S2\nM104 S215\nM109 S220\nM140 S60\nM190 R55\nM106 S127.5\nM107\n"
-      "M73 P25 R10\nM117 Hello world ; note\nM400\nM84\nM84 S600\n");
+  const auto r =
+      run("G4 P500\nG4 S2\nM104 S215\nM109 S220\nM140 S60\nM190 R55\nM106 S127.5\nM107\n"
+          "M73 P25 R10\nM117 Hello world ; note\nM400\nM84\nM84 S600\n");
   const auto d = r.actions(ActionKind::dwell);
   ASSERT_EQ(d.size(), 2u);
   EXPECT_DOUBLE_EQ(d[0].value, 0.5);
@@ -281,7 +282,8 @@ TEST(Interpreter, PlaceholderWordIsIgnoredWithAWarning) {
 
 TEST(Interpreter, LayersFromSlicerTags) {
   // PrusaSlicer: ;LAYER_CHANGE then ;Z:
-  auto r = run(";LAYER_CHANGE\n;Z:0.2\nG1 Z0.2\nG1 X1 E1\n;LAYER_CHANGE\n;Z:0.4\nG1 Z.4\nG1 X2 E2\n");
+  auto r =
+      run(";LAYER_CHANGE\n;Z:0.2\nG1 Z0.2\nG1 X1 E1\n;LAYER_CHANGE\n;Z:0.4\nG1 Z.4\nG1 X2 E2\n");
   auto l = r.actions(ActionKind::layer_change);
   ASSERT_EQ(l.size(), 2u);
   EXPECT_EQ(l[0].index, 0);

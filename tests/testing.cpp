@@ -60,8 +60,8 @@ std::string error_of(std::string_view text, const Config& config, bool strict) {
 namespace {
 std::string num(double v, int decimals) {
   if (std::isnan(v)) return "nan";
-  std::string s = fmt::format("{:.{}f}", std::abs(v) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : v,
-                              decimals);
+  std::string s =
+      fmt::format("{:.{}f}", std::abs(v) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : v, decimals);
   return s;
 }
 }  // namespace
@@ -71,25 +71,27 @@ std::string trace(const std::vector<gcode::Item>& items) {
   for (const auto& it : items) {
     if (it.type == gcode::Item::Type::move) {
       const Move& m = it.move;
-      out += fmt::format("{:>4} move {:<9} to {} {} {} mm  de {}  e {} mm  feed {} mm/s  acc {}  "
-                         "flow {}  T{}{}\n",
-                         m.line, to_string(m.kind), num(m.end.x() * 1e3, 4), num(m.end.y() * 1e3, 4),
-                         num(m.end.z() * 1e3, 4), num(m.de * 1e3, 5), num(m.e * 1e3, 5),
-                         num(m.feed * 1e3, 3), num(m.accel, 3), num(m.flow, 3), m.extruder,
-                         m.source == MoveSource::arc    ? "  arc"
-                         : m.source == MoveSource::home ? "  home"
-                         : m.source == MoveSource::firmware_retract ? "  fw"
-                                                                    : "");
+      out += fmt::format(
+          "{:>4} move {:<9} to {} {} {} mm  de {}  e {} mm  feed {} mm/s  acc {}  "
+          "flow {}  T{}{}\n",
+          m.line, to_string(m.kind), num(m.end.x() * 1e3, 4), num(m.end.y() * 1e3, 4),
+          num(m.end.z() * 1e3, 4), num(m.de * 1e3, 5), num(m.e * 1e3, 5), num(m.feed * 1e3, 3),
+          num(m.accel, 3), num(m.flow, 3), m.extruder,
+          m.source == MoveSource::arc                ? "  arc"
+          : m.source == MoveSource::home             ? "  home"
+          : m.source == MoveSource::firmware_retract ? "  fw"
+                                                     : "");
     } else {
       const Action& a = it.action;
       out += fmt::format("{:>4} {}", a.line, to_string(a.kind));
       switch (a.kind) {
         case ActionKind::limits: {
           const MotionLimits& l = a.limits;
-          out += fmt::format(" v {} {} {} a {} {} {} acc {} {} {} jd {} minf {} {}", l.max_velocity_xy,
-                             l.max_velocity_z, l.max_velocity_e, l.max_accel_xy, l.max_accel_z,
-                             l.max_accel_e, l.accel_print, l.accel_travel, l.accel_retract,
-                             l.junction_deviation, l.min_feed_print, l.min_feed_travel);
+          out +=
+              fmt::format(" v {} {} {} a {} {} {} acc {} {} {} jd {} minf {} {}", l.max_velocity_xy,
+                          l.max_velocity_z, l.max_velocity_e, l.max_accel_xy, l.max_accel_z,
+                          l.max_accel_e, l.accel_print, l.accel_travel, l.accel_retract,
+                          l.junction_deviation, l.min_feed_print, l.min_feed_travel);
           break;
         }
         case ActionKind::temperature:

@@ -39,17 +39,16 @@ Config default_config() { return Config{}; }
 
 namespace {
 
-
 // One key of the configuration: where it lives in Config, its unit, its range, its meaning.
 struct Field {
-  const char* key;   // dotted path, e.g. "gcode.arc_tolerance"
-  int count;         // 1 = scalar, 2 = [a, b], 3 = [x, y, z]
+  const char* key;  // dotted path, e.g. "gcode.arc_tolerance"
+  int count;        // 1 = scalar, 2 = [a, b], 3 = [x, y, z]
   bool integer;
-  double lo, hi;     // allowed range of every element
-  bool lo_open;      // lo itself is not allowed (strictly positive values)
+  double lo, hi;  // allowed range of every element
+  bool lo_open;   // lo itself is not allowed (strictly positive values)
   const char* unit;
   const char* doc;
-  double* (*at)(Config&);            // a double field (null for an integer field)
+  double* (*at)(Config&);             // a double field (null for an integer field)
   int* (*at_int)(Config&) = nullptr;  // an integer field
 };
 
@@ -57,16 +56,16 @@ struct Field {
 
 const std::vector<Field>& schema() {
   static const std::vector<Field> fields = {
-      {"part.origin", 3, false, -1e6, 1e6, false, "m",
-       "where the G-code origin lands in the world", MM_AT(c.part.origin[0])},
+      {"part.origin", 3, false, -1e6, 1e6, false, "m", "where the G-code origin lands in the world",
+       MM_AT(c.part.origin[0])},
       {"part.yaw", 1, false, -10.0, 10.0, false, "rad", "rotation of the part about world Z",
        MM_AT(c.part.yaw)},
       {"gcode.arc_tolerance", 1, false, 0.0, 1e-3, true, "m",
        "largest sagitta of the chords that replace a G2/G3 arc", MM_AT(c.gcode.arc_tolerance)},
       {"gcode.default_feed", 1, false, 0.0, 10.0, true, "m/s",
        "feed before the file's first F word", MM_AT(c.gcode.default_feed)},
-      {"gcode.extruders", 1, true, 1, 16, false, "1", "number of tools, T0..T(n-1)",
-       nullptr, [](Config& c) -> int* { return &c.gcode.extruders; }},
+      {"gcode.extruders", 1, true, 1, 16, false, "1", "number of tools, T0..T(n-1)", nullptr,
+       [](Config& c) -> int* { return &c.gcode.extruders; }},
       {"gcode.max_coordinate", 1, false, 0.0, 1e6, true, "m",
        "a coordinate beyond this is refused as absurd", MM_AT(c.gcode.max_coordinate)},
       {"gcode.max_hotend_temperature", 1, false, 0.0, 1000.0, true, "degC",
@@ -75,8 +74,8 @@ const std::vector<Field>& schema() {
        "bed targets above this are refused", MM_AT(c.gcode.max_bed_temperature)},
       {"gcode.retraction.length", 1, false, 0.0, 0.1, false, "m",
        "filament pulled back by G10 (M207 S)", MM_AT(c.gcode.retraction.length)},
-      {"gcode.retraction.speed", 1, false, 0.0, 1.0, true, "m/s",
-       "filament speed of G10 (M207 F)", MM_AT(c.gcode.retraction.speed)},
+      {"gcode.retraction.speed", 1, false, 0.0, 1.0, true, "m/s", "filament speed of G10 (M207 F)",
+       MM_AT(c.gcode.retraction.speed)},
       {"gcode.retraction.zlift", 1, false, 0.0, 0.1, false, "m",
        "nozzle lift of G10, undone by G11 (M207 Z)", MM_AT(c.gcode.retraction.zlift)},
       {"gcode.retraction.unretract_extra", 1, false, -0.1, 0.1, false, "m",
@@ -98,8 +97,7 @@ const std::vector<Field>& schema() {
       {"motion.max_acceleration.z", 1, false, 0.0, 100.0, true, "m/s^2",
        "vertical nozzle acceleration; M201 Z is capped here", MM_AT(c.motion.max_accel_z)},
       {"motion.max_acceleration.e", 1, false, 0.0, 1000.0, true, "m/s^2",
-       "filament acceleration; M201 E and M204 R are capped here",
-       MM_AT(c.motion.max_accel_e)},
+       "filament acceleration; M201 E and M204 R are capped here", MM_AT(c.motion.max_accel_e)},
       {"motion.acceleration.print", 1, false, 0.0, 100.0, true, "m/s^2",
        "acceleration of extruding moves until M204 P", MM_AT(c.motion.accel_print)},
       {"motion.acceleration.travel", 1, false, 0.0, 100.0, true, "m/s^2",
@@ -109,10 +107,10 @@ const std::vector<Field>& schema() {
       {"motion.junction_deviation", 1, false, 0.0, 0.01, false, "m",
        "corner speed model (Marlin/Klipper); M205 J is capped here",
        MM_AT(c.motion.junction_deviation)},
-      {"motion.min_feed.print", 1, false, 0.0, 1.0, false, "m/s",
-       "slowest extruding feed (M205 S)", MM_AT(c.motion.min_feed_print)},
-      {"motion.min_feed.travel", 1, false, 0.0, 1.0, false, "m/s",
-       "slowest travel feed (M205 T)", MM_AT(c.motion.min_feed_travel)},
+      {"motion.min_feed.print", 1, false, 0.0, 1.0, false, "m/s", "slowest extruding feed (M205 S)",
+       MM_AT(c.motion.min_feed_print)},
+      {"motion.min_feed.travel", 1, false, 0.0, 1.0, false, "m/s", "slowest travel feed (M205 T)",
+       MM_AT(c.motion.min_feed_travel)},
   };
   return fields;
 }
@@ -146,9 +144,9 @@ double read_number(const YAML::Node& n, const Field& f, const std::string& file)
     if (ok && (s == "true" || s == "false")) ok = false;
   }
   if (!ok) {
-    throw ConfigError(mark_of(n, file), f.key,
-                      fmt::format("expected {}, got {}", f.integer ? "an integer" : "a number",
-                                  describe(n)));
+    throw ConfigError(
+        mark_of(n, file), f.key,
+        fmt::format("expected {}, got {}", f.integer ? "an integer" : "a number", describe(n)));
   }
   if (!std::isfinite(v))
     throw ConfigError(mark_of(n, file), f.key, fmt::format("must be finite, got {}", describe(n)));
@@ -261,9 +259,9 @@ Config parse_config_unchecked(std::string_view yaml_text, const std::string& nam
       *dst = read_number(n, f, name);
     } else {
       if (!n.IsSequence() || static_cast<int>(n.size()) != f.count)
-        throw ConfigError(mark_of(n, name), f.key,
-                          fmt::format("expected a list of {} numbers, got {}", f.count,
-                                      describe(n)));
+        throw ConfigError(
+            mark_of(n, name), f.key,
+            fmt::format("expected a list of {} numbers, got {}", f.count, describe(n)));
       for (int i = 0; i < f.count; ++i) dst[i] = read_number(n[i], f, name);
     }
   }
@@ -306,9 +304,8 @@ void validate(const Config& c) {
   if (m.min_feed_travel > m.max_velocity_xy)
     fail("motion.min_feed.travel", "exceeds motion.max_velocity.xy");
   if (c.gcode.default_feed > m.max_velocity_xy)
-    fail("gcode.default_feed",
-         fmt::format("{} m/s exceeds motion.max_velocity.xy ({} m/s)", c.gcode.default_feed,
-                     m.max_velocity_xy));
+    fail("gcode.default_feed", fmt::format("{} m/s exceeds motion.max_velocity.xy ({} m/s)",
+                                           c.gcode.default_feed, m.max_velocity_xy));
   if (c.gcode.retraction.speed > m.max_velocity_e)
     fail("gcode.retraction.speed", "exceeds motion.max_velocity.e");
   if (c.gcode.retraction.unretract_speed > m.max_velocity_e)
@@ -361,8 +358,7 @@ std::string to_yaml(const Config& config) {
       value = yaml_number(*v, f.integer);
     } else {
       value = "[";
-      for (int i = 0; i < f.count; ++i)
-        value += (i ? ", " : "") + yaml_number(v[i], f.integer);
+      for (int i = 0; i < f.count; ++i) value += (i ? ", " : "") + yaml_number(v[i], f.integer);
       value += "]";
     }
     const std::string line =

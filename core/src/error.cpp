@@ -25,6 +25,8 @@ static std::string config_message(const SourceLocation& w, const std::string& ke
 }
 
 ConfigError::ConfigError(SourceLocation where, std::string key, std::string message)
-    : Error(config_message(where, key, message)), key_(std::move(key)), message_(std::move(message)) {}
+    : Error(config_message(where, key, message)),
+      key_(std::move(key)),
+      message_(std::move(message)) {}
 
 }  // namespace mmprint

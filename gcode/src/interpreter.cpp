@@ -14,10 +14,10 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kMaxFeed = 600000.0;     // [mm/min] 10 m/s: beyond it a feed is absurd
-constexpr double kMaxE = 1e7;             // [mm] 10 km of filament
-constexpr double kMaxDwell = 86400.0;     // [s]
-constexpr int kMaxArcTurns = 100;         // G2/G3 P
+constexpr double kMaxFeed = 600000.0;  // [mm/min] 10 m/s: beyond it a feed is absurd
+constexpr double kMaxE = 1e7;          // [mm] 10 km of filament
+constexpr double kMaxDwell = 86400.0;  // [s]
+constexpr int kMaxArcTurns = 100;      // G2/G3 P
 
 std::string name_of(const Command& c) {
   return c.sub >= 0 ? fmt::format("{}{}.{}", c.letter, c.code, c.sub)
@@ -35,25 +35,37 @@ std::uint32_t letters_mask(const char* s) {
 bool no_effect_here(const Command& c) {
   if (c.letter == 'G') {
     switch (c.code) {
-      case 29: case 80: case 81: return true;  // bed levelling (Marlin, Prusa)
-      default: return false;
+      case 29:
+      case 80:
+      case 81:
+        return true;  // bed levelling (Marlin, Prusa)
+      default:
+        return false;
     }
   }
   switch (c.code) {
-    case 17:                 // enable steppers (they are enabled when moving)
-    case 105: case 114: case 115: case 119:  // reports
-    case 110:                // set line number (serial hosts)
-    case 155:                // temperature auto-report
-    case 300:                // beep
-    case 420:                // bed levelling state
-    case 486:                // object labels for cancelling
-    case 500: case 501: case 502: case 503: case 504:  // EEPROM
-    case 555:                // Prusa print area
-    case 593:                // input shaping
-    case 862:                // Prusa printer/firmware checks (M862.x)
-    case 900:                // linear advance
-    case 907:                // stepper currents
-    case 141: case 191:      // chamber heater (none on this machine)
+    case 17:  // enable steppers (they are enabled when moving)
+    case 105:
+    case 114:
+    case 115:
+    case 119:  // reports
+    case 110:  // set line number (serial hosts)
+    case 155:  // temperature auto-report
+    case 300:  // beep
+    case 420:  // bed levelling state
+    case 486:  // object labels for cancelling
+    case 500:
+    case 501:
+    case 502:
+    case 503:
+    case 504:  // EEPROM
+    case 555:  // Prusa print area
+    case 593:  // input shaping
+    case 862:  // Prusa printer/firmware checks (M862.x)
+    case 900:  // linear advance
+    case 907:  // stepper currents
+    case 141:
+    case 191:  // chamber heater (none on this machine)
       return true;
     default:
       return false;
@@ -72,11 +84,20 @@ std::optional<double> parse_duration(std::string_view s) {
     while (j < s.size() && s[j] >= '0' && s[j] <= '9') v = v * 10 + (s[j++] - '0');
     if (j == i || j >= s.size()) break;
     switch (s[j]) {
-      case 'd': total += v * 86400; break;
-      case 'h': total += v * 3600; break;
-      case 'm': total += v * 60; break;
-      case 's': total += v; break;
-      default: return std::nullopt;
+      case 'd':
+        total += v * 86400;
+        break;
+      case 'h':
+        total += v * 3600;
+        break;
+      case 'm':
+        total += v * 60;
+        break;
+      case 's':
+        total += v;
+        break;
+      default:
+        return std::nullopt;
     }
     any = true;
     i = j + 1;
@@ -119,17 +140,49 @@ bool is_opaque(const Command& c) {
   if (c.letter == 'T') return false;
   if (c.letter == 'G') {
     switch (c.code) {
-      case 0: case 1: case 2: case 3: case 4: case 10: case 11:
-      case 17: case 18: case 19: case 20: case 21: case 28: case 90: case 91: case 92:
+      case 0:
+      case 1:
+      case 2:
+      case 3:
+      case 4:
+      case 10:
+      case 11:
+      case 17:
+      case 18:
+      case 19:
+      case 20:
+      case 21:
+      case 28:
+      case 90:
+      case 91:
+      case 92:
         return false;
       default:
         return true;
     }
   }
   switch (c.code) {
-    case 18: case 73: case 82: case 83: case 84: case 104: case 106: case 107: case 109:
-    case 112: case 140: case 190: case 201: case 203: case 204: case 205: case 207:
-    case 208: case 220: case 221: case 400:
+    case 18:
+    case 73:
+    case 82:
+    case 83:
+    case 84:
+    case 104:
+    case 106:
+    case 107:
+    case 109:
+    case 112:
+    case 140:
+    case 190:
+    case 201:
+    case 203:
+    case 204:
+    case 205:
+    case 207:
+    case 208:
+    case 220:
+    case 221:
+    case 400:
       return false;
     default:
       return true;  // M117/M118 included: their argument is text
@@ -170,9 +223,12 @@ Eigen::Vector3d Interpreter::to_world(const double p[3]) const {
 
 bool Interpreter::e_relative() const {
   switch (e_mode_) {
-    case EMode::relative: return true;
-    case EMode::absolute: return false;
-    case EMode::follow_xyz: return rel_xyz_;
+    case EMode::relative:
+      return true;
+    case EMode::absolute:
+      return false;
+    case EMode::follow_xyz:
+      return rel_xyz_;
   }
   return false;
 }
@@ -248,10 +304,12 @@ double Interpreter::length_param(const Block& b, char letter) const {
 double Interpreter::feed_param(const Block& b) {
   if (!b.has('F')) return feed_;
   const double f = b.value('F') * scale_;
-  if (f < 0) fail(b.column('F'), fmt::format("F {} is negative: a feed rate must be positive", b.value('F')));
+  if (f < 0)
+    fail(b.column('F'),
+         fmt::format("F {} is negative: a feed rate must be positive", b.value('F')));
   if (f > kMaxFeed)
-    fail(b.column('F'), fmt::format("F {} mm/min is absurd (more than {} m/s)", f,
-                                    kMaxFeed / 60000.0));
+    fail(b.column('F'),
+         fmt::format("F {} mm/min is absurd (more than {} m/s)", f, kMaxFeed / 60000.0));
   if (f == 0) {
     warn(b.column('F'), "F0 is ignored (as on Marlin): the feed stays at the last one", "F0");
     return feed_;
@@ -303,8 +361,8 @@ void Interpreter::execute(const Block& b, std::uint64_t line) {
   const Command* main = nullptr;
   for (int i = 0; i < b.command_count; ++i) {
     const Command& c = b.commands[i];
-    const bool modal = c.sub < 0 && (c.code == 17 || c.code == 18 || c.code == 19 ||
-                                     c.code == 20 || c.code == 21 || c.code == 90 || c.code == 91);
+    const bool modal = c.sub < 0 && (c.code == 17 || c.code == 18 || c.code == 19 || c.code == 20 ||
+                                     c.code == 21 || c.code == 90 || c.code == 91);
     if (modal) {
       command_g(b, c);
       continue;
@@ -462,7 +520,8 @@ void Interpreter::arc(const Block& b, const Command& c, bool cw) {
   const bool has_r = b.has('R');
   const bool has_ij = b.has('I') || b.has('J');
   if (has_r && has_ij) fail(b.column('R'), "an arc takes either R or I/J, not both");
-  if (!has_r && !has_ij) fail(c.column, fmt::format("{} needs I/J (centre) or R (radius)", name_of(c)));
+  if (!has_r && !has_ij)
+    fail(c.column, fmt::format("{} needs I/J (centre) or R (radius)", name_of(c)));
 
   double target[3] = {pos_[0], pos_[1], pos_[2]};
   static constexpr char kAxes[3] = {'X', 'Y', 'Z'};
@@ -479,8 +538,8 @@ void Interpreter::arc(const Block& b, const Command& c, bool cw) {
   if (b.has('P')) {
     const double p = b.value('P');
     if (p < 0 || p != std::floor(p) || p > kMaxArcTurns)
-      fail(b.column('P'), fmt::format("P (extra full turns) must be a whole number from 0 to {}",
-                                      kMaxArcTurns));
+      fail(b.column('P'),
+           fmt::format("P (extra full turns) must be a whole number from 0 to {}", kMaxArcTurns));
     turns = static_cast<int>(p);
   }
   double de = 0;
@@ -509,8 +568,9 @@ void Interpreter::arc(const Block& b, const Command& c, bool cw) {
     const double hx = (ex - sx) / 2, hy = (ey - sy) / 2;
     const double half = std::hypot(hx, hy);
     if (half == 0)
-      fail(b.column('R'), "an R arc needs an end point different from its start (a full circle "
-                          "needs I/J)");
+      fail(b.column('R'),
+           "an R arc needs an end point different from its start (a full circle "
+           "needs I/J)");
     if (std::abs(r) < half - tol)
       fail(b.column('R'), fmt::format("R {} mm is shorter than half the chord ({} mm): no circle "
                                       "joins the two points",
@@ -553,7 +613,8 @@ void Interpreter::arc(const Block& b, const Command& c, bool cw) {
   const double rmax = std::max(r0, r1);
   double theta_max = kPi / 2;
   if (tol < rmax) theta_max = std::min(theta_max, 2 * std::acos(1 - tol / rmax));
-  const auto n = static_cast<std::uint64_t>(std::max(1.0, std::ceil(std::abs(sweep) / theta_max - 1e-9)));
+  const auto n =
+      static_cast<std::uint64_t>(std::max(1.0, std::ceil(std::abs(sweep) / theta_max - 1e-9)));
 
   arc_.active = true;
   arc_.cx = cx;
@@ -603,8 +664,8 @@ void Interpreter::home(const Block& b, const Command& c) {
   double target[3] = {pos_[0], pos_[1], pos_[2]};
   for (int i = 0; i < 3; ++i) {
     if (any && !b.has("XYZ"[i])) continue;
-    target[i] = 0;   // machine zero, as a Cartesian printer homed at its minimum
-    shift_[i] = 0;   // homing clears the G92 shift of the axis (Marlin)
+    target[i] = 0;  // machine zero, as a Cartesian printer homed at its minimum
+    shift_[i] = 0;  // homing clears the G92 shift of the axis (Marlin)
   }
   // Emitted even when already there: homing is an event of the job, not only a displacement.
   emit_move(target, 0.0, config_.gcode.default_feed, MoveSource::home);
@@ -625,8 +686,9 @@ void Interpreter::set_position(const Block& b, const Command& c) {
 
 void Interpreter::firmware_retract(const Block& b, const Command& c, bool retract) {
   if (retract && (b.has('P') || b.has('L') || b.has('R')))
-    fail(c.column, "G10 with P/L/R sets tool offsets or temperatures (LinuxCNC, "
-                   "RepRapFirmware): not supported; Marlin's G10 [S1] retracts");
+    fail(c.column,
+         "G10 with P/L/R sets tool offsets or temperatures (LinuxCNC, "
+         "RepRapFirmware): not supported; Marlin's G10 [S1] retracts");
   check_params(b, c, retract ? "S" : "");
   const FirmwareRetraction& fw = config_.gcode.retraction;
   if (retract) {
@@ -659,10 +721,10 @@ void Interpreter::command_t(const Block& b, const Command& c) {
   check_params(b, c, "");
   if (c.sub >= 0) fail(c.column, fmt::format("bad tool number {}", name_of(c)));
   if (c.code >= config_.gcode.extruders)
-    fail(c.column, fmt::format("tool T{} does not exist: this machine has {} extruder{} "
-                               "(gcode.extruders)",
-                               c.code, config_.gcode.extruders,
-                               config_.gcode.extruders == 1 ? "" : "s"));
+    fail(c.column,
+         fmt::format("tool T{} does not exist: this machine has {} extruder{} "
+                     "(gcode.extruders)",
+                     c.code, config_.gcode.extruders, config_.gcode.extruders == 1 ? "" : "s"));
   if (c.code == tool_) return;
   tool_ = c.code;
   push_action(ActionKind::tool_change).index = tool_;
@@ -673,17 +735,17 @@ void Interpreter::command_m(const Block& b, const Command& c) {
     if (!b.has(letter)) return tool_;
     const double t = b.value(letter);
     if (t < 0 || t != std::floor(t) || t >= config_.gcode.extruders)
-      fail(b.column(letter), fmt::format("tool {} does not exist: this machine has {} "
-                                         "extruder{} (gcode.extruders)",
-                                         t, config_.gcode.extruders,
-                                         config_.gcode.extruders == 1 ? "" : "s"));
+      fail(b.column(letter),
+           fmt::format("tool {} does not exist: this machine has {} "
+                       "extruder{} (gcode.extruders)",
+                       t, config_.gcode.extruders, config_.gcode.extruders == 1 ? "" : "s"));
     return static_cast<int>(t);
   };
   const auto percent = [&](char letter, double lo, double hi) {
     const double v = b.value(letter);
     if (!(v >= lo && v <= hi))
-      fail(b.column(letter), fmt::format("{} {}{}: {} must be from {} to {}", name_of(c), letter,
-                                         v, letter, lo, hi));
+      fail(b.column(letter),
+           fmt::format("{} {}{}: {} must be from {} to {}", name_of(c), letter, v, letter, lo, hi));
     return v;
   };
   const auto temperature = [&](Heater heater, bool wait) {
@@ -822,41 +884,66 @@ void Interpreter::set_limits(const Block& b, const Command& c) {
   switch (c.code) {
     case 201:  // max acceleration per axis [mm/s²]
       check_params(b, c, "XYZET");
-      if (b.has('X')) limits_.max_accel_xy = capped('X', machine.max_accel_xy, "motion.max_acceleration.xy", "mm/s²");
+      if (b.has('X'))
+        limits_.max_accel_xy =
+            capped('X', machine.max_accel_xy, "motion.max_acceleration.xy", "mm/s²");
       if (b.has('Y'))
-        limits_.max_accel_xy = std::min(b.has('X') ? limits_.max_accel_xy : machine.max_accel_xy,
-                                        capped('Y', machine.max_accel_xy, "motion.max_acceleration.xy", "mm/s²"));
-      if (b.has('Z')) limits_.max_accel_z = capped('Z', machine.max_accel_z, "motion.max_acceleration.z", "mm/s²");
-      if (b.has('E')) limits_.max_accel_e = capped('E', machine.max_accel_e, "motion.max_acceleration.e", "mm/s²");
+        limits_.max_accel_xy =
+            std::min(b.has('X') ? limits_.max_accel_xy : machine.max_accel_xy,
+                     capped('Y', machine.max_accel_xy, "motion.max_acceleration.xy", "mm/s²"));
+      if (b.has('Z'))
+        limits_.max_accel_z =
+            capped('Z', machine.max_accel_z, "motion.max_acceleration.z", "mm/s²");
+      if (b.has('E'))
+        limits_.max_accel_e =
+            capped('E', machine.max_accel_e, "motion.max_acceleration.e", "mm/s²");
       break;
     case 203:  // max feed per axis [mm/s]
       check_params(b, c, "XYZET");
-      if (b.has('X')) limits_.max_velocity_xy = capped('X', machine.max_velocity_xy, "motion.max_velocity.xy", "mm/s");
+      if (b.has('X'))
+        limits_.max_velocity_xy =
+            capped('X', machine.max_velocity_xy, "motion.max_velocity.xy", "mm/s");
       if (b.has('Y'))
         limits_.max_velocity_xy =
             std::min(b.has('X') ? limits_.max_velocity_xy : machine.max_velocity_xy,
                      capped('Y', machine.max_velocity_xy, "motion.max_velocity.xy", "mm/s"));
-      if (b.has('Z')) limits_.max_velocity_z = capped('Z', machine.max_velocity_z, "motion.max_velocity.z", "mm/s");
-      if (b.has('E')) limits_.max_velocity_e = capped('E', machine.max_velocity_e, "motion.max_velocity.e", "mm/s");
+      if (b.has('Z'))
+        limits_.max_velocity_z =
+            capped('Z', machine.max_velocity_z, "motion.max_velocity.z", "mm/s");
+      if (b.has('E'))
+        limits_.max_velocity_e =
+            capped('E', machine.max_velocity_e, "motion.max_velocity.e", "mm/s");
       break;
     case 204:  // accelerations in use [mm/s²]
       check_params(b, c, "PRTS");
       if (b.has('S'))
         limits_.accel_print = limits_.accel_travel =
             capped('S', machine.max_accel_xy, "motion.max_acceleration.xy", "mm/s²");
-      if (b.has('P')) limits_.accel_print = capped('P', machine.max_accel_xy, "motion.max_acceleration.xy", "mm/s²");
-      if (b.has('T')) limits_.accel_travel = capped('T', machine.max_accel_xy, "motion.max_acceleration.xy", "mm/s²");
-      if (b.has('R')) limits_.accel_retract = capped('R', machine.max_accel_e, "motion.max_acceleration.e", "mm/s²");
+      if (b.has('P'))
+        limits_.accel_print =
+            capped('P', machine.max_accel_xy, "motion.max_acceleration.xy", "mm/s²");
+      if (b.has('T'))
+        limits_.accel_travel =
+            capped('T', machine.max_accel_xy, "motion.max_acceleration.xy", "mm/s²");
+      if (b.has('R'))
+        limits_.accel_retract =
+            capped('R', machine.max_accel_e, "motion.max_acceleration.e", "mm/s²");
       break;
     case 205:  // junction deviation [mm], minimum feeds [mm/s], jerk [mm/s]
       check_params(b, c, "XYZEJSTB");
       if (b.has('J'))
-        limits_.junction_deviation = capped('J', machine.junction_deviation, "motion.junction_deviation", "mm");
-      if (b.has('S')) limits_.min_feed_print = capped('S', machine.max_velocity_xy, "motion.max_velocity.xy", "mm/s");
-      if (b.has('T')) limits_.min_feed_travel = capped('T', machine.max_velocity_xy, "motion.max_velocity.xy", "mm/s");
+        limits_.junction_deviation =
+            capped('J', machine.junction_deviation, "motion.junction_deviation", "mm");
+      if (b.has('S'))
+        limits_.min_feed_print =
+            capped('S', machine.max_velocity_xy, "motion.max_velocity.xy", "mm/s");
+      if (b.has('T'))
+        limits_.min_feed_travel =
+            capped('T', machine.max_velocity_xy, "motion.max_velocity.xy", "mm/s");
       if ((b.has('X') || b.has('Y') || b.has('Z') || b.has('E') || b.has('B')) && !jerk_noted_) {
-        note(c.column, "M205 X/Y/Z/E (jerk) and B: the planner limits corners by junction "
-                       "deviation instead",
+        note(c.column,
+             "M205 X/Y/Z/E (jerk) and B: the planner limits corners by junction "
+             "deviation instead",
              "M205 jerk");
         jerk_noted_ = true;
       }
@@ -867,16 +954,20 @@ void Interpreter::set_limits(const Block& b, const Command& c) {
       if (b.has('S')) fw.length = units::mm_to_m(std::clamp(length_param(b, 'S'), 0.0, 100.0));
       if (b.has('W')) fw.swap_length = units::mm_to_m(std::clamp(length_param(b, 'W'), 0.0, 500.0));
       if (b.has('Z')) fw.zlift = units::mm_to_m(std::clamp(length_param(b, 'Z'), 0.0, 100.0));
-      if (b.has('F')) fw.speed = capped('F', machine.max_velocity_e, "motion.max_velocity.e", "mm/min", 1.0 / 60.0);
+      if (b.has('F'))
+        fw.speed =
+            capped('F', machine.max_velocity_e, "motion.max_velocity.e", "mm/min", 1.0 / 60.0);
       return;
     }
     case 208: {  // firmware unretraction: S extra [mm], F feed [mm/min]
       check_params(b, c, "SFWR");
       FirmwareRetraction& fw = config_.gcode.retraction;
-      if (b.has('S')) fw.unretract_extra = units::mm_to_m(std::clamp(length_param(b, 'S'), -100.0, 100.0));
+      if (b.has('S'))
+        fw.unretract_extra = units::mm_to_m(std::clamp(length_param(b, 'S'), -100.0, 100.0));
       if (b.has('W')) swap_extra_ = units::mm_to_m(std::clamp(length_param(b, 'W'), -100.0, 100.0));
       if (b.has('F'))
-        fw.unretract_speed = capped('F', machine.max_velocity_e, "motion.max_velocity.e", "mm/min", 1.0 / 60.0);
+        fw.unretract_speed =
+            capped('F', machine.max_velocity_e, "motion.max_velocity.e", "mm/min", 1.0 / 60.0);
       return;
     }
     case 220:  // speed factor [%]
@@ -912,12 +1003,13 @@ void Interpreter::comment(std::string_view s, std::uint64_t line) {
       if (starts_with(s, "LAYER:")) {  // Cura: ;LAYER:n
         layer_tags_ = true;
         Action& a = push_action(ActionKind::layer_change);
-        layer_index_ = static_cast<int>(parse_leading_number(s.substr(6)).value_or(layer_index_ + 1));
+        layer_index_ =
+            static_cast<int>(parse_leading_number(s.substr(6)).value_or(layer_index_ + 1));
         if (s.size() > 6 && s[6] == '-') layer_index_ = -1;  // raft layers count below zero
         a.index = layer_index_;
         a.value = kNaN;
         layer_pending_ = false;
-      } else if (s == "LAYER_CHANGE") {  // PrusaSlicer: ;LAYER_CHANGE then ;Z:
+      } else if (s == "LAYER_CHANGE") {       // PrusaSlicer: ;LAYER_CHANGE then ;Z:
         if (!layer_tags_) layer_index_ = -1;  // tags take over from inferred layers
         layer_tags_ = true;
         layer_pending_ = true;
@@ -969,7 +1061,8 @@ void Interpreter::comment(std::string_view s, std::uint64_t line) {
     case 'g':
       if (starts_with(s, "generated by ") && info_.generator.empty()) {
         std::string_view g = s.substr(13);
-        if (const std::size_t on = g.find(" on "); on != std::string_view::npos) g = g.substr(0, on);
+        if (const std::size_t on = g.find(" on "); on != std::string_view::npos)
+          g = g.substr(0, on);
         info_.generator = std::string(g);
         if (starts_with(g, "PrusaSlicer")) footer_ = Footer::prusa;
         if (starts_with(g, "Slic3r")) footer_ = Footer::slic3r;
@@ -1001,9 +1094,9 @@ void Interpreter::finish(std::uint64_t last_line) {
   if (percent_ == Percent::open)
     fail(1, "the file opens with '%' but ends without the closing '%': it looks truncated");
   if (footer_ != Footer::none && !footer_seen_) {
-    const char* what = footer_ == Footer::prusa    ? "'; prusaslicer_config = end'"
-                       : footer_ == Footer::cura   ? "';End of Gcode'"
-                                                   : "the '; filament used =' summary";
+    const char* what = footer_ == Footer::prusa  ? "'; prusaslicer_config = end'"
+                       : footer_ == Footer::cura ? "';End of Gcode'"
+                                                 : "the '; filament used =' summary";
     fail(1, fmt::format("the file ends before {}, which {} always writes at the end: it looks "
                         "truncated",
                         what, info_.generator));

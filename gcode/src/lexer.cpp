@@ -10,14 +10,11 @@ namespace mmprint::gcode {
 
 namespace {
 
-constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                             1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-                             1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                             1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
 inline bool is_digit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
-inline bool is_letter(char c) {
-  return static_cast<unsigned char>((c | 0x20) - 'a') < 26;
-}
+inline bool is_letter(char c) { return static_cast<unsigned char>((c | 0x20) - 'a') < 26; }
 inline bool is_blank(char c) { return c == ' ' || c == '\t'; }
 
 std::string printable(char c) {
@@ -52,29 +49,24 @@ bool scan_number(std::string_view s, std::size_t& i, double& value, char letter,
     negative = s[i] == '-';
     ++i;
   }
+  // Accumulate every digit; past 19 the mantissa wraps, but then the slow path below reads
+  // the text again, so no branch is needed in the loops.
+  const char* const base = s.data();
+  const char* p = base + i;
+  const char* const end = base + n;
   std::uint64_t mant = 0;
-  int digits = 0;
-  int frac = 0;
   const std::size_t int_begin = i;
-  while (i < n && is_digit(s[i])) {
-    if (digits < 19) mant = mant * 10 + static_cast<std::uint64_t>(s[i] - '0');
-    ++digits;
-    ++i;
+  while (p < end && is_digit(*p)) mant = mant * 10 + static_cast<std::uint64_t>(*p++ - '0');
+  int frac = 0;
+  const bool dot = p < end && *p == '.';
+  if (dot) {
+    const char* const frac_begin = ++p;
+    while (p < end && is_digit(*p)) mant = mant * 10 + static_cast<std::uint64_t>(*p++ - '0');
+    frac = static_cast<int>(p - frac_begin);
   }
-  bool any = i > int_begin;
-  if (i < n && s[i] == '.') {
-    ++i;
-    const std::size_t frac_begin = i;
-    while (i < n && is_digit(s[i])) {
-      if (digits < 19) {
-        mant = mant * 10 + static_cast<std::uint64_t>(s[i] - '0');
-        ++frac;
-      }
-      ++digits;
-      ++i;
-    }
-    any = any || i > frac_begin;
-  }
+  const int digits = static_cast<int>(p - (base + int_begin)) - (dot ? 1 : 0);
+  i = static_cast<std::size_t>(p - base);
+  const bool any = digits > 0;
   if (!any) {
     const std::size_t j = int_begin;  // after the sign
     std::string_view rest = s.substr(j, 3);
@@ -138,8 +130,9 @@ bool scan_code(std::string_view s, std::size_t& i, Command& cmd, LexError& err) 
   }
   if (i == begin) {
     err.column = cmd.column;
-    err.message = i < n ? fmt::format("{} needs a code number, found {}", cmd.letter, printable(s[i]))
-                        : fmt::format("{} needs a code number", cmd.letter);
+    err.message = i < n
+                      ? fmt::format("{} needs a code number, found {}", cmd.letter, printable(s[i]))
+                      : fmt::format("{} needs a code number", cmd.letter);
     return false;
   }
   cmd.code = static_cast<std::int32_t>(code);
@@ -220,8 +213,7 @@ bool lex_line(std::string_view s, Block& b, LexError& err, OpaquePredicate opaqu
       if (L == 'G' || L == 'M' || (L == 'T' && b.command_count == 0)) {
         // A command word. On an M or T line every later word is a parameter (Marlin:
         // "M104 S200 T0"); on a G line later G words are further commands.
-        const bool is_command =
-            b.command_count == 0 || (L == 'G' && b.commands[0].letter == 'G');
+        const bool is_command = b.command_count == 0 || (L == 'G' && b.commands[0].letter == 'G');
         if (is_command) {
           if (b.command_count == Block::kMaxCommands) {
             err.column = col;
@@ -338,15 +330,16 @@ bool lex_line(std::string_view s, Block& b, LexError& err, OpaquePredicate opaqu
         while (k < n && is_blank(s[k])) ++k;
         if (j == db || value > 255 || (k < n && s[k] != ';')) {
           err.column = col;
-          err.message = "bad checksum: '*' must be followed by a number 0..255 at the end of the line";
+          err.message =
+              "bad checksum: '*' must be followed by a number 0..255 at the end of the line";
           return false;
         }
         unsigned sum = 0;
         for (std::size_t q = 0; q < i; ++q) sum ^= static_cast<unsigned char>(s[q]);
         if (static_cast<int>(sum) != value) {
           err.column = col;
-          err.message = fmt::format(
-              "checksum mismatch: the line says *{}, its bytes give *{}", value, sum);
+          err.message =
+              fmt::format("checksum mismatch: the line says *{}, its bytes give *{}", value, sum);
           return false;
         }
         b.has_checksum = true;

@@ -18,7 +18,8 @@ class FdSource final : public ByteSource {
  public:
   FdSource(int fd, bool owned, std::string name) : fd_(fd), owned_(owned), name_(std::move(name)) {
     struct stat st {};
-    if (::fstat(fd_, &st) == 0 && S_ISREG(st.st_mode)) size_ = static_cast<std::uint64_t>(st.st_size);
+    if (::fstat(fd_, &st) == 0 && S_ISREG(st.st_mode))
+      size_ = static_cast<std::uint64_t>(st.st_size);
   }
   ~FdSource() override {
     if (owned_) ::close(fd_);

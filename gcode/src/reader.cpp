@@ -25,8 +25,7 @@ const Item* Reader::next() {
     last_line_ = line->number;
     if (!lex_line(line->text, block_, lex_error_, &is_opaque)) {
       std::string msg = std::move(lex_error_.message);
-      if (!line->terminated)
-        msg = "the file ends in the middle of a line (truncated?): " + msg;
+      if (!line->terminated) msg = "the file ends in the middle of a line (truncated?): " + msg;
       throw InputError({lines_.name(), line->number, lex_error_.column}, msg);
     }
     if (line->terminated) {
@@ -39,15 +38,16 @@ const Item* Reader::next() {
                          "the file ends in the middle of a line (truncated?): " + e.message());
       }
       if (options_.strict)
-        throw InputError({lines_.name(), line->number, static_cast<std::uint32_t>(line->text.size() + 1)},
-                         "the file does not end with a newline: it may be truncated (an error "
-                         "with --strict)");
+        throw InputError(
+            {lines_.name(), line->number, static_cast<std::uint32_t>(line->text.size() + 1)},
+            "the file does not end with a newline: it may be truncated (an error "
+            "with --strict)");
       if (options_.on_diagnostic)
-        options_.on_diagnostic({Diagnostic::Severity::warning,
-                              {lines_.name(), line->number,
-                               static_cast<std::uint32_t>(line->text.size() + 1)},
-                              "the file does not end with a newline: it may be truncated",
-                              "no final newline"});
+        options_.on_diagnostic(
+            {Diagnostic::Severity::warning,
+             {lines_.name(), line->number, static_cast<std::uint32_t>(line->text.size() + 1)},
+             "the file does not end with a newline: it may be truncated",
+             "no final newline"});
     }
   }
 }

@@ -15,8 +15,8 @@ AtomicFile::AtomicFile(std::string path)
     : path_(std::move(path)), temp_(fmt::format("{}.tmp-{}", path_, ::getpid())) {
   file_ = std::fopen(temp_.c_str(), "wb");
   if (file_ == nullptr)
-    throw Error(fmt::format("{}: error: cannot create the output file: {}", path_,
-                            std::strerror(errno)));
+    throw Error(
+        fmt::format("{}: error: cannot create the output file: {}", path_, std::strerror(errno)));
   std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
 }
 
@@ -40,7 +40,8 @@ void AtomicFile::commit() {
   if (!ok || std::rename(temp_.c_str(), path_.c_str()) != 0) {
     const int e = ok ? errno : err;
     std::remove(temp_.c_str());
-    throw Error(fmt::format("{}: error: cannot write the output file: {}", path_, std::strerror(e)));
+    throw Error(
+        fmt::format("{}: error: cannot write the output file: {}", path_, std::strerror(e)));
   }
 }
 

@@ -62,19 +62,18 @@ void print_report(const gcode::Reader& reader, const JobStats& s, const Diagnost
   };
   row("lines", format_count(reader.lines()));
   const auto& k = s.moves_by_kind;
-  row("moves", fmt::format("{}: {} extrude, {} travel, {} retract, {} unretract{}",
-                           format_count(s.moves()), format_count(k[1]), format_count(k[0]),
-                           format_count(k[2]), format_count(k[3]),
-                           s.arc_chords ? fmt::format(" ({} of them arc chords)",
-                                                      format_count(s.arc_chords))
-                                        : std::string()));
+  row("moves",
+      fmt::format("{}: {} extrude, {} travel, {} retract, {} unretract{}", format_count(s.moves()),
+                  format_count(k[1]), format_count(k[0]), format_count(k[2]), format_count(k[3]),
+                  s.arc_chords ? fmt::format(" ({} of them arc chords)", format_count(s.arc_chords))
+                               : std::string()));
   std::string filament = fmt::format("{} mm net ({} pushed, {} retracted)", mm(s.filament_net),
                                      mm(s.filament_pushed), mm(s.filament_retracted));
   if (info.filament) filament += fmt::format("; the slicer says {} mm", mm(*info.filament));
   row("filament", filament);
-  row("distance", fmt::format("{:.3f} m: {:.3f} m extruding, {:.3f} m travel",
-                              s.extrude_distance + s.travel_distance, s.extrude_distance,
-                              s.travel_distance));
+  row("distance",
+      fmt::format("{:.3f} m: {:.3f} m extruding, {:.3f} m travel",
+                  s.extrude_distance + s.travel_distance, s.extrude_distance, s.travel_distance));
   if (s.has_extrusion()) {
     const Eigen::Vector3d size = s.box_max - s.box_min;
     row("extrusion box", fmt::format("X {} … {}  Y {} … {}  Z {} … {} mm (world)",
@@ -86,10 +85,11 @@ void print_report(const gcode::Reader& reader, const JobStats& s, const Diagnost
   }
   row("layers", fmt::format("{} (from the {})", s.layers(),
                             s.layers_tagged > 0 ? "slicer's layer tags" : "extrusion heights"));
-  std::string time = fmt::format("≈ {} (from {} at the programmed feeds to {} stopping after "
-                                 "every move)",
-                                 format_duration(s.time.estimate()),
-                                 format_duration(s.time.lower()), format_duration(s.time.upper()));
+  std::string time = fmt::format(
+      "≈ {} (from {} at the programmed feeds to {} stopping after "
+      "every move)",
+      format_duration(s.time.estimate()), format_duration(s.time.lower()),
+      format_duration(s.time.upper()));
   if (info.estimated_time)
     time += fmt::format("; the slicer says {}", format_duration(*info.estimated_time));
   row("print time", time);

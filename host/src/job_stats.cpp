@@ -8,16 +8,17 @@ namespace mmprint::host {
 namespace {
 
 // Time to cover `d` starting at v0 and ending at v1 with cruise speed v and acceleration a
-// (v0, v1 <= v and reachable from each other within d).
+// (v0, v1 <= v and reachable from each other within d). Written with one division by a and
+// one by v: this runs once per move.
 double trapezoid(double d, double v0, double v, double v1, double a) {
   if (d <= 0) return 0;
   if (a <= 0) return d / v;
-  const double d_acc = (v * v - v0 * v0) / (2 * a);
-  const double d_dec = (v * v - v1 * v1) / (2 * a);
-  if (d_acc + d_dec <= d) return (v - v0) / a + (d - d_acc - d_dec) / v + (v - v1) / a;
+  const double inv_a = 1 / a;
+  const double ramps = (2 * v * v - v0 * v0 - v1 * v1) * 0.5 * inv_a;  // both ramps' length
+  if (ramps <= d) return (2 * v - v0 - v1) * inv_a + (d - ramps) / v;
   // No cruise: the peak speed vp where the two ramps meet.
   const double vp = std::sqrt(std::max(0.0, a * d + 0.5 * (v0 * v0 + v1 * v1)));
-  return (vp - v0) / a + (vp - v1) / a;
+  return (2 * vp - v0 - v1) * inv_a;
 }
 
 }  // namespace
@@ -60,8 +61,7 @@ void TimeEstimate::add(const Move& m, double len, const MotionLimits& lim) {
     const double cos_theta = -q.dir.dot(p.dir);
     if (cos_theta < 0.999999) {
       const double sin_half = std::sqrt(std::max(0.0, 0.5 * (1 - cos_theta)));
-      junction2 = sin_half > 0.999999 ? 1e18
-                                      : std::min(q.a, p.a) * jd_ * sin_half / (1 - sin_half);
+      junction2 = sin_half > 0.999999 ? 1e18 : std::min(q.a, p.a) * jd_ * sin_half / (1 - sin_half);
     }
     // At most either cruise speed, and reachable within the previous piece from its entry.
     junction2 = std::min({junction2, q.v * q.v, p.v * p.v, q.entry2 + 2 * q.a * q.length});
@@ -99,11 +99,16 @@ void JobStats::add(const Move& m) {
   const double len = m.length();
   if (m.kind == MoveKind::extrude) {
     extrude_distance += len;
-    box_min = box_min.cwiseMin(m.start).cwiseMin(m.end);
-    box_max = box_max.cwiseMax(m.start).cwiseMax(m.end);
+    if (!extruding_) {  // an extruding run starts here; later moves start where one ended
+      box_min = box_min.cwiseMin(m.start);
+      box_max = box_max.cwiseMax(m.start);
+    }
+    box_min = box_min.cwiseMin(m.end);
+    box_max = box_max.cwiseMax(m.end);
   } else {
     travel_distance += len;
   }
+  extruding_ = m.kind == MoveKind::extrude;
   if (m.de > 0) filament_pushed += m.de;
   if (m.de < 0) filament_retracted -= m.de;
   filament_net = m.e;

@@ -22,19 +22,19 @@ struct PartPlacement {
 
 // G10/G11 firmware retraction (Marlin's M207/M208 set these at run time).
 struct FirmwareRetraction {
-  double length = 0.8e-3;           // [m] filament pulled back by G10
-  double speed = 35e-3;             // [m/s] filament speed of G10
-  double zlift = 0.0;               // [m] nozzle lift with G10, lowered again by G11
-  double unretract_extra = 0.0;     // [m] extra filament pushed by G11
-  double unretract_speed = 35e-3;   // [m/s] filament speed of G11
-  double swap_length = 13e-3;       // [m] G10 S1 (tool-swap) retraction
+  double length = 0.8e-3;          // [m] filament pulled back by G10
+  double speed = 35e-3;            // [m/s] filament speed of G10
+  double zlift = 0.0;              // [m] nozzle lift with G10, lowered again by G11
+  double unretract_extra = 0.0;    // [m] extra filament pushed by G11
+  double unretract_speed = 35e-3;  // [m/s] filament speed of G11
+  double swap_length = 13e-3;      // [m] G10 S1 (tool-swap) retraction
 };
 
 struct GcodeConfig {
-  double arc_tolerance = 0.01e-3;   // [m] max sagitta of the chords of G2/G3
-  double default_feed = 25e-3;      // [m/s] feed before the first F word (Marlin: 1500 mm/min)
-  int extruders = 1;                // [1] number of tools: T0..T(n-1)
-  double max_coordinate = 100.0;    // [m] |X|, |Y|, |Z|, |I|, |J|, |R| beyond this is absurd
+  double arc_tolerance = 0.01e-3;  // [m] max sagitta of the chords of G2/G3
+  double default_feed = 25e-3;     // [m/s] feed before the first F word (Marlin: 1500 mm/min)
+  int extruders = 1;               // [1] number of tools: T0..T(n-1)
+  double max_coordinate = 100.0;   // [m] |X|, |Y|, |Z|, |I|, |J|, |R| beyond this is absurd
   double max_hotend_temperature = 300.0;  // [°C]
   double max_bed_temperature = 130.0;     // [°C]
   FirmwareRetraction retraction;

@@ -26,11 +26,11 @@ enum class MoveSource : std::uint8_t { linear, arc, home, firmware_retract };
 struct Move {
   Eigen::Vector3d start = Eigen::Vector3d::Zero();  // [m] world
   Eigen::Vector3d end = Eigen::Vector3d::Zero();    // [m] world
-  double de = 0.0;     // [m] filament change of this move, as commanded (no flow factor)
-  double e = 0.0;      // [m] cumulative commanded filament at the end of the move
-  double feed = 0.0;   // [m/s] requested speed along the path (of the filament if only E moves)
-  double accel = 0.0;  // [m/s²] acceleration in force for this kind of move (M204)
-  double flow = 1.0;   // [1] extrusion multiplier in force (M221); the extruder applies it
+  double de = 0.0;         // [m] filament change of this move, as commanded (no flow factor)
+  double e = 0.0;          // [m] cumulative commanded filament at the end of the move
+  double feed = 0.0;       // [m/s] requested speed along the path (of the filament if only E moves)
+  double accel = 0.0;      // [m/s²] acceleration in force for this kind of move (M204)
+  double flow = 1.0;       // [1] extrusion multiplier in force (M221); the extruder applies it
   std::uint64_t line = 0;  // 1-based source line
   std::uint8_t extruder = 0;
   MoveKind kind = MoveKind::travel;
@@ -41,18 +41,18 @@ struct Move {
 
 // The machine's Cartesian limits in force (M201/M203/M204/M205 within the configuration).
 struct MotionLimits {
-  double max_velocity_xy = 0.0;  // [m/s]
-  double max_velocity_z = 0.0;   // [m/s]
-  double max_velocity_e = 0.0;   // [m/s] filament
-  double max_accel_xy = 0.0;     // [m/s²]
-  double max_accel_z = 0.0;      // [m/s²]
-  double max_accel_e = 0.0;      // [m/s²] filament
-  double accel_print = 0.0;      // [m/s²] M204 P
-  double accel_travel = 0.0;     // [m/s²] M204 T
-  double accel_retract = 0.0;    // [m/s²] M204 R
+  double max_velocity_xy = 0.0;     // [m/s]
+  double max_velocity_z = 0.0;      // [m/s]
+  double max_velocity_e = 0.0;      // [m/s] filament
+  double max_accel_xy = 0.0;        // [m/s²]
+  double max_accel_z = 0.0;         // [m/s²]
+  double max_accel_e = 0.0;         // [m/s²] filament
+  double accel_print = 0.0;         // [m/s²] M204 P
+  double accel_travel = 0.0;        // [m/s²] M204 T
+  double accel_retract = 0.0;       // [m/s²] M204 R
   double junction_deviation = 0.0;  // [m] M205 J
-  double min_feed_print = 0.0;   // [m/s] M205 S
-  double min_feed_travel = 0.0;  // [m/s] M205 T
+  double min_feed_print = 0.0;      // [m/s] M205 S
+  double min_feed_travel = 0.0;     // [m/s] M205 T
 };
 
 enum class ActionKind : std::uint8_t {

@@ -5,9 +5,9 @@
 
 namespace mmprint::units {
 
-inline constexpr double mm = 1e-3;          // [m]
-inline constexpr double inch = 25.4e-3;     // [m]
-inline constexpr double minute = 60.0;      // [s]
+inline constexpr double mm = 1e-3;       // [m]
+inline constexpr double inch = 25.4e-3;  // [m]
+inline constexpr double minute = 60.0;   // [s]
 
 constexpr double mm_to_m(double v_mm) { return v_mm * mm; }
 constexpr double m_to_mm(double v_m) { return v_m / mm; }

@@ -41,13 +41,13 @@ struct Diagnostic {
 
 // What the slicer wrote about the job in its comments.
 struct SlicerInfo {
-  std::string generator;                   // "PrusaSlicer 2.5.0", "Cura_SteamEngine 4.13.0"
-  std::optional<double> estimated_time;    // [s]
-  std::optional<double> filament;          // [m] of filament
+  std::string generator;                 // "PrusaSlicer 2.5.0", "Cura_SteamEngine 4.13.0"
+  std::optional<double> estimated_time;  // [s]
+  std::optional<double> filament;        // [m] of filament
 };
 
 struct Options {
-  bool strict = false;  // warnings are errors
+  bool strict = false;                                   // warnings are errors
   std::function<void(const Diagnostic&)> on_diagnostic;  // notes and warnings
 };
 
@@ -81,16 +81,16 @@ class Interpreter {
 
   struct Arc {  // the chords of the arc being emitted
     bool active = false;
-    double cx = 0, cy = 0;     // [mm] centre, native
-    double a0 = 0, sweep = 0;  // [rad]
-    double r0 = 0, r1 = 0;     // [mm] start and end radius (a spiral within tolerance)
-    double z0 = 0, dz = 0;     // [mm]
+    double cx = 0, cy = 0;      // [mm] centre, native
+    double a0 = 0, sweep = 0;   // [rad]
+    double r0 = 0, r1 = 0;      // [mm] start and end radius (a spiral within tolerance)
+    double z0 = 0, dz = 0;      // [mm]
     double end[3] = {0, 0, 0};  // [mm] exact end point, native
-    double de = 0;             // [m] filament of the whole arc
-    double e0 = 0;             // [m] cumulative filament at the start
+    double de = 0;              // [m] filament of the whole arc
+    double e0 = 0;              // [m] cumulative filament at the start
     std::uint64_t n = 0, k = 0;
     std::uint64_t line = 0;
-    double feed = 0;           // [m/s]
+    double feed = 0;  // [m/s]
   };
 
   [[noreturn]] void fail(std::uint32_t column, const std::string& message) const;
@@ -128,32 +128,32 @@ class Interpreter {
   Config config_;
   std::string file_;
   Options options_;
-  double max_mm_ = 0;     // [mm] largest coordinate magnitude
+  double max_mm_ = 0;  // [mm] largest coordinate magnitude
   double cos_yaw_ = 1, sin_yaw_ = 0;
 
   // modal state (native machine frame, millimetres: the G-code boundary)
   double pos_[3] = {0, 0, 0};
   double shift_[3] = {0, 0, 0};  // logical = native + shift (G92)
   Eigen::Vector3d world_ = Eigen::Vector3d::Zero();
-  double e_logical_ = 0;   // [mm] E as the file counts it
-  double e_total_ = 0;     // [m] cumulative commanded filament
-  double feed_ = 0;        // [mm/min]
-  double scale_ = 1.0;     // [mm per unit]: 25.4 after G20
+  double e_logical_ = 0;  // [mm] E as the file counts it
+  double e_total_ = 0;    // [m] cumulative commanded filament
+  double feed_ = 0;       // [mm/min]
+  double scale_ = 1.0;    // [mm per unit]: 25.4 after G20
   bool rel_xyz_ = false;
   EMode e_mode_ = EMode::follow_xyz;
   double speed_factor_ = 1.0;  // M220
   double flow_ = 1.0;          // M221
   int tool_ = 0;
-  bool retracted_ = false;     // G10 state
-  double retracted_by_ = 0;    // [m]
-  double lifted_by_ = 0;       // [mm]
+  bool retracted_ = false;       // G10 state
+  double retracted_by_ = 0;      // [m]
+  double lifted_by_ = 0;         // [mm]
   bool retracted_swap_ = false;  // the retraction was G10 S1
-  double swap_extra_ = 0;      // [m] extra filament after a swap retraction (M208 W)
+  double swap_extra_ = 0;        // [m] extra filament after a swap retraction (M208 W)
   MotionLimits limits_;
   bool halted_ = false;
   Percent percent_ = Percent::none;
-  bool started_ = false;       // a line with words was executed (a '%' after it closes)
-  std::uint64_t line_ = 0;     // the line being executed
+  bool started_ = false;    // a line with words was executed (a '%' after it closes)
+  std::uint64_t line_ = 0;  // the line being executed
   bool jerk_noted_ = false;
 
   // layers and slicer metadata

@@ -16,7 +16,7 @@ namespace mmprint::gcode {
 
 // A command word: G1, M862.3, T0.
 struct Command {
-  char letter = 0;        // 'G', 'M' or 'T'
+  char letter = 0;  // 'G', 'M' or 'T'
   std::int32_t code = 0;
   std::int32_t sub = -1;  // the number after the dot, -1 if none (G1.0 counts as G1)
   std::uint32_t column = 0;
@@ -30,19 +30,19 @@ struct Param {
 struct Block {
   static constexpr int kMaxCommands = 8;
 
-  std::uint32_t mask = 0;             // bit (L - 'A') set when parameter L is present
-  std::uint32_t flags = 0;            // the subset of mask given without a number ("G28 X")
-  std::uint32_t strings = 0;          // the subset of mask given a quoted string (M862.3 P "MK3S")
-  std::uint32_t placeholders = 0;     // letters followed by an unreplaced slicer placeholder
-                                      // ("Y{machine_depth}"): not in mask; column in params
-  std::array<Param, 26> params{};     // by letter; valid where mask says so
+  std::uint32_t mask = 0;          // bit (L - 'A') set when parameter L is present
+  std::uint32_t flags = 0;         // the subset of mask given without a number ("G28 X")
+  std::uint32_t strings = 0;       // the subset of mask given a quoted string (M862.3 P "MK3S")
+  std::uint32_t placeholders = 0;  // letters followed by an unreplaced slicer placeholder
+                                   // ("Y{machine_depth}"): not in mask; column in params
+  std::array<Param, 26> params{};  // by letter; valid where mask says so
   std::array<Command, kMaxCommands> commands{};
   int command_count = 0;
-  std::string_view comment;           // text after the first ';' (without it)
-  std::string_view text;              // the rest of the line of an opaque command (M117 text)
-  std::int64_t line_number = -1;      // the N word, -1 if none
+  std::string_view comment;       // text after the first ';' (without it)
+  std::string_view text;          // the rest of the line of an opaque command (M117 text)
+  std::int64_t line_number = -1;  // the N word, -1 if none
   bool has_checksum = false;
-  bool percent = false;               // a '%' program delimiter line
+  bool percent = false;  // a '%' program delimiter line
 
   bool has(char letter) const { return (mask >> (letter - 'A')) & 1u; }
   double value(char letter) const { return params[letter - 'A'].value; }

@@ -27,9 +27,9 @@ std::unique_ptr<ByteSource> open_source(const std::string& path);
 std::unique_ptr<ByteSource> memory_source(std::string_view bytes);
 
 struct Line {
-  std::string_view text;   // without the line end (LF or CRLF); valid until the next call
+  std::string_view text;     // without the line end (LF or CRLF); valid until the next call
   std::uint64_t number = 0;  // 1-based
-  bool terminated = true;  // false for a last line without a newline
+  bool terminated = true;    // false for a last line without a newline
 };
 
 class LineReader {
@@ -52,8 +52,8 @@ class LineReader {
   std::unique_ptr<ByteSource> source_;
   std::string name_;
   std::vector<char> buffer_;
-  std::size_t begin_ = 0;  // first unread byte
-  std::size_t end_ = 0;    // one past the last valid byte
+  std::size_t begin_ = 0;    // first unread byte
+  std::size_t end_ = 0;      // one past the last valid byte
   std::size_t scanned_ = 0;  // bytes after begin_ already known to hold no newline
   bool eof_ = false;
   std::uint64_t line_ = 0;

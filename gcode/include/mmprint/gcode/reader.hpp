@@ -23,7 +23,7 @@ class Reader {
   // The pointer is valid until the next call. Throws InputError on bad input.
   const Item* next();
 
-  std::uint64_t lines() const { return last_line_; }         // lines read so far
+  std::uint64_t lines() const { return last_line_; }  // lines read so far
   std::uint64_t bytes_read() const { return lines_.bytes_read(); }
   std::optional<std::uint64_t> size() const { return lines_.size(); }
   const Interpreter& interpreter() const { return interp_; }

@@ -8,18 +8,18 @@ namespace mmprint::host {
 // Exit codes shared by every command.
 enum ExitCode : int {
   kExitOk = 0,
-  kExitUsage = 1,      // bad command line, or a bad --config file
-  kExitInput = 2,      // the G-code (or the file being checked) is bad
+  kExitUsage = 1,  // bad command line, or a bad --config file
+  kExitInput = 2,  // the G-code (or the file being checked) is bad
   kExitInterrupted = 130,
   kExitInternal = 70,  // a bug: please report it
 };
 
 struct CheckOptions {
-  std::string file;        // G-code file, "-" = standard input
-  std::string moves_csv;   // --moves (empty: none)
-  std::string config;      // --config (empty: built-in defaults)
+  std::string file;       // G-code file, "-" = standard input
+  std::string moves_csv;  // --moves (empty: none)
+  std::string config;     // --config (empty: built-in defaults)
   bool strict = false;
-  bool quiet = false;      // no progress display
+  bool quiet = false;  // no progress display
 };
 int run_check(const CheckOptions& options);
 

@@ -22,9 +22,9 @@ class TimeEstimate {
   void add_dwell(double seconds) { dwell_ += seconds; }
   void finish();  // ends the last move at rest
 
-  double estimate() const { return estimate_ + dwell_; }   // [s]
-  double lower() const { return lower_ + dwell_; }         // [s]
-  double upper() const { return upper_ + dwell_; }         // [s]
+  double estimate() const { return estimate_ + dwell_; }  // [s]
+  double lower() const { return lower_ + dwell_; }        // [s]
+  double upper() const { return upper_ + dwell_; }        // [s]
 
  private:
   // Speeds are kept squared where only comparisons need them: fewer square roots.
@@ -47,16 +47,16 @@ struct JobStats {
   std::array<std::uint64_t, 4> moves_by_kind{};  // indexed by MoveKind
   std::uint64_t arc_chords = 0;
   std::uint64_t actions = 0;
-  double extrude_distance = 0;  // [m]
-  double travel_distance = 0;   // [m] (including retractions with motion)
-  double filament_pushed = 0;   // [m] sum of positive E changes
+  double extrude_distance = 0;    // [m]
+  double travel_distance = 0;     // [m] (including retractions with motion)
+  double filament_pushed = 0;     // [m] sum of positive E changes
   double filament_retracted = 0;  // [m] sum of negative E changes, positive
-  double filament_net = 0;      // [m] cumulative E at the end
+  double filament_net = 0;        // [m] cumulative E at the end
   Eigen::Vector3d box_min = Eigen::Vector3d::Constant(1e300);   // [m] world, of extrusion
   Eigen::Vector3d box_max = Eigen::Vector3d::Constant(-1e300);  // [m]
-  int layers_tagged = 0;        // layer changes from slicer tags
-  int layers_inferred = 0;      // layer changes found from the extrusion heights
-  double dwell = 0;             // [s]
+  int layers_tagged = 0;                                        // layer changes from slicer tags
+  int layers_inferred = 0;  // layer changes found from the extrusion heights
+  double dwell = 0;         // [s]
   std::optional<double> hotend_target, bed_target;  // [°C] the highest set
   std::uint64_t tool_changes = 0;
   bool emergency_stop = false;
@@ -70,6 +70,9 @@ struct JobStats {
   bool has_extrusion() const { return box_min.x() <= box_max.x(); }
   void add(const Move& move);
   void add(const Action& action);
+
+ private:
+  bool extruding_ = false;  // the last move extruded (its end is in the box already)
 };
 
 }  // namespace mmprint::host
