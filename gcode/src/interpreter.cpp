@@ -382,10 +382,7 @@ void Interpreter::execute(const Block& b, std::uint64_t line) {
 }
 
 void Interpreter::command_g(const Block& b, const Command& c) {
-  if (c.sub >= 0) {
-    warn(c.column, fmt::format("unknown command {}: ignored", name_of(c)), name_of(c));
-    return;
-  }
+  if (c.sub >= 0) return not_executed(c);
   switch (c.code) {
     case 0:
     case 1:
@@ -431,19 +428,22 @@ void Interpreter::command_g(const Block& b, const Command& c) {
     default:
       break;
   }
+  not_executed(c);
+}
+
+void Interpreter::not_executed(const Command& c) {
   if (no_effect_here(c)) {
     note(c.column, fmt::format("{} has no effect on this machine: skipped", name_of(c)),
-         name_of(c));
+         c.sub >= 0 ? fmt::format("{}{}.x", c.letter, c.code) : name_of(c));
     return;
   }
   warn(c.column, fmt::format("unknown command {}: ignored", name_of(c)), name_of(c));
 }
 
-void Interpreter::linear(const Block& b, const Command& c) {
-  check_params(b, c, "XYZEF");
-  double target[3] = {pos_[0], pos_[1], pos_[2]};
+void Interpreter::motion_target(const Block& b, double target[3]) const {
   static constexpr char kAxes[3] = {'X', 'Y', 'Z'};
   for (int i = 0; i < 3; ++i) {
+    target[i] = pos_[i];
     if (!b.has(kAxes[i])) continue;
     const double v = length_param(b, kAxes[i]);
     target[i] = rel_xyz_ ? pos_[i] + v : v - shift_[i];
@@ -452,19 +452,29 @@ void Interpreter::linear(const Block& b, const Command& c) {
                                            "gcode.max_coordinate",
                                            kAxes[i], target[i], config_.gcode.max_coordinate));
   }
+}
+
+double Interpreter::filament_change(const Block& b) {
+  if (!b.has('E')) return 0.0;
+  const double v = b.value('E') * scale_;
+  if (std::abs(v) > kMaxE)
+    fail(b.column('E'), fmt::format("E {} mm is absurd (more than 10 km of filament)", v));
   double de = 0;
-  if (b.has('E')) {
-    const double v = b.value('E') * scale_;
-    if (std::abs(v) > kMaxE)
-      fail(b.column('E'), fmt::format("E {} mm is absurd (more than 10 km of filament)", v));
-    if (e_relative()) {
-      de = v;
-      e_logical_ += v;
-    } else {
-      de = v - e_logical_;
-      e_logical_ = v;
-    }
+  if (e_relative()) {
+    de = v;
+    e_logical_ += v;
+  } else {
+    de = v - e_logical_;
+    e_logical_ = v;
   }
+  return de;
+}
+
+void Interpreter::linear(const Block& b, const Command& c) {
+  check_params(b, c, "XYZEF");
+  double target[3];
+  motion_target(b, target);
+  const double de = filament_change(b);
   const double feed = feed_param(b);
   if (target[0] == pos_[0] && target[1] == pos_[1] && target[2] == pos_[2] && de == 0) return;
   emit_move(target, units::mm_to_m(de), units::mm_per_min_to_m_per_s(feed) * speed_factor_,
@@ -523,17 +533,8 @@ void Interpreter::arc(const Block& b, const Command& c, bool cw) {
   if (!has_r && !has_ij)
     fail(c.column, fmt::format("{} needs I/J (centre) or R (radius)", name_of(c)));
 
-  double target[3] = {pos_[0], pos_[1], pos_[2]};
-  static constexpr char kAxes[3] = {'X', 'Y', 'Z'};
-  for (int i = 0; i < 3; ++i) {
-    if (!b.has(kAxes[i])) continue;
-    const double v = length_param(b, kAxes[i]);
-    target[i] = rel_xyz_ ? pos_[i] + v : v - shift_[i];
-    if (std::abs(target[i]) > max_mm_)
-      fail(b.column(kAxes[i]), fmt::format("{} goes to {} mm, beyond the {} m of "
-                                           "gcode.max_coordinate",
-                                           kAxes[i], target[i], config_.gcode.max_coordinate));
-  }
+  double target[3];
+  motion_target(b, target);
   int turns = 0;
   if (b.has('P')) {
     const double p = b.value('P');
@@ -542,19 +543,7 @@ void Interpreter::arc(const Block& b, const Command& c, bool cw) {
            fmt::format("P (extra full turns) must be a whole number from 0 to {}", kMaxArcTurns));
     turns = static_cast<int>(p);
   }
-  double de = 0;
-  if (b.has('E')) {
-    const double v = b.value('E') * scale_;
-    if (std::abs(v) > kMaxE)
-      fail(b.column('E'), fmt::format("E {} mm is absurd (more than 10 km of filament)", v));
-    if (e_relative()) {
-      de = v;
-      e_logical_ += v;
-    } else {
-      de = v - e_logical_;
-      e_logical_ = v;
-    }
-  }
+  const double de = filament_change(b);
   const double feed = feed_param(b);
   const double tol = units::m_to_mm(config_.gcode.arc_tolerance);
 
@@ -772,13 +761,7 @@ void Interpreter::command_m(const Block& b, const Command& c) {
   };
 
   if (c.sub >= 0) {
-    if (no_effect_here(c)) {
-      note(c.column, fmt::format("{} has no effect on this machine: skipped", name_of(c)),
-           fmt::format("M{}.x", c.code));
-      return;
-    }
-    warn(c.column, fmt::format("unknown command {}: ignored", name_of(c)), name_of(c));
-    return;
+    return not_executed(c);
   }
   switch (c.code) {
     case 82:
@@ -854,12 +837,7 @@ void Interpreter::command_m(const Block& b, const Command& c) {
     default:
       break;
   }
-  if (no_effect_here(c)) {
-    note(c.column, fmt::format("{} has no effect on this machine: skipped", name_of(c)),
-         name_of(c));
-    return;
-  }
-  warn(c.column, fmt::format("unknown command {}: ignored", name_of(c)), name_of(c));
+  not_executed(c);
 }
 
 void Interpreter::set_limits(const Block& b, const Command& c) {
@@ -881,38 +859,27 @@ void Interpreter::set_limits(const Block& b, const Command& c) {
     }
     return v;
   };
+  // M201/M203: X and Y share the horizontal limit (the smaller of the two wins).
+  using Field = double MotionLimits::*;
+  const auto per_axis = [&](Field xy, Field z, Field e, const std::string& key, const char* unit) {
+    check_params(b, c, "XYZET");
+    if (b.has('X') || b.has('Y')) {
+      double v = machine.*xy;
+      for (const char L : {'X', 'Y'})
+        if (b.has(L)) v = std::min(v, capped(L, machine.*xy, (key + ".xy").c_str(), unit));
+      limits_.*xy = v;
+    }
+    if (b.has('Z')) limits_.*z = capped('Z', machine.*z, (key + ".z").c_str(), unit);
+    if (b.has('E')) limits_.*e = capped('E', machine.*e, (key + ".e").c_str(), unit);
+  };
   switch (c.code) {
     case 201:  // max acceleration per axis [mm/s²]
-      check_params(b, c, "XYZET");
-      if (b.has('X'))
-        limits_.max_accel_xy =
-            capped('X', machine.max_accel_xy, "motion.max_acceleration.xy", "mm/s²");
-      if (b.has('Y'))
-        limits_.max_accel_xy =
-            std::min(b.has('X') ? limits_.max_accel_xy : machine.max_accel_xy,
-                     capped('Y', machine.max_accel_xy, "motion.max_acceleration.xy", "mm/s²"));
-      if (b.has('Z'))
-        limits_.max_accel_z =
-            capped('Z', machine.max_accel_z, "motion.max_acceleration.z", "mm/s²");
-      if (b.has('E'))
-        limits_.max_accel_e =
-            capped('E', machine.max_accel_e, "motion.max_acceleration.e", "mm/s²");
+      per_axis(&MotionLimits::max_accel_xy, &MotionLimits::max_accel_z, &MotionLimits::max_accel_e,
+               "motion.max_acceleration", "mm/s²");
       break;
     case 203:  // max feed per axis [mm/s]
-      check_params(b, c, "XYZET");
-      if (b.has('X'))
-        limits_.max_velocity_xy =
-            capped('X', machine.max_velocity_xy, "motion.max_velocity.xy", "mm/s");
-      if (b.has('Y'))
-        limits_.max_velocity_xy =
-            std::min(b.has('X') ? limits_.max_velocity_xy : machine.max_velocity_xy,
-                     capped('Y', machine.max_velocity_xy, "motion.max_velocity.xy", "mm/s"));
-      if (b.has('Z'))
-        limits_.max_velocity_z =
-            capped('Z', machine.max_velocity_z, "motion.max_velocity.z", "mm/s");
-      if (b.has('E'))
-        limits_.max_velocity_e =
-            capped('E', machine.max_velocity_e, "motion.max_velocity.e", "mm/s");
+      per_axis(&MotionLimits::max_velocity_xy, &MotionLimits::max_velocity_z,
+               &MotionLimits::max_velocity_e, "motion.max_velocity", "mm/s");
       break;
     case 204:  // accelerations in use [mm/s²]
       check_params(b, c, "PRTS");

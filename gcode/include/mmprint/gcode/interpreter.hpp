@@ -107,6 +107,10 @@ class Interpreter {
   void command_t(const Block& b, const Command& c);
   void comment(std::string_view text, std::uint64_t line);
 
+  void not_executed(const Command& c);  // a note (no effect here) or a warning (unknown)
+  // The XYZ end point (native mm) of a motion command, checked against the coordinate limit.
+  void motion_target(const Block& b, double target[3]) const;
+  double filament_change(const Block& b);  // [mm] the E change of a motion command
   void linear(const Block& b, const Command& c);
   void arc(const Block& b, const Command& c, bool clockwise);
   void home(const Block& b, const Command& c);
