@@ -152,6 +152,16 @@ TEST(Arcs, BadArcs) {
   EXPECT_NE(error_of("G2 X1 Y0 I1 P1000\n").find("P (extra full turns)"), std::string::npos);
 }
 
+TEST(Arcs, TooManyChordsIsAnErrorNotAHang) {
+  Config tiny = default_config();
+  tiny.gcode.arc_tolerance = 1e-9;
+  EXPECT_EQ(error_of("G1 X90000 Y0\nG2 X90000 Y0 I-90000 J0 P100\n", tiny),
+            "2:1: this arc would need 6.73e+07 chords (radius 90000.0 mm, tolerance 1e-06 mm): "
+            "more than 1e+07 is absurd");
+  // The same arc at the default tolerance: 673 098 chords, each within it.
+  EXPECT_EQ(arc_moves("G1 X90000 Y0\nG2 X90000 Y0 I-90000 J0 P100\n").size(), 673097u);
+}
+
 TEST(Arcs, ExtrusionSpreadAlongTheArc) {
   const auto arc = arc_moves("M83\nG1 X10 Y0\nG3 X-10 Y0 I-10 J0 E3\n");
   const double ratio0 = arc.front().de / (arc.front().end - arc.front().start).norm();

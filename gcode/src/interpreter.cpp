@@ -18,6 +18,7 @@ constexpr double kMaxFeed = 600000.0;  // [mm/min] 10 m/s: beyond it a feed is a
 constexpr double kMaxE = 1e7;          // [mm] 10 km of filament
 constexpr double kMaxDwell = 86400.0;  // [s]
 constexpr int kMaxArcTurns = 100;      // G2/G3 P
+constexpr double kMaxArcChords = 1e7;  // more chords than this for one arc is absurd
 
 std::string name_of(const Command& c) {
   return c.sub >= 0 ? fmt::format("{}{}.{}", c.letter, c.code, c.sub)
@@ -602,8 +603,12 @@ void Interpreter::arc(const Block& b, const Command& c, bool cw) {
   const double rmax = std::max(r0, r1);
   double theta_max = kPi / 2;
   if (tol < rmax) theta_max = std::min(theta_max, 2 * std::acos(1 - tol / rmax));
-  const auto n =
-      static_cast<std::uint64_t>(std::max(1.0, std::ceil(std::abs(sweep) / theta_max - 1e-9)));
+  const double chords = std::max(1.0, std::ceil(std::abs(sweep) / theta_max - 1e-9));
+  if (chords > kMaxArcChords)
+    fail(c.column, fmt::format("this arc would need {:.3g} chords (radius {:.1f} mm, tolerance {} "
+                               "mm): more than {:g} is absurd",
+                               chords, rmax, tol, kMaxArcChords));
+  const auto n = static_cast<std::uint64_t>(chords);
 
   arc_.active = true;
   arc_.cx = cx;
@@ -848,6 +853,11 @@ void Interpreter::set_limits(const Block& b, const Command& c) {
                           double per = 1.0) {
     const double v = b.value(L) * scale_ * units::mm * per;
     if (v < 0) fail(b.column(L), fmt::format("{} {} is negative", name_of(c), L));
+    // A zero speed or acceleration limit would stop the machine for good; a zero junction
+    // deviation or minimum feed is a legitimate setting.
+    if (v == 0 && c.code != 205)
+      fail(b.column(L),
+           fmt::format("{} {}0 would stop the machine: the value must be positive", name_of(c), L));
     if (v > machine_max) {
       const double shown = machine_max / units::mm / per;
       warn(b.column(L),
