@@ -290,10 +290,11 @@ TEST(Interpreter, LayersFromSlicerTags) {
   EXPECT_NEAR(l[1].value, 0.4e-3, kEps);
   EXPECT_FALSE(l[1].inferred);
   // Cura: ;LAYER:n
-  r = run(";LAYER:0\nG1 Z0.2\nG1 X1 E1\n;LAYER:1\nG1 Z0.4\nG1 X2 E2\n");
+  r = run(";LAYER:-1\nG1 Z0.1\n;LAYER:0\nG1 Z0.2\nG1 X1 E1\n;LAYER:1\nG1 Z0.4\nG1 X2 E2\n");
   l = r.actions(ActionKind::layer_change);
-  ASSERT_EQ(l.size(), 2u);
-  EXPECT_EQ(l[1].index, 1);
+  ASSERT_EQ(l.size(), 3u);
+  EXPECT_EQ(l[0].index, -1);  // a raft layer
+  EXPECT_EQ(l[2].index, 1);
   // No tags (Slic3r): from the extrusion heights; travel Z hops do not count.
   r = run("G1 Z0.2\nG1 X1 E1\nG1 Z0.6\nG1 Z0.4\nG1 X2 E2\nG1 X3 E3\n");
   l = r.actions(ActionKind::layer_change);

@@ -980,9 +980,10 @@ void Interpreter::comment(std::string_view s, std::uint64_t line) {
       if (starts_with(s, "LAYER:")) {  // Cura: ;LAYER:n
         layer_tags_ = true;
         Action& a = push_action(ActionKind::layer_change);
-        layer_index_ =
-            static_cast<int>(parse_leading_number(s.substr(6)).value_or(layer_index_ + 1));
-        if (s.size() > 6 && s[6] == '-') layer_index_ = -1;  // raft layers count below zero
+        // Raft layers count below zero (";LAYER:-2"); the number is Cura's own.
+        const bool below = s.size() > 6 && s[6] == '-';
+        const auto n = parse_leading_number(s.substr(below ? 7 : 6));
+        layer_index_ = n ? static_cast<int>(below ? -*n : *n) : layer_index_ + 1;
         a.index = layer_index_;
         a.value = kNaN;
         layer_pending_ = false;
