@@ -75,6 +75,44 @@ TEST(Config, InconsistentValues) {
             std::string::npos);
 }
 
+TEST(Config, RobotKeys) {
+  const Config c = parse_config(
+      "geometry: {hplat: 0.2, dbase: 0.05, alpha: 0.1, ee: 0.19}\n"
+      "platform: {wheel_radius: 0.04, track_width: 0.3, initial_pose: [1, 2, 0.5]}\n"
+      "limits:\n  rot_q: [-1, 1]\n  velocity: {v: 0.2}\ncontrol: {rate_hz: 200}\n",
+      "robot.yaml");
+  EXPECT_EQ(c.geometry.hplat, 0.2);
+  EXPECT_EQ(c.geometry.alpha, 0.1);
+  EXPECT_EQ(c.platform.initial_pose.z(), 0.5);
+  EXPECT_EQ(c.limits.rot_q[0], -1.0);
+  EXPECT_EQ(c.limits.velocity.v, 0.2);
+  EXPECT_EQ(c.limits.velocity.omega, default_config().limits.velocity.omega);
+  EXPECT_EQ(c.control.rate_hz, 200.0);
+  // Every key the contract names is printed by config show.
+  const std::string shown = to_yaml(default_config());
+  for (const char* key : {"hplat:", "dbase:", "alpha:", "ee:", "wheel_radius:", "track_width:",
+                          "initial_pose:", "rot_q:", "z_q:", "r_q:", "velocity:", "acceleration:",
+                          "omega:", "rot_dot:", "z_dot:", "r_dot:", "origin:", "yaw:", "rate_hz:"})
+    EXPECT_NE(shown.find(key), std::string::npos) << key;
+}
+
+TEST(Config, RobotValuesAreChecked) {
+  EXPECT_EQ(error_of("limits:\n  z_q: [0.2, 0.1]\n"),
+            "robot.yaml: error: limits.z_q: [0.2, 0.1] m: the minimum must be below the maximum");
+  EXPECT_EQ(error_of("platform:\n  wheel_radius: 0\n"),
+            "robot.yaml:2:17: error: platform.wheel_radius: 0 [m] is out of range: must be > 0 "
+            "and <= 1");
+  EXPECT_NE(error_of("limits:\n  velocity:\n    r_dot: 0.05\n")
+                .find("limits.velocity.r_dot: 0.05 m/s is more than the motor gives at its rated "
+                      "speed (0.02267 m/s"),
+            std::string::npos);
+  EXPECT_NE(error_of("drive:\n  worm_ratio: 60\n").find("limits.velocity.rot_dot"),
+            std::string::npos);  // a slower worm gear makes the default limit unreachable
+  EXPECT_NE(error_of("geometry:\n  hplat:\n").find("geometry.hplat: has no value"),
+            std::string::npos);
+  EXPECT_NE(error_of("motor: {rated_speed: 30}\n").find("motor.rated_speed"), std::string::npos);
+}
+
 TEST(Config, MissingFile) {
   try {
     load_config("/nonexistent/robot.yaml");

@@ -56,6 +56,100 @@ struct Field {
 
 const std::vector<Field>& schema() {
   static const std::vector<Field> fields = {
+      // --- the robot (thesis section 2 and its hardware) ---
+      {"geometry.hplat", 1, false, 0.0, 2.0, false, "m",
+       "height of the arm's base above the wheel-axis frame (Table 1 row 5); assumed: the "
+       "thesis gives no figure, chosen so that the nozzle reaches the floor at z_q = 0",
+       MM_AT(c.geometry.hplat)},
+      {"geometry.dbase", 1, false, 0.0, 2.0, false, "m",
+       "wheel-axis centre to arm base (Table 1 row 7); assumed: no figure in the thesis, the "
+       "base at the platform's side",
+       MM_AT(c.geometry.dbase)},
+      {"geometry.alpha", 1, false, -3.2, 3.2, false, "rad",
+       "angle of the base offset (Table 1 rows 6, 8); assumed: 0, the base beside the wheel axis",
+       MM_AT(c.geometry.alpha)},
+      {"geometry.ee", 1, false, -2.0, 2.0, false, "m",
+       "nozzle offset along the last frame's z, which points down (Table 1 row 12; ERRATA: it "
+       "lowers the nozzle); assumed equal to hplat",
+       MM_AT(c.geometry.ee)},
+      {"platform.wheel_radius", 1, false, 0.0, 1.0, true, "m",
+       "wheel radius; datasheet: the 100 mm wheels of the EMG30/MD25 drive kit",
+       MM_AT(c.platform.wheel_radius)},
+      {"platform.track_width", 1, false, 0.0, 5.0, true, "m",
+       "distance between the wheels' contact lines; assumed for the Rasteirinho platform",
+       MM_AT(c.platform.track_width)},
+      {"platform.initial_pose", 3, false, -1e6, 1e6, false, "m, m, rad",
+       "x_q, y_q, theta_q of the wheel-axis centre at the start (world frame)",
+       MM_AT(c.platform.initial_pose[0])},
+      {"limits.rot_q", 2, false, -6.3, 6.3, false, "rad",
+       "stroke of the revolute joint; assumed: a half turn, the arm on the platform's side",
+       MM_AT(c.limits.rot_q[0])},
+      {"limits.z_q", 2, false, -2.0, 2.0, false, "m",
+       "stroke of the vertical leadscrew; assumed: 15 cm of build height", MM_AT(c.limits.z_q[0])},
+      {"limits.r_q", 2, false, -2.0, 2.0, false, "m",
+       "stroke of the horizontal leadscrew; assumed: 5 to 30 cm from the revolute axis (r_q = 0 "
+       "is a singularity)",
+       MM_AT(c.limits.r_q[0])},
+      {"limits.velocity.v", 1, false, 0.0, 10.0, true, "m/s",
+       "platform speed; assumed: a third of the EMG30's rated 0.89 m/s on these wheels",
+       MM_AT(c.limits.velocity.v)},
+      {"limits.velocity.omega", 1, false, 0.0, 100.0, true, "rad/s", "platform turn rate; assumed",
+       MM_AT(c.limits.velocity.omega)},
+      {"limits.velocity.rot_dot", 1, false, 0.0, 100.0, true, "rad/s",
+       "revolute joint; from the EMG30's rated 170 rpm through the worm gear",
+       MM_AT(c.limits.velocity.rot_dot)},
+      {"limits.velocity.z_dot", 1, false, 0.0, 10.0, true, "m/s",
+       "vertical leadscrew; from 170 rpm and the lead", MM_AT(c.limits.velocity.z_dot)},
+      {"limits.velocity.r_dot", 1, false, 0.0, 10.0, true, "m/s",
+       "horizontal leadscrew; from 170 rpm and the lead", MM_AT(c.limits.velocity.r_dot)},
+      {"limits.acceleration.v", 1, false, 0.0, 100.0, true, "m/s^2",
+       "platform; assumed: no wheel slip on a smooth floor", MM_AT(c.limits.acceleration.v)},
+      {"limits.acceleration.omega", 1, false, 0.0, 1000.0, true, "rad/s^2", "platform; assumed",
+       MM_AT(c.limits.acceleration.omega)},
+      {"limits.acceleration.rot_dot", 1, false, 0.0, 1000.0, true, "rad/s^2",
+       "revolute joint; assumed", MM_AT(c.limits.acceleration.rot_dot)},
+      {"limits.acceleration.z_dot", 1, false, 0.0, 100.0, true, "m/s^2",
+       "vertical leadscrew; assumed", MM_AT(c.limits.acceleration.z_dot)},
+      {"limits.acceleration.r_dot", 1, false, 0.0, 100.0, true, "m/s^2",
+       "horizontal leadscrew; assumed", MM_AT(c.limits.acceleration.r_dot)},
+      {"drive.worm_ratio", 1, false, 0.0, 1e4, true, "1",
+       "motor turns per turn of the revolute joint (thesis: a worm-and-wheel set); assumed 30:1",
+       MM_AT(c.drive.worm_ratio)},
+      {"drive.lead_z", 1, false, 0.0, 0.1, true, "m/rev",
+       "travel per turn of the vertical leadscrew; assumed: a T8 screw of 8 mm lead",
+       MM_AT(c.drive.lead_z)},
+      {"drive.lead_r", 1, false, 0.0, 0.1, true, "m/rev",
+       "travel per turn of the horizontal leadscrew; assumed: as lead_z", MM_AT(c.drive.lead_r)},
+      {"motor.voltage", 1, false, 0.0, 100.0, true, "V", "EMG30 rated voltage (datasheet)",
+       MM_AT(c.motor.voltage)},
+      {"motor.rated_speed", 1, false, 0.0, 1000.0, true, "rad/s",
+       "EMG30 rated output speed, 170 rpm (datasheet)", MM_AT(c.motor.rated_speed)},
+      {"motor.no_load_speed", 1, false, 0.0, 1000.0, true, "rad/s",
+       "EMG30 no-load output speed, 216 rpm (datasheet)", MM_AT(c.motor.no_load_speed)},
+      {"motor.rated_torque", 1, false, 0.0, 100.0, true, "N*m",
+       "EMG30 rated torque, 1.5 kg*cm (datasheet)", MM_AT(c.motor.rated_torque)},
+      {"motor.stall_current", 1, false, 0.0, 100.0, true, "A", "EMG30 stall current (datasheet)",
+       MM_AT(c.motor.stall_current)},
+      {"motor.encoder_counts", 1, false, 0.0, 1e6, true, "1/rev",
+       "EMG30 encoder counts per output revolution (datasheet)", MM_AT(c.motor.encoder_counts)},
+      {"dynamics.rot_mass", 1, false, 0.0, 100.0, false, "kg",
+       "what the revolute joint turns besides the carriages; assumed", MM_AT(c.dynamics.rot_mass)},
+      {"dynamics.rot_inertia", 1, false, 0.0, 100.0, false, "kg*m^2",
+       "of the column about the revolute axis; assumed", MM_AT(c.dynamics.rot_inertia)},
+      {"dynamics.z_mass", 1, false, 0.0, 100.0, false, "kg", "vertical carriage; assumed",
+       MM_AT(c.dynamics.z_mass)},
+      {"dynamics.r_mass", 1, false, 0.0, 100.0, false, "kg",
+       "horizontal arm with the print head; assumed", MM_AT(c.dynamics.r_mass)},
+      {"dynamics.r_inertia", 1, false, 0.0, 100.0, false, "kg*m^2",
+       "of the horizontal arm about its centre of mass (vertical axis); assumed",
+       MM_AT(c.dynamics.r_inertia)},
+      {"dynamics.r_com", 1, false, -2.0, 2.0, false, "m",
+       "the horizontal arm's centre of mass, from the nozzle axis towards the column; assumed",
+       MM_AT(c.dynamics.r_com)},
+      {"control.rate_hz", 1, false, 1.0, 10000.0, false, "Hz",
+       "control and trajectory sampling rate (the thesis ran the loop at 100 Hz)",
+       MM_AT(c.control.rate_hz)},
+      // --- the part and its G-code ---
       {"part.origin", 3, false, -1e6, 1e6, false, "m", "where the G-code origin lands in the world",
        MM_AT(c.part.origin[0])},
       {"part.yaw", 1, false, -10.0, 10.0, false, "rad", "rotation of the part about world Z",
@@ -249,7 +343,10 @@ Config parse_config_unchecked(std::string_view yaml_text, const std::string& nam
 
   for (const Field& f : schema()) {
     const YAML::Node n = find(root, f.key);
-    if (!n.IsDefined() || n.IsNull()) continue;
+    if (!n.IsDefined()) continue;
+    if (n.IsNull())
+      throw ConfigError(mark_of(n, name), f.key,
+                        "has no value (leave the key out to keep the default)");
     if (f.at_int) {
       *f.at_int(cfg) = static_cast<int>(read_number(n, f, name));
       continue;
@@ -286,6 +383,38 @@ void validate(const Config& c) {
   const auto fail = [](const char* key, std::string msg) {
     throw ConfigError({}, key, std::move(msg));
   };
+  // Strokes: [min, max] with min < max.
+  const auto stroke = [&](const char* key, const double(&r)[2], const char* unit) {
+    if (!(r[0] < r[1]))
+      fail(key,
+           fmt::format("[{}, {}] {}: the minimum must be below the maximum", r[0], r[1], unit));
+  };
+  stroke("limits.rot_q", c.limits.rot_q, "rad");
+  stroke("limits.z_q", c.limits.z_q, "m");
+  stroke("limits.r_q", c.limits.r_q, "m");
+  if (c.motor.rated_speed > c.motor.no_load_speed)
+    fail("motor.rated_speed", "exceeds motor.no_load_speed: a motor is fastest without load");
+  // No joint may be asked to go faster than its motor turns at its rated speed.
+  const double w = c.motor.rated_speed;  // [rad/s] at the output shaft
+  constexpr double kTwoPi = 6.283185307179586;
+  const auto reachable = [&](const char* key, double limit, double max, const char* unit,
+                             const char* how) {
+    if (limit > max * (1 + 1e-9))
+      fail(key, fmt::format("{} {} is more than the motor gives at its rated speed ({:.4g} {}, {})",
+                            limit, unit, max, unit, how));
+  };
+  reachable("limits.velocity.v", c.limits.velocity.v, w * c.platform.wheel_radius, "m/s",
+            "motor.rated_speed × platform.wheel_radius");
+  reachable("limits.velocity.omega", c.limits.velocity.omega,
+            2 * w * c.platform.wheel_radius / c.platform.track_width, "rad/s",
+            "both wheels at rated speed, in opposite directions");
+  reachable("limits.velocity.rot_dot", c.limits.velocity.rot_dot, w / c.drive.worm_ratio, "rad/s",
+            "motor.rated_speed / drive.worm_ratio");
+  reachable("limits.velocity.z_dot", c.limits.velocity.z_dot, w / kTwoPi * c.drive.lead_z, "m/s",
+            "motor.rated_speed × drive.lead_z per turn");
+  reachable("limits.velocity.r_dot", c.limits.velocity.r_dot, w / kTwoPi * c.drive.lead_r, "m/s",
+            "motor.rated_speed × drive.lead_r per turn");
+
   const MotionLimits& m = c.motion;
   if (m.accel_print > m.max_accel_xy)
     fail("motion.acceleration.print",

@@ -1,5 +1,50 @@
 # mmprint effective configuration (SI units: m, s, rad, degC).
 # Every key may be given in a --config file; absent keys keep these values.
+geometry:
+  hplat: 0.15                            # [m] height of the arm's base above the wheel-axis frame (Table 1 row 5); assumed: the thesis gives no figure, chosen so that the nozzle reaches the floor at z_q = 0
+  dbase: 0.1                             # [m] wheel-axis centre to arm base (Table 1 row 7); assumed: no figure in the thesis, the base at the platform's side
+  alpha: 0.0                             # [rad] angle of the base offset (Table 1 rows 6, 8); assumed: 0, the base beside the wheel axis
+  ee: 0.15                               # [m] nozzle offset along the last frame's z, which points down (Table 1 row 12; ERRATA: it lowers the nozzle); assumed equal to hplat
+platform:
+  wheel_radius: 0.05                     # [m] wheel radius; datasheet: the 100 mm wheels of the EMG30/MD25 drive kit
+  track_width: 0.25                      # [m] distance between the wheels' contact lines; assumed for the Rasteirinho platform
+  initial_pose: [0.0, 0.0, 0.0]          # [m, m, rad] x_q, y_q, theta_q of the wheel-axis centre at the start (world frame)
+limits:
+  rot_q: [-1.5707963267948966, 1.5707963267948966] # [rad] stroke of the revolute joint; assumed: a half turn, the arm on the platform's side
+  z_q: [0.0, 0.15]                       # [m] stroke of the vertical leadscrew; assumed: 15 cm of build height
+  r_q: [0.05, 0.3]                       # [m] stroke of the horizontal leadscrew; assumed: 5 to 30 cm from the revolute axis (r_q = 0 is a singularity)
+  velocity:
+    v: 0.3                               # [m/s] platform speed; assumed: a third of the EMG30's rated 0.89 m/s on these wheels
+    omega: 1.5                           # [rad/s] platform turn rate; assumed
+    rot_dot: 0.55                        # [rad/s] revolute joint; from the EMG30's rated 170 rpm through the worm gear
+    z_dot: 0.02                          # [m/s] vertical leadscrew; from 170 rpm and the lead
+    r_dot: 0.02                          # [m/s] horizontal leadscrew; from 170 rpm and the lead
+  acceleration:
+    v: 0.5                               # [m/s^2] platform; assumed: no wheel slip on a smooth floor
+    omega: 3.0                           # [rad/s^2] platform; assumed
+    rot_dot: 1.5                         # [rad/s^2] revolute joint; assumed
+    z_dot: 0.1                           # [m/s^2] vertical leadscrew; assumed
+    r_dot: 0.1                           # [m/s^2] horizontal leadscrew; assumed
+drive:
+  worm_ratio: 30.0                       # [1] motor turns per turn of the revolute joint (thesis: a worm-and-wheel set); assumed 30:1
+  lead_z: 0.008                          # [m/rev] travel per turn of the vertical leadscrew; assumed: a T8 screw of 8 mm lead
+  lead_r: 0.008                          # [m/rev] travel per turn of the horizontal leadscrew; assumed: as lead_z
+motor:
+  voltage: 12.0                          # [V] EMG30 rated voltage (datasheet)
+  rated_speed: 17.802358                 # [rad/s] EMG30 rated output speed, 170 rpm (datasheet)
+  no_load_speed: 22.619467               # [rad/s] EMG30 no-load output speed, 216 rpm (datasheet)
+  rated_torque: 0.1471                   # [N*m] EMG30 rated torque, 1.5 kg*cm (datasheet)
+  stall_current: 2.5                     # [A] EMG30 stall current (datasheet)
+  encoder_counts: 360.0                  # [1/rev] EMG30 encoder counts per output revolution (datasheet)
+dynamics:
+  rot_mass: 0.6                          # [kg] what the revolute joint turns besides the carriages; assumed
+  rot_inertia: 0.002                     # [kg*m^2] of the column about the revolute axis; assumed
+  z_mass: 0.45                           # [kg] vertical carriage; assumed
+  r_mass: 0.3                            # [kg] horizontal arm with the print head; assumed
+  r_inertia: 0.001                       # [kg*m^2] of the horizontal arm about its centre of mass (vertical axis); assumed
+  r_com: 0.0                             # [m] the horizontal arm's centre of mass, from the nozzle axis towards the column; assumed
+control:
+  rate_hz: 100.0                         # [Hz] control and trajectory sampling rate (the thesis ran the loop at 100 Hz)
 part:
   origin: [0.0, 0.0, 0.0]                # [m] where the G-code origin lands in the world
   yaw: 0.0                               # [rad] rotation of the part about world Z

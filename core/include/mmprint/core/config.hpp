@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "mmprint/core/job.hpp"
+#include "mmprint/core/robot_config.hpp"
 
 namespace mmprint {
 
@@ -41,6 +42,13 @@ struct GcodeConfig {
 };
 
 struct Config {
+  Geometry geometry;
+  PlatformConfig platform;
+  JointLimits limits;
+  DriveConfig drive;
+  MotorConfig motor;
+  ArmDynamics dynamics;
+  ControlConfig control;
   PartPlacement part;
   GcodeConfig gcode;
   MotionLimits motion = default_motion_limits();
@@ -51,7 +59,8 @@ struct Config {
 // The built-in default configuration (the thesis robot).
 Config default_config();
 
-// Reads a YAML file over the built-in defaults: keys that are absent keep their default.
+// Reads a YAML file over the built-in defaults: keys that are absent keep their default (a
+// key given without a value is an error).
 // Throws ConfigError naming the file place and the key for unknown keys, wrong types,
 // out-of-range or inconsistent values.
 Config load_config(const std::filesystem::path& file);

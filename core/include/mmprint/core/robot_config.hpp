@@ -1,0 +1,73 @@
+// The robot's own parameters: geometry (thesis Table 1), the platform, joint strokes and
+// limits, the drive trains, the EMG30 motors, the arm's masses and the control rate. The
+// defaults describe the thesis robot; config.cpp's schema says, for each, its unit and its
+// source (thesis, datasheet, or assumed and why).
+#pragma once
+
+#include <Eigen/Core>
+
+namespace mmprint {
+
+// Thesis Table 1: where the arm stands on the platform and where the nozzle is on the arm.
+struct Geometry {
+  double hplat = 0.15;  // [m] height of the arm's base frame above the wheel-axis frame
+  double dbase = 0.10;  // [m] distance from the wheel-axis centre to the arm's base
+  double alpha = 0.0;   // [rad] angle of that offset (Table 1 rows 6 and 8)
+  double ee = 0.15;     // [m] nozzle offset along the last frame's z, which points down
+};
+
+struct PlatformConfig {
+  double wheel_radius = 0.05;  // [m]
+  double track_width = 0.25;   // [m] distance between the wheels' contact points
+  Eigen::Vector3d initial_pose = Eigen::Vector3d::Zero();  // [m, m, rad] x_q, y_q, θ_q at start
+};
+
+// η = [v, ω, rot_q', z_q', r_q'] (errata: eq. 8 holds velocities).
+struct QuasiLimits {
+  double v = 0.0;        // [m/s]
+  double omega = 0.0;    // [rad/s]
+  double rot_dot = 0.0;  // [rad/s]
+  double z_dot = 0.0;    // [m/s]
+  double r_dot = 0.0;    // [m/s]
+};
+
+struct JointLimits {
+  double rot_q[2] = {-1.5707963267948966, 1.5707963267948966};  // [rad] revolute stroke
+  double z_q[2] = {0.0, 0.15};                                  // [m] vertical leadscrew
+  double r_q[2] = {0.05, 0.30};                                 // [m] horizontal leadscrew
+  QuasiLimits velocity{0.30, 1.5, 0.55, 0.020, 0.020};
+  QuasiLimits acceleration{0.50, 3.0, 1.5, 0.10, 0.10};
+};
+
+// How each motor's output shaft moves its joint.
+struct DriveConfig {
+  double worm_ratio = 30.0;  // [1] motor output turns per turn of the revolute joint
+  double lead_z = 8e-3;      // [m/rev] vertical leadscrew travel per turn
+  double lead_r = 8e-3;      // [m/rev] horizontal leadscrew travel per turn
+};
+
+// EMG30 gear motor, at its output shaft (after the 30:1 gearbox).
+struct MotorConfig {
+  double voltage = 12.0;             // [V] rated
+  double rated_speed = 17.802358;    // [rad/s] 170 rpm
+  double no_load_speed = 22.619467;  // [rad/s] 216 rpm
+  double rated_torque = 0.1471;      // [N·m] 1.5 kg·cm
+  double stall_current = 2.5;        // [A]
+  double encoder_counts = 360.0;     // [1/rev] counts per output revolution
+};
+
+// Masses and inertias of the arm's moving parts, for the dynamics (eq. 27).
+struct ArmDynamics {
+  double rot_mass = 0.60;     // [kg] what the revolute joint turns: column and carriages
+  double rot_inertia = 2e-3;  // [kg·m²] of the column about the revolute axis
+  double z_mass = 0.45;       // [kg] what the vertical leadscrew lifts (carriage, arm, head)
+  double r_mass = 0.30;       // [kg] horizontal arm and print head
+  double r_inertia = 1e-3;    // [kg·m²] of the horizontal arm about its centre of mass
+  double r_com = 0.0;         // [m] centre of mass of the horizontal arm from the nozzle axis
+};
+
+struct ControlConfig {
+  double rate_hz = 100.0;  // [Hz] control and trajectory sampling rate
+};
+
+}  // namespace mmprint
