@@ -1,0 +1,256 @@
+#include "mmprint/kinematics/dls_ik.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+namespace mmprint::kinematics {
+
+namespace {
+
+constexpr int kN = 5;  // quasi-velocities
+
+// Smallest eigenvalue of a small symmetric positive semi-definite matrix, without allocating.
+template <int M>
+double smallest_eigenvalue(const Eigen::Matrix<double, M, M>& a) {
+  if constexpr (M == 3) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(a, Eigen::EigenvaluesOnly);
+    return es.eigenvalues()[0];
+  } else {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, M, M>> es(a, Eigen::EigenvaluesOnly);
+    return es.eigenvalues()[0];
+  }
+}
+
+double wrap_angle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+}  // namespace
+
+IkOptions IkOptions::from_config(const Config& c) {
+  IkOptions o;
+  o.period = 1.0 / c.control.rate_hz;
+  o.limits = c.limits;
+  o.rot_preferred = 0.5 * (c.limits.rot_q[0] + c.limits.rot_q[1]);
+  o.r_preferred = 0.5 * (c.limits.r_q[0] + c.limits.r_q[1]);
+  return o;
+}
+
+DlsIk::DlsIk(const RobotModel& model, const IkOptions& options) : model_(model), o_(options) {}
+
+IkStatus DlsIk::step(const IkInput& in, IkResult& out) const noexcept {
+  return o_.with_yaw ? solve<4>(in, out) : solve<3>(in, out);
+}
+
+template <int M>
+IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
+  using JM = Eigen::Matrix<double, M, kN>;
+  using VM = Eigen::Matrix<double, M, 1>;
+  using AM = Eigen::Matrix<double, M, M>;
+  const Q& q = in.q;
+  const double T = o_.period;
+  const JointLimits& L = o_.limits;
+
+  // Closed-loop task velocity (eq. 12): feed-forward plus K_P times the error.
+  const Zeta x = model_.task(q);
+  VM e = (in.x_desired - x).template head<M>();
+  if constexpr (M == 4) e[3] = wrap_angle(e[3]);
+  out.error = e.template head<3>().norm();
+  const VM xdot = in.xdot_desired.template head<M>() + (o_.kp_period / T) * e;
+  const JM J = model_.jacobian_qv(q).template topRows<M>();
+
+  // Bounds of every quasi-velocity for this period: velocity, acceleration, and (arm joints)
+  // what keeps the joint inside its stroke at the end of the period.
+  const double vmax[kN] = {L.velocity.v, L.velocity.omega, L.velocity.rot_dot, L.velocity.z_dot,
+                           L.velocity.r_dot};
+  const double amax[kN] = {L.acceleration.v, L.acceleration.omega, L.acceleration.rot_dot,
+                           L.acceleration.z_dot, L.acceleration.r_dot};
+  Eta lo, hi;
+  for (int i = 0; i < kN; ++i) {
+    lo[i] = std::max(-vmax[i], in.eta_previous[i] - amax[i] * T);
+    hi[i] = std::min(vmax[i], in.eta_previous[i] + amax[i] * T);
+  }
+  // Arm joints: inside the stroke at the end of the period, and never faster than what can
+  // still stop before its end at the acceleration limit in steps of T. Decelerating by
+  // u = a·T per step from v covers D(v) = T·(n·v − u·n(n−1)/2), n = ⌈v/u⌉; the bound is the
+  // largest v with D(v) ≤ x. It is consistent from step to step (D(v − u) = D(v) − v·T), so
+  // the stroke and the acceleration limit never contradict each other.
+  const double* strokes[3] = {L.rot_q, L.z_q, L.r_q};
+  bool conflict = false;  // the previous η leaves no way to respect every bound
+  for (int k = 0; k < 3; ++k) {
+    const int i = kRotDot + k;
+    const double qi = q[kRotQ + k];
+    const double u = amax[i] * T;
+    const auto braking = [&](double dist) {
+      if (dist <= 0) return 0.0;
+      // The continuous bound √(2ax + u²/4) − u/2 is an upper bound; walk down to the segment.
+      long n = std::max(1L, static_cast<long>(std::ceil(
+                                (std::sqrt(2 * amax[i] * dist + 0.25 * u * u) - 0.5 * u) / u)));
+      for (;;) {
+        const double v =
+            (dist / T + u * static_cast<double>(n * (n - 1)) / 2) / static_cast<double>(n);
+        if (n == 1 || v > static_cast<double>(n - 1) * u)
+          return std::min(v, static_cast<double>(n) * u);
+        --n;
+      }
+    };
+    const double s_lo = -braking(qi - strokes[k][0]);  // implies q stays ≥ its minimum
+    const double s_hi = braking(strokes[k][1] - qi);
+    lo[i] = std::max(lo[i], s_lo);
+    hi[i] = std::min(hi[i], s_hi);
+    if (lo[i] > hi[i]) {
+      // The stroke wins over the acceleration: the value of [s_lo, s_hi] nearest to what the
+      // acceleration allows.
+      conflict = true;
+      const double v = std::clamp(in.eta_previous[i], std::min(s_lo, s_hi), std::max(s_lo, s_hi));
+      lo[i] = hi[i] = v;
+    }
+  }
+  for (int i = 0; i < kRotDot; ++i) {
+    if (lo[i] > hi[i]) {  // an η_previous beyond the velocity limit: back within it
+      conflict = true;
+      lo[i] = hi[i] = std::clamp(in.eta_previous[i], -vmax[i], vmax[i]);
+    }
+  }
+
+  // Secondary objective: the preferred arm posture (gradient of a quadratic cost).
+  Eta eta_null = Eta::Zero();
+  eta_null[kRotDot] = -o_.posture_gain * (q[kRotQ] - o_.rot_preferred);
+  eta_null[kRDot] = -o_.posture_gain * (q[kRq] - o_.r_preferred);
+
+  const Eta w_inv_sqrt = o_.weights.cwiseSqrt().cwiseInverse();
+
+  // Saturation in the Null Space (Flacco, De Luca & Khatib 2012, Algorithm 1), with the
+  // weighted, damped inverse in place of the pseudo-inverse.
+  Eta free = Eta::Ones();   // 1: the variable is free, 0: fixed at a bound
+  Eta fixed = Eta::Zero();  // the values of the fixed ones
+  Eta best_free = free, best_fixed = fixed;
+  double best_scale = 0;
+  Eta eta = Eta::Zero();
+  double scale = 1, damping = 0, sigma = 0;
+  // η(scale) = b + scale·g with b = en − D·jwᵀ·A⁻¹·J·en and g = D·jwᵀ·A⁻¹·ẋ, A = jw·jwᵀ + λ²I,
+  // for a choice of free variables (en holds the fixed ones' values).
+  const auto solve_with = [&](const Eta& fr, const Eta& fx, bool record) {
+    const Eta en = (fr.array() > 0).select(eta_null, fx);
+    const Eta d = w_inv_sqrt.cwiseProduct(fr);
+    const JM jw = J * d.asDiagonal();
+    AM a = jw * jw.transpose();
+    const double s2 = std::max(0.0, smallest_eigenvalue<M>(a));
+    const double sv = std::sqrt(s2);
+    const double eps = o_.sigma_threshold;
+    const double lambda2 =
+        sv < eps ? (1 - (sv / eps) * (sv / eps)) * o_.damping_max * o_.damping_max : 0.0;
+    if (record) {
+      sigma = sv;
+      damping = std::sqrt(lambda2);
+    }
+    a.diagonal().array() += std::max(lambda2, 1e-14);
+    const Eigen::LLT<AM> llt(a);
+    struct Parts {
+      Eta g, b;  // η(scale) = b + scale·g
+      double sigma;
+    };
+    return Parts{d.asDiagonal() * (jw.transpose() * llt.solve(xdot)),
+                 en - d.asDiagonal() * (jw.transpose() * llt.solve(J * en)), sv};
+  };
+  for (int iteration = 0; iteration <= kN; ++iteration) {
+    const auto p = solve_with(free, fixed, iteration == 0);
+    eta = p.b + p.g;
+    bool exceeded = false;
+    for (int i = 0; i < kN; ++i)
+      if (free[i] > 0 && (eta[i] < lo[i] - 1e-12 || eta[i] > hi[i] + 1e-12)) exceeded = true;
+    if (!exceeded) {
+      scale = 1;
+      break;
+    }
+    // The largest task scale that keeps the free variables inside their bounds, and the
+    // variable that sets it (the most critical one).
+    double s_max = 1e300, s_min = -1e300;
+    int critical = -1;
+    for (int i = 0; i < kN; ++i) {
+      if (free[i] == 0) continue;
+      const double lower = lo[i] - p.b[i], upper = hi[i] - p.b[i];
+      double smax_i = 1e300, smin_i = -1e300;
+      if (p.g[i] > 1e-15) {
+        smax_i = upper / p.g[i];
+        smin_i = lower / p.g[i];
+      } else if (p.g[i] < -1e-15) {
+        smax_i = lower / p.g[i];
+        smin_i = upper / p.g[i];
+      } else if (lower > 0 || upper < 0) {
+        smax_i = -1;  // the null-space part alone is out of bounds: saturate it
+      }
+      if (smax_i < s_max) {
+        s_max = smax_i;
+        critical = i;
+      }
+      s_min = std::max(s_min, smin_i);
+    }
+    const double task_scale =
+        (s_min > s_max || s_max < 0 || s_min > 1) ? 0.0 : std::min(s_max, 1.0);
+    if (task_scale > best_scale) {
+      best_scale = task_scale;
+      best_free = free;
+      best_fixed = fixed;
+    }
+    if (critical < 0) critical = 0;
+    // Fix the critical variable at the bound it runs into; the others take over.
+    free[critical] = 0;
+    fixed[critical] = std::clamp(eta[critical], lo[critical], hi[critical]);
+    const auto check = solve_with(free, fixed, false);
+    if (free.sum() < M || check.sigma < 1e-9) {
+      // The remaining variables cannot do the whole task: the best scaled solution found.
+      scale = best_scale;
+      free = best_free;
+      const auto q2 = solve_with(best_free, best_fixed, false);
+      eta = q2.b + scale * q2.g;
+      break;
+    }
+  }
+  // Numerical safety: nothing leaves its bounds, ever.
+  for (int i = 0; i < kN; ++i) eta[i] = std::clamp(eta[i], lo[i], hi[i]);
+
+  out.eta = eta;
+  out.sigma_min = sigma;
+  out.damping = damping;
+  out.task_scale = scale;
+  out.saturated = 0;
+  for (int i = 0; i < kN; ++i)
+    if (free[i] == 0) out.saturated |= static_cast<std::uint8_t>(1u << i);
+  // Failed only when no valid command came out; a task scaled down to nothing in this period
+  // (the limits leave no room for it) is degraded: the command is still within every bound.
+  if (!eta.allFinite()) {
+    out.eta.setZero();
+    out.status = IkStatus::failed;
+  } else if (damping > 0 || out.saturated != 0 || scale < 1 || conflict) {
+    out.status = IkStatus::degraded;
+  } else {
+    out.status = IkStatus::ok;
+  }
+  return out.status;
+}
+
+Q DlsIk::integrate(const Q& q, const Eta& eta) const noexcept {
+  const double T = o_.period;
+  Q n = q;
+  const double v = eta[kV], w = eta[kOmega], th = q[kThetaQ];
+  // The unicycle's exact motion for constant v and ω over T; the straight line as ω → 0.
+  if (std::abs(w * T) > 1e-9) {
+    n[kXq] += v / w * (std::sin(th + w * T) - std::sin(th));
+    n[kYq] -= v / w * (std::cos(th + w * T) - std::cos(th));
+  } else {
+    n[kXq] += v * T * std::cos(th + 0.5 * w * T);
+    n[kYq] += v * T * std::sin(th + 0.5 * w * T);
+  }
+  n[kThetaQ] += w * T;
+  const double* strokes[3] = {o_.limits.rot_q, o_.limits.z_q, o_.limits.r_q};
+  for (int k = 0; k < 3; ++k)
+    n[kRotQ + k] = std::clamp(q[kRotQ + k] + eta[kRotDot + k] * T, strokes[k][0], strokes[k][1]);
+  return n;
+}
+
+template IkStatus DlsIk::solve<3>(const IkInput&, IkResult&) const noexcept;
+template IkStatus DlsIk::solve<4>(const IkInput&, IkResult&) const noexcept;
+
+}  // namespace mmprint::kinematics

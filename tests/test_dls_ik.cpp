@@ -1,0 +1,199 @@
+// The inverse kinematics step: convergence (FK → IK → FK), hard limits under any demand,
+// named singular poses, and no heap allocation inside the cycle.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <random>
+
+#include "mmprint/kinematics/dls_ik.hpp"
+
+using namespace mmprint;
+using namespace mmprint::kinematics;
+
+// Counts every heap allocation of this test program.
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Q start_pose(const IkOptions& o) {
+  Q q = Q::Zero();
+  q[kRotQ] = o.rot_preferred;
+  q[kZq] = 0.05;
+  q[kRq] = o.r_preferred;
+  return q;
+}
+
+// Runs the closed loop towards a fixed target; returns the final q.
+Q converge(const DlsIk& ik, Q q, const Zeta& target, int steps, IkResult& last) {
+  Eta eta = Eta::Zero();
+  for (int k = 0; k < steps; ++k) {
+    IkInput in{q, eta, target, Zeta::Zero()};
+    ik.step(in, last);
+    eta = last.eta;
+    q = ik.integrate(q, eta);
+  }
+  return q;
+}
+
+}  // namespace
+
+TEST(DlsIk, ForwardInverseForwardRoundTrip) {
+  const Config c = default_config();
+  const RobotModel model(c.geometry);
+  const IkOptions o = IkOptions::from_config(c);
+  const DlsIk ik(model, o);
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double worst = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    // A reachable target: the nozzle of a random configuration near the start.
+    Q qt = start_pose(o);
+    qt[kXq] += 0.05 * u(rng);
+    qt[kYq] += 0.05 * u(rng);
+    qt[kThetaQ] += 0.2 * u(rng);
+    qt[kRotQ] += 0.5 * u(rng);
+    qt[kZq] += 0.04 * u(rng);
+    qt[kRq] += 0.08 * u(rng);
+    const Zeta target = model.task(qt);
+    IkResult r;
+    const Q q = converge(ik, start_pose(o), target, 3000, r);
+    worst = std::max(worst, (model.nozzle(q) - target.head<3>()).norm());
+  }
+  EXPECT_LT(worst, 1e-9);
+  std::printf("FK -> IK -> FK over 200 seeded targets: worst residual %.3g m\n", worst);
+}
+
+TEST(DlsIk, ClosedLoopErrorShrinksByOneMinusKpT) {
+  const Config c = default_config();
+  const RobotModel model(c.geometry);
+  const IkOptions o = IkOptions::from_config(c);
+  const DlsIk ik(model, o);
+  const Q q = start_pose(o);
+  Zeta target = model.task(q);
+  target[0] += 1e-6;  // 1 µm away: K_P·e is far inside every velocity and acceleration limit
+  IkResult r;
+  const Q q1 = converge(ik, q, target, 1, r);
+  EXPECT_EQ(r.status, IkStatus::ok);
+  const double e0 = 1e-6, e1 = (model.nozzle(q1) - target.head<3>()).norm();
+  EXPECT_NEAR(e1 / e0, 1 - o.kp_period, 1e-3);
+}
+
+TEST(DlsIk, HardLimitsAreNeverExceeded) {
+  const Config c = default_config();
+  const RobotModel model(c.geometry);
+  IkOptions o = IkOptions::from_config(c);
+  const DlsIk ik(model, o);
+  const JointLimits& L = o.limits;
+  const double vmax[5] = {L.velocity.v, L.velocity.omega, L.velocity.rot_dot, L.velocity.z_dot,
+                          L.velocity.r_dot};
+  const double amax[5] = {L.acceleration.v, L.acceleration.omega, L.acceleration.rot_dot,
+                          L.acceleration.z_dot, L.acceleration.r_dot};
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Q q = start_pose(o);
+  Eta eta = Eta::Zero();
+  int degraded = 0;
+  for (int k = 0; k < 20000; ++k) {
+    // Every 400 steps a new, far and fast target: the limits must hold whatever is asked.
+    static Zeta target, velocity;
+    if (k % 400 == 0) {
+      target << q[kXq] + 2 * u(rng), q[kYq] + 2 * u(rng), 0.3 * u(rng), 0;
+      velocity << 2 * u(rng), 2 * u(rng), 0.5 * u(rng), 0;
+    }
+    IkResult r;
+    ik.step({q, eta, target, velocity}, r);
+    ASSERT_NE(r.status, IkStatus::failed) << "step " << k;
+    degraded += r.status == IkStatus::degraded;
+    for (int i = 0; i < 5; ++i) {
+      ASSERT_LE(std::abs(r.eta[i]), vmax[i] * (1 + 1e-12)) << "η" << i << " step " << k;
+      ASSERT_LE(std::abs(r.eta[i] - eta[i]), amax[i] * o.period * (1 + 1e-9) + 1e-15)
+          << "acceleration of η" << i << " step " << k;
+    }
+    eta = r.eta;
+    const Q next = ik.integrate(q, eta);
+    // The integrator does not need to clamp: the bounds already keep every joint inside.
+    for (int k2 = 0; k2 < 3; ++k2) {
+      const double* s = k2 == 0 ? L.rot_q : k2 == 1 ? L.z_q : L.r_q;
+      const double raw = q[kRotQ + k2] + eta[kRotDot + k2] * o.period;
+      ASSERT_GE(raw, s[0] - 1e-12);
+      ASSERT_LE(raw, s[1] + 1e-12);
+    }
+    q = next;
+  }
+  EXPECT_GT(degraded, 0);  // such demands must have hit the limits
+}
+
+TEST(DlsIk, SingularPoseIsDegraded) {
+  // r_q = 0 with the arm along the heading: the nozzle cannot move sideways at all.
+  Config c = default_config();
+  c.limits.r_q[0] = 0.0;
+  const RobotModel model(c.geometry);
+  const IkOptions o = IkOptions::from_config(c);
+  const DlsIk ik(model, o);
+  Q q = Q::Zero();
+  q[kRotQ] = kPi / 2;
+  q[kZq] = 0.05;
+  q[kRq] = 0.0;
+  Zeta target = model.task(q);
+  target[1] += 1e-3;
+  IkResult r;
+  ik.step({q, Eta::Zero(), target, Zeta::Zero()}, r);
+  EXPECT_EQ(r.status, IkStatus::degraded);
+  EXPECT_LT(r.sigma_min, o.sigma_threshold);
+  EXPECT_GT(r.damping, 0);
+  EXPECT_TRUE(r.eta.allFinite());
+  // Away from it, in the middle of the strokes: no damping.
+  ik.step({start_pose(o), Eta::Zero(), model.task(start_pose(o)), Zeta::Zero()}, r);
+  EXPECT_EQ(r.status, IkStatus::ok);
+  EXPECT_EQ(r.damping, 0);
+}
+
+TEST(DlsIk, PositionAndYawTask) {
+  const Config c = default_config();
+  const RobotModel model(c.geometry);
+  IkOptions o = IkOptions::from_config(c);
+  o.with_yaw = true;
+  const DlsIk ik(model, o);
+  Q qt = start_pose(o);
+  qt[kThetaQ] = 0.1;
+  qt[kRotQ] = -0.2;
+  qt[kXq] = 0.02;
+  const Zeta target = model.task(qt);
+  IkResult r;
+  const Q q = converge(ik, start_pose(o), target, 2000, r);
+  EXPECT_LT((model.task(q) - target).norm(), 1e-9);
+}
+
+TEST(DlsIk, NoHeapAllocationInTheCycle) {
+  const Config c = default_config();
+  const RobotModel model(c.geometry);
+  for (const bool yaw : {false, true}) {
+    IkOptions o = IkOptions::from_config(c);
+    o.with_yaw = yaw;
+    const DlsIk ik(model, o);
+    Q q = start_pose(o);
+    Eta eta = Eta::Zero();
+    Zeta target = model.task(q);
+    IkResult r;
+    const long before = g_allocations.load();
+    for (int k = 0; k < 10000; ++k) {
+      target[0] += 1e-5;
+      ik.step({q, eta, target, Zeta::Zero()}, r);
+      eta = r.eta;
+      q = ik.integrate(q, eta);
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0) << (yaw ? "4-D task" : "3-D task");
+  }
+}
