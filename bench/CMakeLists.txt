@@ -11,3 +11,14 @@ add_executable(gen_gcode gen_gcode.cpp)
 target_link_libraries(gen_gcode PRIVATE mmprint_bench_support fmt::fmt)
 
 add_executable(peak_rss peak_rss.cpp)
+
+# Kinematics against orocos KDL (a benchmark-only dependency: liborocos-kdl-dev).
+find_package(orocos_kdl QUIET)
+if(orocos_kdl_FOUND)
+  add_executable(bench_kinematics bench_kinematics.cpp)
+  target_include_directories(bench_kinematics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(bench_kinematics PRIVATE mmprint::kinematics benchmark::benchmark
+                                                 ${orocos_kdl_LIBRARIES})
+else()
+  message(WARNING "orocos KDL not found: bench_kinematics is not built (apt-get install liborocos-kdl-dev)")
+endif()

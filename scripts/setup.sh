@@ -12,6 +12,7 @@ packages=(
   cmake ninja-build g++ pkg-config   # toolchain
   libeigen3-dev libfmt-dev libyaml-cpp-dev libcli11-dev  # libraries (DESIGN.md)
   libgtest-dev libbenchmark-dev      # tests and benchmarks
+  liborocos-kdl-dev                  # the peer of bench/bench_kinematics
   clang-14 libfuzzer-14-dev libclang-rt-14-dev  # fuzzing (libFuzzer) and sanitizers
   python3 python3-yaml               # the contract checker of ../shared/checks
 )

@@ -52,27 +52,35 @@ Q converge(const DlsIk& ik, Q q, const Zeta& target, int steps, IkResult& last) 
 TEST(DlsIk, ForwardInverseForwardRoundTrip) {
   const Config c = default_config();
   const RobotModel model(c.geometry);
-  const IkOptions o = IkOptions::from_config(c);
-  const DlsIk ik(model, o);
-  std::mt19937 rng(42);
-  std::uniform_real_distribution<double> u(-1, 1);
-  double worst = 0;
-  for (int trial = 0; trial < 200; ++trial) {
-    // A reachable target: the nozzle of a random configuration near the start.
-    Q qt = start_pose(o);
-    qt[kXq] += 0.05 * u(rng);
-    qt[kYq] += 0.05 * u(rng);
-    qt[kThetaQ] += 0.2 * u(rng);
-    qt[kRotQ] += 0.5 * u(rng);
-    qt[kZq] += 0.04 * u(rng);
-    qt[kRq] += 0.08 * u(rng);
-    const Zeta target = model.task(qt);
-    IkResult r;
-    const Q q = converge(ik, start_pose(o), target, 3000, r);
-    worst = std::max(worst, (model.nozzle(q) - target.head<3>()).norm());
+  // Without the posture objective the closed loop alone converges to the target exactly; with
+  // it the arm keeps moving in the null space, and the discrete steps leave a residual of the
+  // order of (η·T)², far below the 0.05 mm a print needs.
+  for (const double gain : {0.0, 0.5}) {
+    IkOptions o = IkOptions::from_config(c);
+    o.posture_gain = gain;
+    const DlsIk ik(model, o);
+    std::mt19937 rng(42);
+    std::uniform_real_distribution<double> u(-1, 1);
+    double worst = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+      // A reachable target: the nozzle of a random configuration near the start.
+      Q qt = start_pose(o);
+      qt[kXq] += 0.05 * u(rng);
+      qt[kYq] += 0.05 * u(rng);
+      qt[kThetaQ] += 0.2 * u(rng);
+      qt[kRotQ] += 0.5 * u(rng);
+      qt[kZq] += 0.04 * u(rng);
+      qt[kRq] += 0.08 * u(rng);
+      const Zeta target = model.task(qt);
+      IkResult r;
+      const Q q = converge(ik, start_pose(o), target, 3000, r);
+      worst = std::max(worst, (model.nozzle(q) - target.head<3>()).norm());
+    }
+    EXPECT_LT(worst, gain == 0 ? 1e-12 : 1e-7);
+    std::printf(
+        "FK -> IK -> FK over 200 seeded targets, posture gain %.1f: worst residual %.3g m\n", gain,
+        worst);
   }
-  EXPECT_LT(worst, 1e-9);
-  std::printf("FK -> IK -> FK over 200 seeded targets: worst residual %.3g m\n", worst);
 }
 
 TEST(DlsIk, ClosedLoopErrorShrinksByOneMinusKpT) {

@@ -37,7 +37,18 @@ IkOptions IkOptions::from_config(const Config& c) {
   return o;
 }
 
-DlsIk::DlsIk(const RobotModel& model, const IkOptions& options) : model_(model), o_(options) {}
+DlsIk::DlsIk(const RobotModel& model, const IkOptions& options) : model_(model), o_(options) {
+  // The distance an arm joint needs to stop from its velocity limit in steps of T (see the
+  // braking bound in solve()); beyond it the stroke does not restrict the velocity.
+  const JointLimits& L = o_.limits;
+  const double v[3] = {L.velocity.rot_dot, L.velocity.z_dot, L.velocity.r_dot};
+  const double a[3] = {L.acceleration.rot_dot, L.acceleration.z_dot, L.acceleration.r_dot};
+  for (int k = 0; k < 3; ++k) {
+    const double u = a[k] * o_.period;
+    const double n = std::ceil(v[k] / u);
+    stop_distance_[k] = o_.period * (n * v[k] - u * n * (n - 1) / 2) * (1 + 1e-9);
+  }
+}
 
 IkStatus DlsIk::step(const IkInput& in, IkResult& out) const noexcept {
   return o_.with_yaw ? solve<4>(in, out) : solve<3>(in, out);
@@ -53,12 +64,14 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
   const JointLimits& L = o_.limits;
 
   // Closed-loop task velocity (eq. 12): feed-forward plus K_P times the error.
-  const Zeta x = model_.task(q);
+  Zeta x;
+  JacobianQv jqv;
+  model_.task_and_jacobian_qv(q, x, jqv);
   VM e = (in.x_desired - x).template head<M>();
   if constexpr (M == 4) e[3] = wrap_angle(e[3]);
   out.error = e.template head<3>().norm();
   const VM xdot = in.xdot_desired.template head<M>() + (o_.kp_period / T) * e;
-  const JM J = model_.jacobian_qv(q).template topRows<M>();
+  const JM J = jqv.template topRows<M>();
 
   // Bounds of every quasi-velocity for this period: velocity, acceleration, and (arm joints)
   // what keeps the joint inside its stroke at the end of the period.
@@ -95,8 +108,10 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
         --n;
       }
     };
-    const double s_lo = -braking(qi - strokes[k][0]);  // implies q stays ≥ its minimum
-    const double s_hi = braking(strokes[k][1] - qi);
+    // Far from a stroke end the braking bound is above the velocity limit: skip it.
+    const double to_min = qi - strokes[k][0], to_max = strokes[k][1] - qi;
+    const double s_lo = to_min >= stop_distance_[k] ? -vmax[i] : -braking(to_min);
+    const double s_hi = to_max >= stop_distance_[k] ? vmax[i] : braking(to_max);
     lo[i] = std::max(lo[i], s_lo);
     hi[i] = std::min(hi[i], s_hi);
     if (lo[i] > hi[i]) {
@@ -120,6 +135,9 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
   eta_null[kRDot] = -o_.posture_gain * (q[kRq] - o_.r_preferred);
 
   const Eta w_inv_sqrt = o_.weights.cwiseSqrt().cwiseInverse();
+  // The posture velocity the free variables start from, already inside this period's bounds:
+  // the task is then met by the least (weighted) change from it.
+  const Eta posture = eta_null.cwiseMax(lo).cwiseMin(hi);
 
   // Saturation in the Null Space (Flacco, De Luca & Khatib 2012, Algorithm 1), with the
   // weighted, damped inverse in place of the pseudo-inverse.
@@ -132,13 +150,22 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
   // η(scale) = b + scale·g with b = en − D·jwᵀ·A⁻¹·J·en and g = D·jwᵀ·A⁻¹·ẋ, A = jw·jwᵀ + λ²I,
   // for a choice of free variables (en holds the fixed ones' values).
   const auto solve_with = [&](const Eta& fr, const Eta& fx, bool record) {
-    const Eta en = (fr.array() > 0).select(eta_null, fx);
+    const Eta en = (fr.array() > 0).select(posture, fx);
     const Eta d = w_inv_sqrt.cwiseProduct(fr);
     const JM jw = J * d.asDiagonal();
     AM a = jw * jw.transpose();
-    const double s2 = std::max(0.0, smallest_eigenvalue<M>(a));
-    const double sv = std::sqrt(s2);
     const double eps = o_.sigma_threshold;
+    // λ_min ≥ det(A)·(M−1)^(M−1)/tr(A)^(M−1) for a symmetric positive semi-definite A (the
+    // other eigenvalues' product is at most (tr/(M−1))^(M−1)): when that bound already clears
+    // ε², no eigen-decomposition is needed and σ is reported as the bound.
+    const double tr = a.trace();
+    double bound = 0;
+    if (tr > 0) {
+      const double k = (M - 1) / tr;
+      bound = a.determinant() * (M == 3 ? k * k : k * k * k);
+    }
+    const double s2 = bound >= eps * eps ? bound : std::max(0.0, smallest_eigenvalue<M>(a));
+    const double sv = std::sqrt(s2);
     const double lambda2 =
         sv < eps ? (1 - (sv / eps) * (sv / eps)) * o_.damping_max * o_.damping_max : 0.0;
     if (record) {

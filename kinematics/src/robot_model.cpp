@@ -67,6 +67,22 @@ JacobianQv RobotModel::jacobian_qv(const Q& q) const {
   return jq;
 }
 
+void RobotModel::task_and_jacobian_qv(const Q& q, Zeta& x, JacobianQv& jq) const {
+  const double base = q[kThetaQ] - g_.alpha;
+  const double arm = q[kThetaQ] + q[kRotQ];
+  const double sb = std::sin(base), cb = std::cos(base);
+  const double sa = std::sin(arm), ca = std::cos(arm);
+  const double st = std::sin(q[kThetaQ]), ct = std::cos(q[kThetaQ]);
+  const double r = q[kRq];
+  x << q[kXq] + g_.dbase * sb + r * sa, q[kYq] - g_.dbase * cb - r * ca, q[kZq] + g_.hplat - g_.ee,
+      -kPi + arm;
+  // Columns v, ω, rot_q', z_q', r_q' (the same as jacobian_qv()).
+  jq << ct, g_.dbase * cb + r * ca, r * ca, 0, sa,  //
+      st, g_.dbase * sb + r * sa, r * sa, 0, -ca,   //
+      0, 0, 0, 1, 0,                                //
+      0, 1, 1, 0, 0;
+}
+
 DhChain RobotModel::dh_chain() const {
   constexpr double h = kPi / 2;
   DhChain c;

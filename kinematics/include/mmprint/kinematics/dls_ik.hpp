@@ -58,7 +58,8 @@ struct IkInput {
 struct IkResult {
   Eta eta = Eta::Zero();  // commanded quasi-velocities
   IkStatus status = IkStatus::ok;
-  double sigma_min = 0;        // smallest singular value of the weighted task Jacobian
+  double sigma_min = 0;        // smallest singular value of the weighted task Jacobian (where it is
+                               // above sigma_threshold, a lower bound of it)
   double damping = 0;          // λ used
   double task_scale = 1;       // SNS task scaling (1 = the whole task)
   std::uint8_t saturated = 0;  // bit i: η_i was fixed at a bound
@@ -84,6 +85,7 @@ class DlsIk {
 
   const RobotModel& model_;
   IkOptions o_;
+  double stop_distance_[3] = {0, 0, 0};  // [rad, m, m] rot_q, z_q, r_q
 };
 
 }  // namespace mmprint::kinematics

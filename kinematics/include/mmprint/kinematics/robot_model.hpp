@@ -42,6 +42,8 @@ class RobotModel {
   Jacobian jacobian(const Q& q) const;       // eq. 5 from the closed form
   static SMatrix s_matrix(const Q& q);       // eq. 8
   JacobianQv jacobian_qv(const Q& q) const;  // eq. 9, directly (no 4×6·6×5 product)
+  // task() and jacobian_qv() together, sharing their sines and cosines (the IK's hot path).
+  void task_and_jacobian_qv(const Q& q, Zeta& task, JacobianQv& jqv) const;
 
   // The 12-row chain of Table 1 (coordinates in q order); its forward() is T_world_nozzle.
   DhChain dh_chain() const;
