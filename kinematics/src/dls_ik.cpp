@@ -129,8 +129,11 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
     }
   }
 
-  // Secondary objective: the preferred arm posture (gradient of a quadratic cost).
+  // Secondary objective: the platform's preferred motion, and the preferred arm posture
+  // (gradient of a quadratic cost).
   Eta eta_null = Eta::Zero();
+  eta_null[kV] = in.v_preferred;
+  eta_null[kOmega] = in.omega_preferred;
   eta_null[kRotDot] = -o_.posture_gain * (q[kRotQ] - o_.rot_preferred);
   eta_null[kRDot] = -o_.posture_gain * (q[kRq] - o_.r_preferred);
 
@@ -262,14 +265,14 @@ Q DlsIk::integrate(const Q& q, const Eta& eta) const noexcept {
   const double T = o_.period;
   Q n = q;
   const double v = eta[kV], w = eta[kOmega], th = q[kThetaQ];
-  // The unicycle's exact motion for constant v and ω over T; the straight line as ω → 0.
-  if (std::abs(w * T) > 1e-9) {
-    n[kXq] += v / w * (std::sin(th + w * T) - std::sin(th));
-    n[kYq] -= v / w * (std::cos(th + w * T) - std::cos(th));
-  } else {
-    n[kXq] += v * T * std::cos(th + 0.5 * w * T);
-    n[kYq] += v * T * std::sin(th + 0.5 * w * T);
-  }
+  // The unicycle's exact motion for constant v and ω over T: a chord of length
+  // v·T·sinc(ω·T/2) along the mean heading θ + ω·T/2 (sinc by its series near 0, so that
+  // the motion stays exactly along the heading, eq. 6).
+  const double half = 0.5 * w * T;
+  const double sinc = std::abs(half) < 1e-4 ? 1 - half * half / 6 : std::sin(half) / half;
+  const double chord = v * T * sinc;
+  n[kXq] += chord * std::cos(th + half);
+  n[kYq] += chord * std::sin(th + half);
   n[kThetaQ] += w * T;
   const double* strokes[3] = {o_.limits.rot_q, o_.limits.z_q, o_.limits.r_q};
   for (int k = 0; k < 3; ++k)

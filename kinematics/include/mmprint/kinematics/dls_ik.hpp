@@ -39,7 +39,7 @@ struct IkOptions {
   double sigma_threshold = 0.02;  // [1] ε: damping starts below this smallest singular value
   double damping_max = 0.02;      // [1] λ_max
   // Cost weights of the quasi-velocities [v, ω, rot_q', z_q', r_q'] (larger = used less).
-  Eta weights = (Eta() << 25.0, 25.0, 1.0, 1.0, 1.0).finished();
+  Eta weights = (Eta() << 400.0, 400.0, 1.0, 1.0, 1.0).finished();
   double posture_gain = 0.5;   // [1/s] pull of rot_q, r_q towards the preferred posture
   double rot_preferred = 0.0;  // [rad]
   double r_preferred = 0.175;  // [m]
@@ -53,6 +53,10 @@ struct IkInput {
   Eta eta_previous;   // η of the previous step (for the acceleration limits)
   Zeta x_desired;     // [x, y, z, yaw] (yaw ignored for the 3-D task)
   Zeta xdot_desired;  // its time derivative
+  // The platform's preferred quasi-velocities [v, ω] for the secondary objective (a guide
+  // such as PlatformGuide sets them; zero: the platform moves only as the task needs).
+  double v_preferred = 0;      // [m/s]
+  double omega_preferred = 0;  // [rad/s]
 };
 
 struct IkResult {

@@ -1,0 +1,69 @@
+#include "mmprint/kinematics/platform_guide.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mmprint::kinematics {
+
+namespace {
+double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+}  // namespace
+
+PlatformGuide::PlatformGuide(const RobotModel& model, const IkOptions& ik,
+                             const GuideOptions& options)
+    : model_(model), ik_(ik), o_(options) {
+  Q q = Q::Zero();
+  q[kRotQ] = ik_.rot_preferred;
+  q[kRq] = ik_.r_preferred;
+  offset_ = model_.nozzle(q).head<2>();  // at θ_q = 0 the platform frame is the world's
+}
+
+void PlatformGuide::reset(const Q& q) {
+  theta_r_ = q[kThetaQ];
+  omega_r_ = 0;
+  c_ = c_f_ = model_.nozzle(q).head<2>();
+  c_f_dot_.setZero();
+}
+
+void PlatformGuide::update(const Q& q, const Zeta& x_d, IkInput& in) {
+  const double T = ik_.period;
+  // The leash: c moves only by what the nozzle pulls beyond `leash`.
+  const Eigen::Vector2d to_nozzle = x_d.head<2>() - c_;
+  const double dist = to_nozzle.norm();
+  if (dist > o_.leash) c_ += (dist - o_.leash) / dist * to_nozzle;
+  // c_f'' = ω²·(c − c_f) − 2ω·c_f' (critically damped), semi-implicit Euler.
+  const double wp = o_.position_omega;
+  c_f_dot_ += T * (wp * wp * (c_ - c_f_) - 2 * wp * c_f_dot_);
+  c_f_ += T * c_f_dot_;
+  // θ_r: the same filter on the direction c_f moves in, its rate and acceleration bounded.
+  if (c_f_dot_.norm() > o_.min_speed) {
+    const double target = std::atan2(c_f_dot_.y(), c_f_dot_.x());
+    const double wh = o_.heading_omega;
+    const double accel = std::clamp(wh * wh * wrap(target - theta_r_) - 2 * wh * omega_r_,
+                                    -o_.max_turn_accel, o_.max_turn_accel);
+    omega_r_ = std::clamp(omega_r_ + T * accel, -o_.max_turn_rate, o_.max_turn_rate);
+  } else {
+    omega_r_ = std::clamp(0.0, omega_r_ - T * o_.max_turn_accel, omega_r_ + T * o_.max_turn_accel);
+  }
+  theta_r_ += T * omega_r_;
+  const double omega_r = omega_r_;
+  const double cr = std::cos(theta_r_), sr = std::sin(theta_r_);
+  const Eigen::Vector2d world_offset(cr * offset_.x() - sr * offset_.y(),
+                                     sr * offset_.x() + cr * offset_.y());
+  const Eigen::Vector2d b_r = c_f_ - world_offset;
+  // ḃ_r = ċ_f − θ̇_r·J·R·p* (J: a quarter turn); its part along the heading is v_r.
+  const Eigen::Vector2d bdot_r =
+      c_f_dot_ - omega_r * Eigen::Vector2d(-world_offset.y(), world_offset.x());
+  const double v_r = bdot_r.dot(Eigen::Vector2d(cr, sr));
+  // Kanayama's law in the platform frame.
+  const double th = q[kThetaQ];
+  const double ct = std::cos(th), st = std::sin(th);
+  const Eigen::Vector2d d(b_r.x() - q[kXq], b_r.y() - q[kYq]);
+  const double e_x = ct * d.x() + st * d.y();
+  const double e_y = -st * d.x() + ct * d.y();
+  const double e_t = wrap(theta_r_ - th);
+  in.v_preferred = v_r * std::cos(e_t) + o_.k_x * e_x;
+  in.omega_preferred = omega_r + v_r * o_.k_y * e_y + o_.k_theta * std::sin(e_t);
+}
+
+}  // namespace mmprint::kinematics
