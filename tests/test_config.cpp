@@ -111,6 +111,12 @@ TEST(Config, RobotValuesAreChecked) {
   EXPECT_NE(error_of("geometry:\n  hplat:\n").find("geometry.hplat: has no value"),
             std::string::npos);
   EXPECT_NE(error_of("motor: {rated_speed: 30}\n").find("motor.rated_speed"), std::string::npos);
+  EXPECT_EQ(error_of("control:\n  ik:\n    r_preferred: 0.4\n"),
+            "robot.yaml: error: control.ik.r_preferred: 0.4 is outside limits.r_q [0.05, 0.3]");
+  EXPECT_NE(error_of("control:\n  ik:\n    yaw_task: 2\n").find("control.ik.yaw_task"),
+            std::string::npos);
+  EXPECT_NE(error_of("control:\n  ik:\n    kp_period: 1.5\n").find("out of range"),
+            std::string::npos);
 }
 
 TEST(Config, MissingFile) {

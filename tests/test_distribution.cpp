@@ -76,7 +76,7 @@ Figures run(const std::vector<Sample>& path, const char* name) {
   const RobotModel model(c.geometry);
   const IkOptions o = IkOptions::from_config(c);
   const DlsIk ik(model, o);
-  PlatformGuide guide(model, o);
+  PlatformGuide guide(model, o, GuideOptions::from_config(c));
   Q q = Q::Zero();
   q[kRotQ] = o.rot_preferred;
   q[kRq] = o.r_preferred;

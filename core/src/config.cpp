@@ -149,6 +149,43 @@ const std::vector<Field>& schema() {
       {"control.rate_hz", 1, false, 1.0, 10000.0, false, "Hz",
        "control and trajectory sampling rate (the thesis ran the loop at 100 Hz)",
        MM_AT(c.control.rate_hz)},
+      {"control.ik.yaw_task", 1, true, 0, 1, false, "1",
+       "0: the nozzle's position is the task (its yaw is free: a round nozzle), 1: position and "
+       "yaw",
+       nullptr, [](Config& c) -> int* { return &c.control.ik.yaw_task; }},
+      {"control.ik.kp_period", 1, false, 0.0, 1.0, true, "1",
+       "K_P*T of the closed-loop IK (eq. 12): the error shrinks by (1 - K_P*T) per period",
+       MM_AT(c.control.ik.kp_period)},
+      {"control.ik.sigma_threshold", 1, false, 0.0, 10.0, true, "1",
+       "damping starts when the smallest singular value falls below this (Chiaverini 1994)",
+       MM_AT(c.control.ik.sigma_threshold)},
+      {"control.ik.damping_max", 1, false, 0.0, 10.0, false, "1",
+       "largest damping factor, reached at the singularity", MM_AT(c.control.ik.damping_max)},
+      {"control.ik.weight_v", 1, false, 0.0, 1e6, true, "1",
+       "cost of platform speed against the arm joints' (the platform is the less precise "
+       "actuator)",
+       MM_AT(c.control.ik.weight_v)},
+      {"control.ik.weight_omega", 1, false, 0.0, 1e6, true, "1", "cost of platform turning",
+       MM_AT(c.control.ik.weight_omega)},
+      {"control.ik.posture_gain", 1, false, 0.0, 100.0, false, "1/s",
+       "null-space pull towards the preferred arm posture", MM_AT(c.control.ik.posture_gain)},
+      {"control.ik.rot_preferred", 1, false, -6.3, 6.3, false, "rad",
+       "preferred revolute angle (inside limits.rot_q)", MM_AT(c.control.ik.rot_preferred)},
+      {"control.ik.r_preferred", 1, false, -2.0, 2.0, false, "m",
+       "preferred horizontal reach (inside limits.r_q)", MM_AT(c.control.ik.r_preferred)},
+      {"control.ik.leash", 1, false, 0.0, 2.0, false, "m",
+       "how far the nozzle may go before it drags the platform (smaller features are printed "
+       "by the arm alone)",
+       MM_AT(c.control.ik.leash)},
+      {"control.ik.guide_omega", 1, false, 0.0, 100.0, true, "rad/s",
+       "natural frequency of the platform's reference (critically damped)",
+       MM_AT(c.control.ik.guide_omega)},
+      {"control.ik.heading_omega", 1, false, 0.0, 100.0, true, "rad/s",
+       "natural frequency of the reference heading", MM_AT(c.control.ik.heading_omega)},
+      {"control.ik.max_turn_rate", 1, false, 0.0, 100.0, true, "rad/s",
+       "fastest turn of the reference heading", MM_AT(c.control.ik.max_turn_rate)},
+      {"control.ik.max_turn_accel", 1, false, 0.0, 1000.0, true, "rad/s^2",
+       "largest angular acceleration of the reference heading", MM_AT(c.control.ik.max_turn_accel)},
       // --- the part and its G-code ---
       {"part.origin", 3, false, -1e6, 1e6, false, "m", "where the G-code origin lands in the world",
        MM_AT(c.part.origin[0])},
@@ -392,6 +429,12 @@ void validate(const Config& c) {
   stroke("limits.rot_q", c.limits.rot_q, "rad");
   stroke("limits.z_q", c.limits.z_q, "m");
   stroke("limits.r_q", c.limits.r_q, "m");
+  const auto inside = [&](const char* key, double v, const double(&r)[2], const char* range) {
+    if (v < r[0] || v > r[1])
+      fail(key, fmt::format("{} is outside {} [{}, {}]", v, range, r[0], r[1]));
+  };
+  inside("control.ik.rot_preferred", c.control.ik.rot_preferred, c.limits.rot_q, "limits.rot_q");
+  inside("control.ik.r_preferred", c.control.ik.r_preferred, c.limits.r_q, "limits.r_q");
   if (c.motor.rated_speed > c.motor.no_load_speed)
     fail("motor.rated_speed", "exceeds motor.no_load_speed: a motor is fastest without load");
   // No joint may be asked to go faster than its motor turns at its rated speed.

@@ -29,11 +29,18 @@ double wrap_angle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 }  // namespace
 
 IkOptions IkOptions::from_config(const Config& c) {
+  const IkConfig& k = c.control.ik;
   IkOptions o;
+  o.with_yaw = k.yaw_task != 0;
   o.period = 1.0 / c.control.rate_hz;
+  o.kp_period = k.kp_period;
+  o.sigma_threshold = k.sigma_threshold;
+  o.damping_max = k.damping_max;
+  o.weights << k.weight_v, k.weight_omega, 1.0, 1.0, 1.0;
+  o.posture_gain = k.posture_gain;
+  o.rot_preferred = k.rot_preferred;
+  o.r_preferred = k.r_preferred;
   o.limits = c.limits;
-  o.rot_preferred = 0.5 * (c.limits.rot_q[0] + c.limits.rot_q[1]);
-  o.r_preferred = 0.5 * (c.limits.r_q[0] + c.limits.r_q[1]);
   return o;
 }
 

@@ -9,6 +9,17 @@ namespace {
 double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 }  // namespace
 
+GuideOptions GuideOptions::from_config(const Config& c) {
+  const IkConfig& k = c.control.ik;
+  GuideOptions o;
+  o.leash = k.leash;
+  o.position_omega = k.guide_omega;
+  o.heading_omega = k.heading_omega;
+  o.max_turn_rate = k.max_turn_rate;
+  o.max_turn_accel = k.max_turn_accel;
+  return o;
+}
+
 PlatformGuide::PlatformGuide(const RobotModel& model, const IkOptions& ik,
                              const GuideOptions& options)
     : model_(model), ik_(ik), o_(options) {

@@ -66,8 +66,29 @@ struct ArmDynamics {
   double r_com = 0.0;         // [m] centre of mass of the horizontal arm from the nozzle axis
 };
 
+// How the nozzle's motion is split between the platform and the arm (kinematics/dls_ik.hpp,
+// kinematics/platform_guide.hpp).
+struct IkConfig {
+  int yaw_task = 0;               // [1] 0: position task (3-D), 1: position and yaw (4-D)
+  double kp_period = 0.5;         // [1] K_P·T of the closed loop, in (0, 1)
+  double sigma_threshold = 0.02;  // [1] damping starts below this smallest singular value
+  double damping_max = 0.02;      // [1] the largest damping λ_max
+  double weight_v = 400.0;        // [1] cost of platform speed against arm joint speeds
+  double weight_omega = 400.0;    // [1] cost of platform turning
+  double posture_gain = 0.5;      // [1/s] pull towards the preferred arm posture
+  double rot_preferred = 0.0;     // [rad] preferred revolute joint angle
+  double r_preferred = 0.175;     // [m] preferred horizontal reach
+  double leash = 0.03;            // [m] nozzle excursion the arm alone takes before the
+                                  //     platform follows
+  double guide_omega = 1.5;       // [rad/s] natural frequency of the platform's reference
+  double heading_omega = 1.0;     // [rad/s] natural frequency of its heading
+  double max_turn_rate = 0.3;     // [rad/s] fastest turn of the reference heading
+  double max_turn_accel = 0.5;    // [rad/s²] its largest angular acceleration
+};
+
 struct ControlConfig {
   double rate_hz = 100.0;  // [Hz] control and trajectory sampling rate
+  IkConfig ik;
 };
 
 }  // namespace mmprint

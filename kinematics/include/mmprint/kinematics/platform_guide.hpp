@@ -32,6 +32,8 @@ struct GuideOptions {
   double k_x = 0.5;             // [1/s]
   double k_y = 4.0;             // [1/m²]
   double k_theta = 1.0;         // [1/s]
+
+  static GuideOptions from_config(const Config& config);  // control.ik.leash and the filters
 };
 
 class PlatformGuide {
