@@ -14,7 +14,7 @@ option(MMPRINT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MMPRINT_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(MMPRINT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 
-include(cmake/MmprintWarnings.cmake)
+include(cmake/MmprintTargets.cmake)
 
 if(MMPRINT_BUILD_FUZZ)
   # Coverage instrumentation and sanitizers for every library the fuzz targets link.

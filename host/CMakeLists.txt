@@ -1,17 +1,15 @@
 # The host library holds the commands; the executable is only main(). host/ is the one
 # folder that links everything.
-add_library(mmprint_host
+mmprint_library(host
   src/atomic_file.cpp
   src/check_command.cpp
   src/diagnostics.cpp
   src/job_stats.cpp
   src/progress.cpp
   src/signals.cpp
-  src/text.cpp)
-add_library(mmprint::host ALIAS mmprint_host)
-target_include_directories(mmprint_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mmprint_host PUBLIC mmprint::core mmprint::gcode PRIVATE fmt::fmt)
-mmprint_warnings(mmprint_host)
+  src/text.cpp
+  PUBLIC mmprint::core mmprint::gcode
+  PRIVATE fmt::fmt)
 
 add_executable(mmprint main.cpp)
 target_link_libraries(mmprint PRIVATE mmprint::host fmt::fmt CLI11::CLI11)

@@ -153,7 +153,7 @@ const std::vector<Field>& schema() {
        "0: the nozzle's position is the task (its yaw is free: a round nozzle), 1: position and "
        "yaw",
        nullptr, [](Config& c) -> int* { return &c.control.ik.yaw_task; }},
-      {"control.ik.kp_period", 1, false, 0.0, 1.0, true, "1",
+      {"control.ik.kp_period", 1, false, 0.0, 0.99, true, "1",
        "K_P*T of the closed-loop IK (eq. 12): the error shrinks by (1 - K_P*T) per period",
        MM_AT(c.control.ik.kp_period)},
       {"control.ik.sigma_threshold", 1, false, 0.0, 10.0, true, "1",
