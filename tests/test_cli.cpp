@@ -136,4 +136,10 @@ TEST(Cli, ConfigShowAndCheck) {
       << r.err;
   r = sh("check " + kCube + " --config " + bad.string());
   EXPECT_EQ(r.code, 1);
+  // The bundled example is valid, and its values are the ones shown.
+  const std::string example =
+      std::string(MMPRINT_SOURCE_DIR) + "/examples/robots/thesis_robot.yaml";
+  EXPECT_EQ(sh("config check " + example).code, 0);
+  r = sh("config show --config " + example);
+  EXPECT_NE(r.out.find("origin: [0.3, -0.275, 0.0]"), std::string::npos) << r.out;
 }
