@@ -45,18 +45,33 @@ dynamics:
   r_com: 0.0                             # [m] the horizontal arm's centre of mass, from the nozzle axis towards the column; assumed
 control:
   rate_hz: 100.0                         # [Hz] control and trajectory sampling rate (the thesis ran the loop at 100 Hz)
+  ik:
+    yaw_task: 0                          # [1] 0: the nozzle's position is the task (its yaw is free: a round nozzle), 1: position and yaw
+    kp_period: 0.5                       # [1] K_P*T of the closed-loop IK (eq. 12): the error shrinks by (1 - K_P*T) per period
+    sigma_threshold: 0.02                # [1] damping starts when the smallest singular value falls below this (Chiaverini 1994)
+    damping_max: 0.02                    # [1] largest damping factor, reached at the singularity
+    weight_v: 400.0                      # [1] cost of platform speed against the arm joints' (the platform is the less precise actuator)
+    weight_omega: 400.0                  # [1] cost of platform turning
+    posture_gain: 0.5                    # [1/s] null-space pull towards the preferred arm posture
+    rot_preferred: 0.0                   # [rad] preferred revolute angle (inside limits.rot_q)
+    r_preferred: 0.175                   # [m] preferred horizontal reach (inside limits.r_q)
+    leash: 0.03                          # [m] how far the nozzle may go before it drags the platform (smaller features are printed by the arm alone)
+    guide_omega: 1.5                     # [rad/s] natural frequency of the platform's reference (critically damped)
+    heading_omega: 1.0                   # [rad/s] natural frequency of the reference heading
+    max_turn_rate: 0.3                   # [rad/s] fastest turn of the reference heading
+    max_turn_accel: 0.5                  # [rad/s^2] largest angular acceleration of the reference heading
 part:
-  origin: [0.0, 0.0, 0.0]                # [m] where the G-code origin lands in the world
+  origin: [0.0, 0.0, 0.0]                # [m] where the G-code origin lands in the world (DESIGN.md placement)
   yaw: 0.0                               # [rad] rotation of the part about world Z
 gcode:
-  arc_tolerance: 1.0e-05                 # [m] largest sagitta of the chords that replace a G2/G3 arc
-  default_feed: 0.025                    # [m/s] feed before the file's first F word
-  extruders: 1                           # [1] number of tools, T0..T(n-1)
-  max_coordinate: 100.0                  # [m] a coordinate beyond this is refused as absurd
-  max_hotend_temperature: 300.0          # [degC] hotend targets above this are refused
-  max_bed_temperature: 130.0             # [degC] bed targets above this are refused
+  arc_tolerance: 1.0e-05                 # [m] largest sagitta of the chords that replace a G2/G3 arc; 0.01 mm as Marlin's arc tolerance
+  default_feed: 0.025                    # [m/s] feed before the file's first F word; Marlin's default, 1500 mm/min
+  extruders: 1                           # [1] number of tools, T0..T(n-1); the thesis robot has one print head
+  max_coordinate: 100.0                  # [m] a coordinate beyond this is refused as absurd; assumed: a print 100 m across is a mistake
+  max_hotend_temperature: 300.0          # [degC] hotend targets above this are refused; assumed: the limit of a PTFE-lined hotend
+  max_bed_temperature: 130.0             # [degC] bed targets above this are refused; assumed (the robot prints on the floor)
   retraction:
-    length: 0.0008                       # [m] filament pulled back by G10 (M207 S)
+    length: 0.0008                       # [m] filament pulled back by G10 (M207 S); Marlin's default
     speed: 0.035                         # [m/s] filament speed of G10 (M207 F)
     zlift: 0.0                           # [m] nozzle lift of G10, undone by G11 (M207 Z)
     unretract_extra: 0.0                 # [m] extra filament pushed by G11 (M208 S)
@@ -64,7 +79,7 @@ gcode:
     swap_length: 0.013                   # [m] filament pulled back by G10 S1 (tool swap)
 motion:
   max_velocity:
-    xy: 0.15                             # [m/s] nozzle speed in the horizontal plane; M203 X/Y are capped here
+    xy: 0.15                             # [m/s] nozzle speed in the horizontal plane; M203 X/Y are capped here; assumed, half the platform's limit
     z: 0.008                             # [m/s] nozzle vertical speed; M203 Z is capped here
     e: 0.12                              # [m/s] filament speed; M203 E is capped here
   max_acceleration:
