@@ -35,6 +35,7 @@ find_package(CLI11 REQUIRED)
 add_subdirectory(core)
 add_subdirectory(gcode)
 add_subdirectory(kinematics)
+add_subdirectory(planner)
 add_subdirectory(host)
 
 if(MMPRINT_BUILD_TESTS)

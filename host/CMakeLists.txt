@@ -9,7 +9,7 @@ mmprint_library(host
   src/signals.cpp
   src/text.cpp
   PUBLIC mmprint::core mmprint::gcode
-  PRIVATE fmt::fmt)
+  PRIVATE mmprint::planner fmt::fmt)
 
 add_executable(mmprint main.cpp)
 target_link_libraries(mmprint PRIVATE mmprint::host fmt::fmt CLI11::CLI11)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mmprint/planner/cruise.hpp"
+
 namespace mmprint::host {
 
 namespace {
@@ -27,29 +29,15 @@ void TimeEstimate::add(const Move& m, const MotionLimits& lim) { add(m, m.length
 
 void TimeEstimate::add(const Move& m, double len, const MotionLimits& lim) {
   Piece p;
+  const planner::Cruise c = planner::cruise_limits(m, len, lim);
+  p.v = c.v;
+  p.a = c.a;
   if (len > 0) {
     p.nozzle = true;
     p.length = len;
     p.dir = (m.end - m.start) / len;
-    const double xy = std::sqrt(p.dir.x() * p.dir.x() + p.dir.y() * p.dir.y());
-    const double z = std::abs(p.dir.z());
-    double v = m.feed;
-    double a = m.accel > 0 ? m.accel : lim.max_accel_xy;
-    if (xy * v > lim.max_velocity_xy) v = lim.max_velocity_xy / xy;
-    if (xy * a > lim.max_accel_xy) a = lim.max_accel_xy / xy;
-    if (z * v > lim.max_velocity_z) v = lim.max_velocity_z / z;
-    if (z * a > lim.max_accel_z) a = lim.max_accel_z / z;
-    if (m.de != 0) {
-      const double ratio = std::abs(m.de) / len;  // filament per nozzle path
-      if (ratio * v > lim.max_velocity_e) v = lim.max_velocity_e / ratio;
-      if (ratio * a > lim.max_accel_e) a = lim.max_accel_e / ratio;
-    }
-    p.v = v;
-    p.a = a;
   } else {
     p.length = std::abs(m.de);
-    p.v = std::min(m.feed, lim.max_velocity_e);
-    p.a = std::min(m.accel > 0 ? m.accel : lim.max_accel_e, lim.max_accel_e);
   }
   if (p.length <= 0 || p.v <= 0) return;
 

@@ -1,0 +1,4 @@
+mmprint_library(planner
+  src/cruise.cpp
+  src/lookahead.cpp
+  PUBLIC mmprint::core Eigen3::Eigen)

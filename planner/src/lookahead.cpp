@@ -1,0 +1,110 @@
+#include "mmprint/planner/lookahead.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "mmprint/planner/cruise.hpp"
+
+namespace mmprint::planner {
+
+namespace {
+constexpr std::size_t kReplanEvery = 16;  // moves pushed between passes while nothing is final
+}
+
+Lookahead::Lookahead(std::size_t capacity)
+    : queue_(std::max<std::size_t>(capacity, 2)), back_(queue_.size()) {}
+
+void Lookahead::set_limits(const MotionLimits& limits) { limits_ = limits; }
+
+void Lookahead::push(const Move& m) {
+  PlannedMove p;
+  p.move = m;
+  const double len = m.length();
+  p.length = len > 0 ? len : std::abs(m.de);
+  if (p.length <= 0) return;
+  if (len > 0) p.direction = (m.end - m.start) / len;
+  const Cruise c = cruise_limits(m, len, limits_);
+  p.v_max = c.v;
+  p.accel = c.a;
+  if (!(p.v_max > 0) || !(p.accel > 0)) return;  // a limit of zero: nothing can move it
+
+  // The junction with the move before it (queued, or the last one released).
+  const PlannedMove* prev =
+      count_ > 0 ? &at(count_ - 1) : (have_released_ ? &last_released_ : nullptr);
+  double v2 = 0;
+  if (prev != nullptr && len > 0 && prev->direction.squaredNorm() > 0) {
+    const double cos_theta = -prev->direction.dot(p.direction);
+    const double vmax2 = std::min(p.v_max * p.v_max, prev->v_max * prev->v_max);
+    if (cos_theta < -0.999999) {
+      v2 = vmax2;  // straight on
+    } else if (cos_theta < 0.999999) {
+      const double sin_half = std::sqrt(0.5 * (1 - cos_theta));
+      const double tan_half = sin_half / std::sqrt(0.5 * (1 + cos_theta));
+      const double a = std::min(p.accel, prev->accel);
+      const double jd = limits_.junction_deviation;
+      v2 = std::min({a * jd * sin_half / (1 - sin_half), 0.5 * p.length * tan_half * p.accel,
+                     0.5 * prev->length * tan_half * prev->accel, vmax2});
+    }  // else a reversal: stop
+  }
+  p.junction_v2 = v2;
+
+  if (count_ == queue_.size())  // a full queue always has a final move to pop first
+    throw std::logic_error("planner::Lookahead::push: pop() the final moves first");
+  at(count_) = p;
+  ++count_;
+  flushed_ = false;
+  if (++pushed_since_plan_ >= kReplanEvery || count_ == queue_.size()) plan();
+}
+
+void Lookahead::flush() {
+  flushed_ = true;
+  plan();
+}
+
+void Lookahead::plan() {
+  pushed_since_plan_ = 0;
+  const std::size_t n = count_;
+  if (n == 0) {
+    final_ = 0;
+    return;
+  }
+  // Backward: the fastest entry from which each move can still stop by the end of the queue.
+  std::size_t final_count = flushed_ ? n : 0;
+  double next_v2 = 0;  // entry speed² of the move after i (0: at rest after the last one)
+  std::vector<double>& back = back_;  // sized to the capacity: no allocation here
+  for (std::size_t k = n; k-- > 0;) {
+    PlannedMove& p = at(k);
+    const double reach = next_v2 + 2 * p.accel * p.length;
+    const double entry = std::min(p.junction_v2, reach);
+    back[k] = entry;
+    if (final_count == 0 && k > 0 && p.junction_v2 <= reach) final_count = k;  // capped by itself
+    next_v2 = entry;
+  }
+  // The queue full: its oldest move goes now, planned for a stop at the end.
+  if (n == queue_.size()) final_count = std::max<std::size_t>(final_count, 1);
+  // Forward: from the speed the last released move left at, as fast as each move allows.
+  double v2 = std::min(back[0], have_released_ ? last_exit_v2_ : 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    PlannedMove& p = at(k);
+    p.v_entry = std::sqrt(v2);
+    const double next = k + 1 < n ? back[k + 1] : 0.0;
+    v2 = std::min(v2 + 2 * p.accel * p.length, next);
+    p.v_exit = std::sqrt(v2);
+  }
+  final_ = final_count;
+}
+
+bool Lookahead::pop(PlannedMove& out) {
+  if (final_ == 0) return false;
+  out = at(0);
+  head_ = (head_ + 1) % queue_.size();
+  --count_;
+  --final_;
+  last_released_ = out;
+  have_released_ = true;
+  last_exit_v2_ = out.v_exit * out.v_exit;
+  return true;
+}
+
+}  // namespace mmprint::planner
