@@ -22,3 +22,6 @@ if(orocos_kdl_FOUND)
 else()
   message(WARNING "orocos KDL not found: bench_kinematics is not built (apt-get install liborocos-kdl-dev)")
 endif()
+
+add_executable(read_gcode read_gcode.cpp)
+target_link_libraries(read_gcode PRIVATE mmprint::gcode fmt::fmt)

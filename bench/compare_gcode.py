@@ -48,9 +48,10 @@ def main():
     a = ap.parse_args()
     mmprint = os.path.join(a.build, 'mmprint')
     gen = os.path.join(a.build, 'bench', 'gen_gcode')
+    reader = os.path.join(a.build, 'bench', 'read_gcode')
     global PEAK_RSS
     PEAK_RSS = os.path.join(a.build, 'bench', 'peak_rss')
-    for exe in (mmprint, gen, PEAK_RSS):
+    for exe in (mmprint, gen, reader, PEAK_RSS):
         if not os.access(exe, os.X_OK):
             sys.exit(f'{exe} not found: build first (cmake -DMMPRINT_BUILD_BENCH=ON)')
     peer_dir = os.path.join(HERE, 'peer')
@@ -66,6 +67,8 @@ def main():
         size_mb = os.path.getsize(job) / 1e6
 
         ours = min(run_measured([mmprint, 'check', '-q', job])[0] for _ in range(a.runs))
+        # The front end alone, as a process: the work gcode-toolpath's loadFromFile does.
+        front = min(run_measured([reader, job])[0] for _ in range(a.runs))
         peer_runs, peer_walls = [], []
         for _ in range(a.runs):
             t0 = time.perf_counter()
@@ -78,12 +81,15 @@ def main():
         print(f'## G-code front end: {lines:,} lines, {size_mb:.1f} MB (bench/gen_gcode)\n')
         print('| program | time [s] | lines/s | vs gcode-toolpath |')
         print('|---|---|---|---|')
-        print(f'| mmprint check (end to end, process start to exit) | {ours:.3f} | {lines / ours / 1e6:.2f} M | {peer / ours:.1f}x |')
+        print(f'| mmprint front end alone (bench/read_gcode, process start to exit) | {front:.3f} | {lines / front / 1e6:.2f} M | {peer / front:.1f}x |')
+        print(f'| mmprint check (whole command with its report, process start to exit) | {ours:.3f} | {lines / ours / 1e6:.2f} M | {peer / ours:.1f}x |')
         node = subprocess.run(["node", "--version"], capture_output=True, text=True).stdout.strip()
         print(f'| gcode-toolpath 2.2.0, its loadFromFile alone (node {node}) | {peer:.3f} | {lines / peer / 1e6:.3f} M | 1.0x |')
         print(f'| gcode-toolpath 2.2.0, end to end (node start to exit) | {peer_wall:.3f} | {lines / peer_wall / 1e6:.3f} M | {peer / peer_wall:.2f}x |')
-        print(f'\nmmprint check end to end is {peer / ours:.1f}x the peer\'s loadFromFile alone and '
-              f'{peer_wall / ours:.1f}x the peer end to end (best of {a.runs} runs each).')
+        print(f'\nThe same work (parse + interpret) side by side: mmprint as a whole process is '
+              f'{peer / front:.1f}x the peer\'s loadFromFile alone ({peer_wall / front:.1f}x the peer '
+              f'end to end); the whole `mmprint check` with its report {peer / ours:.1f}x '
+              f'(best of {a.runs} runs each).')
 
         print('\n## Peak resident memory of `mmprint check`\n')
         print('| file | lines | wall [s] | lines/s | peak RSS [MiB] |')
