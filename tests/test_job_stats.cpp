@@ -4,19 +4,13 @@
 
 #include "mmprint/core/config.hpp"
 #include "mmprint/host/job_stats.hpp"
+#include "testing.hpp"
 
 using namespace mmprint;
 using mmprint::host::TimeEstimate;
 
 namespace {
-Move straight(Eigen::Vector3d a, Eigen::Vector3d b, double feed, double accel) {
-  Move m;
-  m.start = a;
-  m.end = b;
-  m.feed = feed;
-  m.accel = accel;
-  return m;
-}
+using mmprint::testing::straight_move;
 MotionLimits roomy() {
   MotionLimits l = Config::default_motion_limits();
   l.max_velocity_xy = 10;
@@ -28,24 +22,24 @@ MotionLimits roomy() {
 TEST(TimeEstimate, OneMoveIsATrapezoid) {
   // 100 mm at 50 mm/s with 1 m/s²: 50 ms ramps of 1.25 mm each, 97.5 mm cruising.
   TimeEstimate t;
-  t.add(straight({0, 0, 0}, {0.1, 0, 0}, 0.05, 1.0), roomy());
+  t.add(straight_move({0, 0, 0}, {0.1, 0, 0}, 0.05, 1.0), roomy());
   t.finish();
   EXPECT_NEAR(t.estimate(), 0.05 + 0.0975 / 0.05 + 0.05, 1e-12);
   EXPECT_NEAR(t.upper(), t.estimate(), 1e-12);
   EXPECT_NEAR(t.lower(), 0.1 / 0.05, 1e-12);
   // Too short to reach the feed: a triangle, 2·√(d/a).
   TimeEstimate s;
-  s.add(straight({0, 0, 0}, {0.001, 0, 0}, 0.05, 1.0), roomy());
+  s.add(straight_move({0, 0, 0}, {0.001, 0, 0}, 0.05, 1.0), roomy());
   s.finish();
   EXPECT_NEAR(s.estimate(), 2 * std::sqrt(0.001 / 1.0), 1e-12);
 }
 
 TEST(TimeEstimate, CollinearMovesDoNotStop) {
   TimeEstimate one, two;
-  one.add(straight({0, 0, 0}, {0.1, 0, 0}, 0.05, 1.0), roomy());
+  one.add(straight_move({0, 0, 0}, {0.1, 0, 0}, 0.05, 1.0), roomy());
   one.finish();
-  two.add(straight({0, 0, 0}, {0.05, 0, 0}, 0.05, 1.0), roomy());
-  two.add(straight({0.05, 0, 0}, {0.1, 0, 0}, 0.05, 1.0), roomy());
+  two.add(straight_move({0, 0, 0}, {0.05, 0, 0}, 0.05, 1.0), roomy());
+  two.add(straight_move({0.05, 0, 0}, {0.1, 0, 0}, 0.05, 1.0), roomy());
   two.finish();
   EXPECT_NEAR(two.estimate(), one.estimate(), 1e-9);
   EXPECT_GT(two.upper(), two.estimate() + 0.04);  // the bound stops between them
@@ -53,8 +47,8 @@ TEST(TimeEstimate, CollinearMovesDoNotStop) {
 
 TEST(TimeEstimate, ReversalStops) {
   TimeEstimate t;
-  t.add(straight({0, 0, 0}, {0.1, 0, 0}, 0.05, 1.0), roomy());
-  t.add(straight({0.1, 0, 0}, {0, 0, 0}, 0.05, 1.0), roomy());
+  t.add(straight_move({0, 0, 0}, {0.1, 0, 0}, 0.05, 1.0), roomy());
+  t.add(straight_move({0.1, 0, 0}, {0, 0, 0}, 0.05, 1.0), roomy());
   t.finish();
   EXPECT_NEAR(t.estimate(), t.upper(), 1e-12);
 }
@@ -63,7 +57,7 @@ TEST(TimeEstimate, SpeedCappedByTheLimits) {
   MotionLimits l = roomy();
   l.max_velocity_z = 0.005;
   TimeEstimate t;
-  t.add(straight({0, 0, 0}, {0, 0, 0.01}, 0.05, 100.0), l);
+  t.add(straight_move({0, 0, 0}, {0, 0, 0.01}, 0.05, 100.0), l);
   t.finish();
   EXPECT_NEAR(t.lower(), 0.01 / 0.005, 1e-12);
 }

@@ -9,6 +9,7 @@
 
 #include "mmprint/core/config.hpp"
 #include "mmprint/planner/lookahead.hpp"
+#include "testing.hpp"
 
 using namespace mmprint;
 using namespace mmprint::planner;
@@ -23,15 +24,7 @@ MotionLimits limits() {
   return l;
 }
 
-Move straight(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double feed = 0.1,
-              double accel = 1.0) {
-  Move m;
-  m.start = a;
-  m.end = b;
-  m.feed = feed;
-  m.accel = accel;
-  return m;
-}
+using mmprint::testing::straight_move;
 
 std::vector<PlannedMove> plan_all(const std::vector<Move>& moves, std::size_t capacity = 512,
                                   std::size_t* max_queued = nullptr) {
@@ -53,7 +46,7 @@ std::vector<PlannedMove> plan_all(const std::vector<Move>& moves, std::size_t ca
 
 TEST(Lookahead, StraightOnKeepsTheSpeed) {
   const auto out =
-      plan_all({straight({0, 0, 0}, {0.05, 0, 0}), straight({0.05, 0, 0}, {0.1, 0, 0})});
+      plan_all({straight_move({0, 0, 0}, {0.05, 0, 0}), straight_move({0.05, 0, 0}, {0.1, 0, 0})});
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0].v_entry, 0.0);
   EXPECT_NEAR(out[0].v_exit, 0.1, 1e-12);  // 50 mm at 1 m/s² reaches 0.1 m/s (needs 5 mm)
@@ -62,8 +55,8 @@ TEST(Lookahead, StraightOnKeepsTheSpeed) {
 }
 
 TEST(Lookahead, RightAngleCornerFollowsJunctionDeviation) {
-  const auto out =
-      plan_all({straight({0, 0, 0}, {0.05, 0, 0}), straight({0.05, 0, 0}, {0.05, 0.05, 0})});
+  const auto out = plan_all(
+      {straight_move({0, 0, 0}, {0.05, 0, 0}), straight_move({0.05, 0, 0}, {0.05, 0.05, 0})});
   // θ = 90°: sin(θ/2) = √½, v² = a·δ·s/(1 − s).
   const double s = std::sqrt(0.5);
   const double expected = std::sqrt(1.0 * 0.05e-3 * s / (1 - s));
@@ -73,7 +66,7 @@ TEST(Lookahead, RightAngleCornerFollowsJunctionDeviation) {
 
 TEST(Lookahead, ReversalStops) {
   const auto out =
-      plan_all({straight({0, 0, 0}, {0.05, 0, 0}), straight({0.05, 0, 0}, {0.0, 0, 0})});
+      plan_all({straight_move({0, 0, 0}, {0.05, 0, 0}), straight_move({0.05, 0, 0}, {0.0, 0, 0})});
   EXPECT_EQ(out[0].v_exit, 0.0);
   EXPECT_EQ(out[1].v_entry, 0.0);
 }
@@ -84,7 +77,7 @@ TEST(Lookahead, ShortZigZagIsCappedByTheCentripetalLimit) {
   Eigen::Vector3d p(0, 0, 0);
   for (int k = 0; k < 40; ++k) {
     const Eigen::Vector3d q = p + Eigen::Vector3d(0.45e-3, k % 2 ? 0.45e-3 : -0.45e-3, 0);
-    moves.push_back(straight(p, q));
+    moves.push_back(straight_move(p, q));
     p = q;
   }
   Lookahead la;
@@ -118,7 +111,7 @@ TEST(Lookahead, PropertiesOverSeededRandomPaths) {
       if (k % 7 == 0)
         d = moves.empty() ? d : Eigen::Vector3d(moves.back().end - moves.back().start);
       const Eigen::Vector3d q = p + len(rng) * d.normalized();
-      Move m = straight(p, q, feed(rng), 0.5 + u(rng) * 0.4);
+      Move m = straight_move(p, q, feed(rng), 0.5 + u(rng) * 0.4);
       if (k % 5 == 0) m.de = 1e-4 * len(rng);
       moves.push_back(m);
       p = q;

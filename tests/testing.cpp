@@ -125,4 +125,13 @@ std::string read_file(const std::string& path) {
   return ss.str();
 }
 
+Move straight_move(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double feed, double accel) {
+  Move m;
+  m.start = a;
+  m.end = b;
+  m.feed = feed;
+  m.accel = accel;
+  return m;
+}
+
 }  // namespace mmprint::testing

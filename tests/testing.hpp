@@ -32,4 +32,8 @@ std::string trace(const std::vector<gcode::Item>& items);
 
 std::string read_file(const std::string& path);
 
+// A straight Move from a to b [m] at `feed` [m/s] with acceleration `accel` [m/s²].
+Move straight_move(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double feed = 0.1,
+                   double accel = 1.0);
+
 }  // namespace mmprint::testing
