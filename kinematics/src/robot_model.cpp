@@ -56,14 +56,10 @@ SMatrix RobotModel::s_matrix(const Q& q) {
 }
 
 JacobianQv RobotModel::jacobian_qv(const Q& q) const {
-  const Jacobian j = jacobian(q);
+  // One formula for both: the tests check it against J·S and against finite differences.
+  Zeta x;
   JacobianQv jq;
-  // Column v: the platform moves along its heading only (eq. 6).
-  jq.col(kV) = j.col(kXq) * std::cos(q[kThetaQ]) + j.col(kYq) * std::sin(q[kThetaQ]);
-  jq.col(kOmega) = j.col(kThetaQ);
-  jq.col(kRotDot) = j.col(kRotQ);
-  jq.col(kZDot) = j.col(kZq);
-  jq.col(kRDot) = j.col(kRq);
+  task_and_jacobian_qv(q, x, jq);
   return jq;
 }
 

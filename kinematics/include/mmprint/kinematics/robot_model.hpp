@@ -41,7 +41,7 @@ class RobotModel {
   Zeta task(const Q& q) const;               // [x, y, z, yaw]
   Jacobian jacobian(const Q& q) const;       // eq. 5 from the closed form
   static SMatrix s_matrix(const Q& q);       // eq. 8
-  JacobianQv jacobian_qv(const Q& q) const;  // eq. 9, directly (no 4×6·6×5 product)
+  JacobianQv jacobian_qv(const Q& q) const;  // eq. 9 in closed form (not the J·S product)
   // task() and jacobian_qv() together, sharing their sines and cosines (the IK's hot path).
   void task_and_jacobian_qv(const Q& q, Zeta& task, JacobianQv& jqv) const;
 
