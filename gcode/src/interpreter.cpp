@@ -211,6 +211,12 @@ void Interpreter::warn(std::uint32_t column, const std::string& message, const s
     options_.on_diagnostic({Diagnostic::Severity::warning, {file_, line_, column}, message, key});
 }
 
+void Interpreter::warn_at(std::uint64_t line, std::uint32_t column, const std::string& message,
+                          const std::string& key) {
+  line_ = line;
+  warn(column, message, key);
+}
+
 void Interpreter::note(std::uint32_t column, const std::string& message, const std::string& key) {
   if (options_.on_diagnostic)
     options_.on_diagnostic({Diagnostic::Severity::note, {file_, line_, column}, message, key});

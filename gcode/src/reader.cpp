@@ -6,7 +6,7 @@ namespace mmprint::gcode {
 
 Reader::Reader(std::unique_ptr<ByteSource> source, std::string name, const Config& config,
                Options options)
-    : lines_(std::move(source), name), interp_(config, name, options), options_(options) {}
+    : lines_(std::move(source), name), interp_(config, name, std::move(options)) {}
 
 const Item* Reader::next() {
   for (;;) {
@@ -37,17 +37,9 @@ const Item* Reader::next() {
         throw InputError(e.where(),
                          "the file ends in the middle of a line (truncated?): " + e.message());
       }
-      if (options_.strict)
-        throw InputError(
-            {lines_.name(), line->number, static_cast<std::uint32_t>(line->text.size() + 1)},
-            "the file does not end with a newline: it may be truncated (an error "
-            "with --strict)");
-      if (options_.on_diagnostic)
-        options_.on_diagnostic(
-            {Diagnostic::Severity::warning,
-             {lines_.name(), line->number, static_cast<std::uint32_t>(line->text.size() + 1)},
-             "the file does not end with a newline: it may be truncated",
-             "no final newline"});
+      interp_.warn_at(line->number, static_cast<std::uint32_t>(line->text.size() + 1),
+                      "the file does not end with a newline: it may be truncated",
+                      "no final newline");
     }
   }
 }

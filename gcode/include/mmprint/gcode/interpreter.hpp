@@ -70,6 +70,10 @@ class Interpreter {
   // `last_line` is the number of the last line read.
   void finish(std::uint64_t last_line);
 
+  // A warning about line `line` found outside the interpreter (an error with --strict).
+  void warn_at(std::uint64_t line, std::uint32_t column, const std::string& message,
+               const std::string& key);
+
   bool halted() const { return halted_; }  // after M112
   const SlicerInfo& slicer_info() const { return info_; }
   const MotionLimits& limits() const { return limits_; }

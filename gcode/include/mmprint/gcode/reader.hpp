@@ -33,7 +33,6 @@ class Reader {
  private:
   LineReader lines_;
   Interpreter interp_;
-  Options options_;
   Block block_;
   LexError lex_error_;
   std::uint64_t last_line_ = 0;
