@@ -151,10 +151,7 @@ int run_check(const CheckOptions& o) {
     progress.clear();
     if (csv) csv->commit();
     print_report(reader, stats, log, reader.halted());
-  } catch (const InputError& e) {
-    fmt::print(stderr, "{}\n", e.what());
-    return kExitInput;
-  } catch (const Error& e) {
+  } catch (const Error& e) {  // bad input, or the output cannot be written
     fmt::print(stderr, "{}\n", e.what());
     return kExitInput;
   }
