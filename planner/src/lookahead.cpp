@@ -84,7 +84,8 @@ void Lookahead::plan() {
   // The queue full: its oldest move goes now, planned for a stop at the end.
   if (n == queue_.size()) final_count = std::max<std::size_t>(final_count, 1);
   // Forward: from the speed the last released move left at, as fast as each move allows.
-  double v2 = std::min(back[0], have_released_ ? last_exit_v2_ : 0.0);
+  const double left = have_released_ ? last_released_.v_exit : 0.0;
+  double v2 = std::min(back[0], left * left);
   for (std::size_t k = 0; k < n; ++k) {
     PlannedMove& p = at(k);
     p.v_entry = std::sqrt(v2);
@@ -103,7 +104,6 @@ bool Lookahead::pop(PlannedMove& out) {
   --final_;
   last_released_ = out;
   have_released_ = true;
-  last_exit_v2_ = out.v_exit * out.v_exit;
   return true;
 }
 
