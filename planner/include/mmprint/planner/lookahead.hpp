@@ -63,7 +63,6 @@ class Lookahead {
   bool flushed_ = false;   // the queue ends at rest for good (until the next push)
   std::size_t pushed_since_plan_ = 0;
   MotionLimits limits_;
-  double last_exit_v2_ = 0;  // exit speed² of the last released move
   bool have_released_ = false;
   PlannedMove last_released_;
 };
