@@ -193,6 +193,14 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
   };
   for (int iteration = 0; iteration <= kN; ++iteration) {
     const auto p = solve_with(free, fixed, iteration == 0);
+    if (iteration > 0 && (free.sum() < M || p.sigma < 1e-9)) {
+      // The variables left free cannot do the whole task: the best scaled solution found.
+      scale = best_scale;
+      free = best_free;
+      const auto q2 = solve_with(best_free, best_fixed, false);
+      eta = q2.b + scale * q2.g;
+      break;
+    }
     eta = p.b + p.g;
     bool exceeded = false;
     for (int i = 0; i < kN; ++i)
@@ -235,15 +243,6 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
     // Fix the critical variable at the bound it runs into; the others take over.
     free[critical] = 0;
     fixed[critical] = std::clamp(eta[critical], lo[critical], hi[critical]);
-    const auto check = solve_with(free, fixed, false);
-    if (free.sum() < M || check.sigma < 1e-9) {
-      // The remaining variables cannot do the whole task: the best scaled solution found.
-      scale = best_scale;
-      free = best_free;
-      const auto q2 = solve_with(best_free, best_fixed, false);
-      eta = q2.b + scale * q2.g;
-      break;
-    }
   }
   // Numerical safety: nothing leaves its bounds, ever.
   for (int i = 0; i < kN; ++i) eta[i] = std::clamp(eta[i], lo[i], hi[i]);
