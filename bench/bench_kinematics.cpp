@@ -62,6 +62,12 @@ std::vector<Q> poses() {
   return out;
 }
 
+std::vector<KDL::JntArray> kdl_poses() {
+  std::vector<KDL::JntArray> out;
+  for (const Q& q : poses()) out.push_back(to_kdl(q));
+  return out;
+}
+
 // Refuse to time anything unless KDL and mmprint compute the same nozzle position.
 [[maybe_unused]] const bool kChecked = [] {
   KDL::Chain chain = kdl_chain();
@@ -94,9 +100,7 @@ void BM_Fk_DhChain(benchmark::State& state) {
 BENCHMARK(BM_Fk_DhChain);
 
 void BM_Fk_Kdl(benchmark::State& state) {
-  const auto qs = poses();
-  std::vector<KDL::JntArray> js;
-  for (const Q& q : qs) js.push_back(to_kdl(q));
+  const auto js = kdl_poses();
   KDL::Chain chain = kdl_chain();
   KDL::ChainFkSolverPos_recursive fk(chain);
   KDL::Frame f;
@@ -116,9 +120,7 @@ void BM_Jacobian_Qv(benchmark::State& state) {
 BENCHMARK(BM_Jacobian_Qv);
 
 void BM_Jacobian_Kdl(benchmark::State& state) {
-  const auto qs = poses();
-  std::vector<KDL::JntArray> js;
-  for (const Q& q : qs) js.push_back(to_kdl(q));
+  const auto js = kdl_poses();
   KDL::Chain chain = kdl_chain();
   KDL::ChainJntToJacSolver solver(chain);
   KDL::Jacobian jac(6);
@@ -181,9 +183,7 @@ BENCHMARK(BM_IkStep_Saturating);
 
 // KDL's weighted damped least-squares velocity IK on the same chain (6-D twist, 6 joints).
 void BM_IkStep_KdlWdls(benchmark::State& state) {
-  const auto qs = poses();
-  std::vector<KDL::JntArray> js;
-  for (const Q& q : qs) js.push_back(to_kdl(q));
+  const auto js = kdl_poses();
   KDL::Chain chain = kdl_chain();
   KDL::ChainIkSolverVel_wdls solver(chain, 1e-5, 150);
   solver.setLambda(0.02);
