@@ -338,7 +338,7 @@ void Interpreter::execute(const Block& b, std::uint64_t line) {
     }
     return;
   }
-  if (!b.comment.empty()) comment(b.comment, line);
+  if (!b.comment.empty()) comment(b.comment);
   if (b.command_count > 0 || b.mask != 0) started_ = true;
   if (b.placeholders != 0) {
     for (int L = 0; L < 26; ++L)
@@ -975,8 +975,7 @@ void Interpreter::set_limits(const Block& b, const Command& c) {
   emit_limits();
 }
 
-void Interpreter::comment(std::string_view s, std::uint64_t line) {
-  (void)line;
+void Interpreter::comment(std::string_view s) {
   std::size_t i = 0;
   while (i < s.size() && s[i] == ' ') ++i;
   s.remove_prefix(i);

@@ -109,7 +109,7 @@ class Interpreter {
   void command_g(const Block& b, const Command& c);
   void command_m(const Block& b, const Command& c);
   void command_t(const Block& b, const Command& c);
-  void comment(std::string_view text, std::uint64_t line);
+  void comment(std::string_view text);  // slicer metadata of the line being executed
 
   void not_executed(const Command& c);  // a note (no effect here) or a warning (unknown)
   // The XYZ end point (native mm) of a motion command, checked against the coordinate limit.
