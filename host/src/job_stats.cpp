@@ -104,10 +104,8 @@ void JobStats::add(const Move& m) {
 }
 
 void JobStats::add(const Action& a) {
-  ++actions;
   switch (a.kind) {
     case ActionKind::dwell:
-      dwell += a.value;
       time.add_dwell(a.value);
       break;
     case ActionKind::layer_change:
@@ -118,9 +116,6 @@ void JobStats::add(const Action& a) {
         auto& t = a.heater == Heater::bed ? bed_target : hotend_target;
         t = std::max(t.value_or(0.0), a.value);
       }
-      break;
-    case ActionKind::tool_change:
-      ++tool_changes;
       break;
     case ActionKind::emergency_stop:
       emergency_stop = true;

@@ -46,7 +46,6 @@ class TimeEstimate {
 struct JobStats {
   std::array<std::uint64_t, 4> moves_by_kind{};  // indexed by MoveKind
   std::uint64_t arc_chords = 0;
-  std::uint64_t actions = 0;
   double extrude_distance = 0;    // [m]
   double travel_distance = 0;     // [m] (including retractions with motion)
   double filament_pushed = 0;     // [m] sum of positive E changes
@@ -56,9 +55,7 @@ struct JobStats {
   Eigen::Vector3d box_max = Eigen::Vector3d::Constant(-1e300);  // [m]
   int layers_tagged = 0;                                        // layer changes from slicer tags
   int layers_inferred = 0;  // layer changes found from the extrusion heights
-  double dwell = 0;         // [s]
   std::optional<double> hotend_target, bed_target;  // [°C] the highest set
-  std::uint64_t tool_changes = 0;
   bool emergency_stop = false;
   std::uint64_t emergency_line = 0;
   TimeEstimate time;
