@@ -81,6 +81,10 @@ const std::vector<Field>& schema() {
       {"platform.initial_pose", 3, false, -1e6, 1e6, false, "m, m, rad",
        "x_q, y_q, theta_q of the wheel-axis centre at the start (world frame)",
        MM_AT(c.platform.initial_pose[0])},
+      {"platform.initial_arm", 3, false, -6.3, 6.3, false, "rad, m, m",
+       "rot_q, z_q, r_q of the arm at the start (inside their strokes); assumed: the preferred "
+       "posture, the nozzle 5 mm above the floor",
+       MM_AT(c.platform.initial_arm[0])},
       {"limits.rot_q", 2, false, -6.3, 6.3, false, "rad",
        "stroke of the revolute joint; assumed: a half turn, the arm on the platform's side",
        MM_AT(c.limits.rot_q[0])},
@@ -442,6 +446,9 @@ void validate(const Config& c) {
   };
   inside("control.ik.rot_preferred", c.control.ik.rot_preferred, c.limits.rot_q, "limits.rot_q");
   inside("control.ik.r_preferred", c.control.ik.r_preferred, c.limits.r_q, "limits.r_q");
+  inside("platform.initial_arm[0]", c.platform.initial_arm[0], c.limits.rot_q, "limits.rot_q");
+  inside("platform.initial_arm[1]", c.platform.initial_arm[1], c.limits.z_q, "limits.z_q");
+  inside("platform.initial_arm[2]", c.platform.initial_arm[2], c.limits.r_q, "limits.r_q");
   if (c.motor.rated_speed > c.motor.no_load_speed)
     fail("motor.rated_speed", "exceeds motor.no_load_speed: a motor is fastest without load");
   // No joint may be asked to go faster than its motor turns at its rated speed.

@@ -20,6 +20,7 @@ struct PlatformConfig {
   double wheel_radius = 0.05;  // [m]
   double track_width = 0.25;   // [m] distance between the wheels' contact points
   Eigen::Vector3d initial_pose = Eigen::Vector3d::Zero();  // [m, m, rad] x_q, y_q, θ_q at start
+  Eigen::Vector3d initial_arm{0.0, 0.005, 0.175};          // [rad, m, m] rot_q, z_q, r_q at start
 };
 
 // η = [v, ω, rot_q', z_q', r_q'] (errata: eq. 8 holds velocities).
