@@ -77,6 +77,7 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
   VM e = (in.x_desired - x).template head<M>();
   if constexpr (M == 4) e[3] = wrap_angle(e[3]);
   out.error = e.template head<3>().norm();
+  out.position = x.template head<3>();
   const VM xdot = in.xdot_desired.template head<M>() + (o_.kp_period / T) * e;
   const JM J = jqv.template topRows<M>();
 

@@ -6,6 +6,7 @@
 namespace mmprint::kinematics {
 
 namespace {
+constexpr double kPi = 3.14159265358979323846, kHalfPi = kPi / 2;
 double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 }  // namespace
 
@@ -48,7 +49,11 @@ void PlatformGuide::update(const Q& q, const Zeta& x_d, IkInput& in) {
   c_f_ += T * c_f_dot_;
   // θ_r: the same filter on the direction c_f moves in, its rate and acceleration bounded.
   if (c_f_dot_.norm() > o_.min_speed) {
-    const double target = std::atan2(c_f_dot_.y(), c_f_dot_.x());
+    // The platform drives either way: of the direction of motion and its reverse, the
+    // heading takes the nearer, so that a path that turns back is followed in reverse gear
+    // instead of by swinging the platform (and the arm's reach with it) through half a turn.
+    double target = std::atan2(c_f_dot_.y(), c_f_dot_.x());
+    if (std::abs(wrap(target - theta_r_)) > kHalfPi) target += kPi;
     const double wh = o_.heading_omega;
     const double accel = std::clamp(wh * wh * wrap(target - theta_r_) - 2 * wh * omega_r_,
                                     -o_.max_turn_accel, o_.max_turn_accel);

@@ -68,6 +68,7 @@ struct IkResult {
   double task_scale = 1;       // SNS task scaling (1 = the whole task)
   std::uint8_t saturated = 0;  // bit i: η_i was fixed at a bound
   double error = 0;            // [m] position error |x_d − x(q)| before the step
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // [m] x(q): the nozzle before the step
 };
 
 class DlsIk {
