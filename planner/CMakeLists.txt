@@ -1,4 +1,9 @@
 mmprint_library(planner
   src/cruise.cpp
+  src/joint_caps.cpp
+  src/joint_trajectory.cpp
   src/lookahead.cpp
-  PUBLIC mmprint::core Eigen3::Eigen)
+  src/time_law.cpp
+  src/trajectory.cpp
+  PUBLIC mmprint::core Eigen3::Eigen
+  PRIVATE mmprint::kinematics fmt::fmt)

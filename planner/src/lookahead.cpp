@@ -25,8 +25,26 @@ void Lookahead::push(const Move& m) {
   if (p.length <= 0) return;
   if (len > 0) p.direction = (m.end - m.start) / len;
   const Cruise c = cruise_limits(m, len, limits_);
-  p.v_max = c.v;
-  p.accel = c.a;
+  p.v_max = p.v_cartesian = c.v;
+  double accel = c.a;
+  if (len > 0) {  // what the joints allow along this direction
+    const double xy = std::hypot(p.direction.x(), p.direction.y());
+    const double z = std::abs(p.direction.z());
+    const auto limit = [&](double& value, double cap_xy, double cap_z, CapSource s_xy,
+                           CapSource s_z, CapSource* source) {
+      if (xy * value > cap_xy) {
+        value = cap_xy / xy;
+        if (source) *source = s_xy;
+      }
+      if (z * value > cap_z) {
+        value = cap_z / z;
+        if (source) *source = s_z;
+      }
+    };
+    limit(p.v_max, caps_.v_xy, caps_.v_z, caps_.v_xy_source, caps_.v_z_source, &p.slowed_by);
+    limit(accel, caps_.a_xy, caps_.a_z, caps_.a_xy_source, caps_.a_z_source, nullptr);
+  }
+  p.accel = accel * accel_fraction_;
   if (!(p.v_max > 0) || !(p.accel > 0)) return;  // a limit of zero: nothing can move it
 
   // The junction with the move before it (queued, or the last one released).
@@ -46,6 +64,11 @@ void Lookahead::push(const Move& m) {
       v2 = std::min({a * jd * sin_half / (1 - sin_half), 0.5 * p.length * tan_half * p.accel,
                      0.5 * prev->length * tan_half * prev->accel, vmax2});
     }  // else a reversal: stop
+    // The joints turn the velocity within one control period: its jump must be within theirs.
+    const Eigen::Vector3d du = p.direction - prev->direction;
+    const double jxy = std::hypot(du.x(), du.y()), jz = std::abs(du.z());
+    if (jxy > 1e-12) v2 = std::min(v2, (caps_.jump_xy / jxy) * (caps_.jump_xy / jxy));
+    if (jz > 1e-12) v2 = std::min(v2, (caps_.jump_z / jz) * (caps_.jump_z / jz));
   }
   p.junction_v2 = v2;
 

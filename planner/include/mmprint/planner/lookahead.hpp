@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "mmprint/core/job.hpp"
+#include "mmprint/planner/joint_caps.hpp"
 
 namespace mmprint::planner {
 
@@ -29,8 +30,10 @@ struct PlannedMove {
   Move move;
   double length = 0;  // [m] of the nozzle path, or of filament for an E-only move
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();  // unit; zero for an E-only move
-  double v_max = 0;        // [m/s] cruise speed cap (feed, axis and extrusion limits)
-  double accel = 0;        // [m/s²] along the path
+  double v_max = 0;        // [m/s] cruise speed cap (feed, axis, extrusion and joint limits)
+  double accel = 0;        // [m/s²] along the path, as the passes use it (see accel_fraction)
+  double v_cartesian = 0;  // [m/s] the cap from the feed and the Cartesian limits alone
+  CapSource slowed_by = CapSource::none;  // the joint whose limit lowered v_max, if any
   double junction_v2 = 0;  // [m²/s²] cap on the entry speed² from the junction model
   double v_entry = 0;      // [m/s] planned
   double v_exit = 0;       // [m/s] planned
@@ -41,6 +44,11 @@ class Lookahead {
   explicit Lookahead(std::size_t capacity = 512);
 
   void set_limits(const MotionLimits& limits);  // applies to the moves pushed afterwards
+  // The joints' limits on the nozzle's speed, acceleration and corners (default: none).
+  void set_joint_caps(const JointCaps& caps) { caps_ = caps; }
+  // The share of each move's acceleration limit the passes plan with: 1 for a trapezoid,
+  // ½ for the S-curve of time_law.hpp, whose peak is twice its mean.
+  void set_accel_fraction(double fraction) { accel_fraction_ = fraction; }
   // Adds a move (a zero-length one is dropped). pop() every final move before the next push:
   // a full queue always has one, and push() on a full queue throws std::logic_error.
   void push(const Move& move);
@@ -63,6 +71,8 @@ class Lookahead {
   bool flushed_ = false;   // the queue ends at rest for good (until the next push)
   std::size_t pushed_since_plan_ = 0;
   MotionLimits limits_;
+  JointCaps caps_;
+  double accel_fraction_ = 1.0;
   bool have_released_ = false;
   PlannedMove last_released_;
 };
