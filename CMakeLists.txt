@@ -36,6 +36,7 @@ add_subdirectory(core)
 add_subdirectory(gcode)
 add_subdirectory(kinematics)
 add_subdirectory(planner)
+add_subdirectory(control)
 add_subdirectory(host)
 
 if(MMPRINT_BUILD_TESTS)

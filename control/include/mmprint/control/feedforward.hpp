@@ -1,0 +1,56 @@
+// The feed-forward of a whole-robot motion: a planned nozzle position each control period in,
+// the commanded generalised coordinates q_d, quasi-velocities η_d and the five β bytes out.
+//
+// Each period k: the platform guide sets the platform's preferred motion, the closed-loop IK
+// (kinematics/dls_ik.hpp) turns the nozzle's velocity over the period — the secant
+// (x_d(t_{k+1}) − x_d(t_k))/T, exact for straight motion — plus K_P times the error into η_k,
+// the motor model (motor_model.hpp) turns η_k and the arm's loads into β_k, and q_{k+1} is
+// q_k moved by η_k over one period (the exact unicycle arc).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "mmprint/control/motor_model.hpp"
+#include "mmprint/kinematics/platform_guide.hpp"
+
+namespace mmprint::control {
+
+struct FeedforwardStep {
+  kinematics::Q q;                         // at the start of the period (what the row shows)
+  Eigen::Vector3d nozzle;                  // FK(q)
+  kinematics::Eta eta;                     // commanded over the period
+  std::array<std::uint8_t, kMotors> beta;  // the bytes for η (and the loads)
+  kinematics::IkResult ik;
+  int beta_clamped = 0;  // motors whose byte hit 0 or 255
+};
+
+class Feedforward {
+ public:
+  // Starts at the configuration's initial pose and arm posture.
+  explicit Feedforward(const Config& config);
+
+  // One period: the nozzle should be at x_d now and at x_d_next one period later.
+  const FeedforwardStep& step(const Eigen::Vector3d& x_d, const Eigen::Vector3d& x_d_next);
+
+  const kinematics::Q& q() const { return q_; }  // now (after the last step)
+  Eigen::Vector3d nozzle() const { return model_.nozzle(q_); }
+  const kinematics::RobotModel& model() const { return model_; }
+  double period() const { return period_; }
+
+  static kinematics::Q initial_q(const Config& config);
+
+ private:
+  kinematics::RobotModel model_;
+  kinematics::IkOptions options_;
+  kinematics::DlsIk ik_;
+  kinematics::PlatformGuide guide_;
+  MotorModel motors_;
+  ArmDynamics dynamics_;
+  double period_;
+  kinematics::Q q_;
+  kinematics::Eta eta_ = kinematics::Eta::Zero();
+  FeedforwardStep out_{};
+};
+
+}  // namespace mmprint::control

@@ -1,0 +1,58 @@
+#include "mmprint/control/motor_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mmprint::control {
+
+MotorModel::MotorModel(const Config& c)
+    : k_s_(c.motor.voltage / c.motor.no_load_speed),
+      r_a_(c.motor.voltage / c.motor.stall_current),
+      wheel_(1.0 / c.platform.wheel_radius),
+      half_track_(0.5 * c.platform.track_width),
+      k_rot_(c.drive.worm_ratio),
+      k_z_(2 * 3.14159265358979323846 / c.drive.lead_z),
+      k_r_(2 * 3.14159265358979323846 / c.drive.lead_r) {}
+
+MotorVector MotorModel::speeds(const Eigen::Matrix<double, 5, 1>& eta) const {
+  return {wheel_ * (eta[0] - half_track_ * eta[1]), wheel_ * (eta[0] + half_track_ * eta[1]),
+          k_rot_ * eta[2], k_z_ * eta[3], k_r_ * eta[4]};
+}
+
+MotorVector MotorModel::torques(const Eigen::Vector3d& loads) const {
+  // Power is kept through an ideal reduction: τ_m·ω_m = τ·q', so τ_m = τ/K_r.
+  return {0.0, 0.0, loads[0] / k_rot_, loads[1] / k_z_, loads[2] / k_r_};
+}
+
+std::uint8_t MotorModel::beta(double volts, bool* clamped) const {
+  const double steps = std::round(volts / k_s_ / kBetaStep);
+  const double b = 128.0 + steps;
+  const bool out = !(b >= 0.0 && b <= 255.0);  // NaN counts as out of range
+  if (clamped) *clamped = out;
+  if (std::isnan(b)) return 128;
+  return static_cast<std::uint8_t>(std::clamp(b, 0.0, 255.0));
+}
+
+std::array<std::uint8_t, kMotors> MotorModel::betas(const Eigen::Matrix<double, 5, 1>& eta,
+                                                    const Eigen::Vector3d& arm,
+                                                    int* clamped) const {
+  const MotorVector w = speeds(eta), t = torques(arm);
+  std::array<std::uint8_t, kMotors> out{};
+  for (int i = 0; i < kMotors; ++i) {
+    bool c = false;
+    out[i] = beta(voltage(w[i], t[i]), &c);
+    if (c && clamped) ++*clamped;
+  }
+  return out;
+}
+
+Eigen::Vector3d arm_loads(const ArmDynamics& m, const Eigen::Vector3d& q,
+                          const Eigen::Vector3d& qd, const Eigen::Vector3d& qdd) {
+  constexpr double g = 9.81;
+  const double rho = q[2] - m.r_com;
+  return {(m.rot_inertia + m.r_inertia + m.r_mass * rho * rho) * qdd[0] +
+              2 * m.r_mass * rho * qd[2] * qd[0],
+          (m.z_mass + m.r_mass) * (qdd[1] + g), m.r_mass * (qdd[2] - rho * qd[0] * qd[0])};
+}
+
+}  // namespace mmprint::control
