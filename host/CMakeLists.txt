@@ -1,15 +1,26 @@
 # The host library holds the commands; the executable is only main(). host/ is the one
 # folder that links everything.
+# OpenCV only draws `mmprint plot`'s images: core and imgproc, no more. libpng encodes the PNG:
+# imgcodecs (like videoio and highgui) would load ~120 more libraries at every start.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(PNG REQUIRED)
 mmprint_library(host
   src/atomic_file.cpp
   src/check_command.cpp
   src/diagnostics.cpp
+  src/dry_run_command.cpp
   src/job_stats.cpp
+  src/joint_plan.cpp
+  src/plot_canvas.cpp
+  src/plot_command.cpp
   src/progress.cpp
   src/signals.cpp
   src/text.cpp
-  PUBLIC mmprint::core mmprint::gcode
-  PRIVATE mmprint::planner fmt::fmt)
+  src/trajectory_csv.cpp
+  PUBLIC mmprint::core mmprint::gcode mmprint::planner
+  PRIVATE mmprint::control fmt::fmt yaml-cpp)
+target_link_libraries(mmprint_host PRIVATE opencv_core opencv_imgproc PNG::PNG)
+target_include_directories(mmprint_host SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 add_executable(mmprint main.cpp)
 target_link_libraries(mmprint PRIVATE mmprint::host fmt::fmt CLI11::CLI11)

@@ -6,6 +6,7 @@
 #include <exception>
 
 #include "mmprint/host/commands.hpp"
+#include "mmprint/host/plot.hpp"
 
 #ifndef MMPRINT_VERSION
 #define MMPRINT_VERSION "0.0.0"
@@ -47,6 +48,28 @@ int main(int argc, char** argv) {
   check_cmd->add_flag("-q,--quiet", check.quiet, "No progress display");
   check_cmd->footer(kExitCodes);
 
+  DryRunOptions dry;
+  CLI::App* dry_cmd = app.add_subcommand(
+      "dry-run",
+      "Plan a G-code file into the whole robot's motion without moving anything: one CSV row "
+      "per control period (planned nozzle, joint positions and speeds, motor bytes)");
+  dry_cmd->add_option("file", dry.file, "G-code file ('-' reads standard input)")
+      ->required()
+      ->type_name("FILE");
+  dry_cmd
+      ->add_option("-o,--output", dry.output,
+                   "The trajectory CSV: t,line,x_d,y_d,z_d,x,y,z,x_q,y_q,theta_q,rot_q,z_q,r_q,"
+                   "v,omega,rot_dot,z_dot,r_dot,beta_left,beta_right,beta_rot,beta_z,beta_r,e "
+                   "(SI units, e in mm of filament)")
+      ->required()
+      ->type_name("OUT.csv");
+  dry_cmd->add_option("--config", dry.config, "Robot configuration (YAML) over the defaults")
+      ->type_name("F");
+  dry_cmd->add_option("--rate", dry.rate_hz, "Control rate over control.rate_hz")
+      ->type_name("HZ");
+  dry_cmd->add_flag("-q,--quiet", dry.quiet, "No progress display");
+  dry_cmd->footer(kExitCodes);
+
   CLI::App* config_cmd = app.add_subcommand("config", "Show or validate the robot configuration");
   config_cmd->require_subcommand(1);
   std::string show_file, check_file;
@@ -60,6 +83,32 @@ int main(int argc, char** argv) {
       ->type_name("F");
   config_cmd->footer(kExitCodes);
 
+  PlotOptions plot;
+  CLI::App* plot_cmd = app.add_subcommand(
+      "plot",
+      "Draw a trajectory CSV (from dry-run): the nozzle and platform paths seen from above, "
+      "the joint positions and the velocities over time against their limits");
+  plot_cmd->add_option("csv", plot.csv, "Trajectory CSV, as written by dry-run")
+      ->required()
+      ->type_name("TRAJ.csv");
+  plot_cmd->add_option("-o,--output", plot.output, "Image to write: .png or .svg")
+      ->required()
+      ->type_name("OUT.png|OUT.svg");
+  plot_cmd->add_option("--config", plot.config, "Robot configuration (YAML) over the defaults")
+      ->type_name("F");
+  plot_cmd
+      ->add_option_function<std::string>(
+          "--size",
+          [&plot](const std::string& s) {
+            if (!parse_plot_size(s, plot.width, plot.height))
+              throw CLI::ValidationError(
+                  "--size", fmt::format("'{}': expected WxH in pixels, from {}x{} to {}x{}", s,
+                                        kPlotMinWidth, kPlotMinHeight, kPlotMaxSize, kPlotMaxSize));
+          },
+          "Image size in pixels (default 1600x1200)")
+      ->type_name("WxH");
+  plot_cmd->footer(kExitCodes);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -70,8 +119,10 @@ int main(int argc, char** argv) {
   install_signal_handlers();
   try {
     if (check_cmd->parsed()) return run_check(check);
+    if (dry_cmd->parsed()) return run_dry_run(dry);
     if (show_cmd->parsed()) return run_config_show(show_file);
     if (config_check_cmd->parsed()) return run_config_check(check_file);
+    if (plot_cmd->parsed()) return run_plot(plot);
   } catch (const std::exception& e) {
     fmt::print(stderr, "mmprint: internal error: {}\n", e.what());
     return kExitInternal;

@@ -11,6 +11,7 @@ cd "$(dirname "$0")/.."
 packages=(
   cmake ninja-build g++ pkg-config   # toolchain
   libeigen3-dev libfmt-dev libyaml-cpp-dev libcli11-dev  # libraries (DESIGN.md)
+  libopencv-dev libpng-dev           # drawing (OpenCV core, imgproc) and PNG for `mmprint plot`
   libgtest-dev libbenchmark-dev      # tests and benchmarks
   liborocos-kdl-dev                  # the peer of bench/bench_kinematics
   clang-14 libfuzzer-14-dev libclang-rt-14-dev  # fuzzing (libFuzzer) and sanitizers

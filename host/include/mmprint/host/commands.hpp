@@ -1,6 +1,7 @@
 // The `mmprint` commands. Each returns the process exit code; only main() exits.
 #pragma once
 
+#include <optional>
 #include <string>
 
 namespace mmprint::host {
@@ -22,6 +23,15 @@ struct CheckOptions {
   bool quiet = false;  // no progress display
 };
 int run_check(const CheckOptions& options);
+
+struct DryRunOptions {
+  std::string file;                // G-code file, "-" = standard input
+  std::string output;              // -o: the trajectory CSV
+  std::string config;              // --config (empty: built-in defaults)
+  std::optional<double> rate_hz;   // --rate over control.rate_hz
+  bool quiet = false;              // no progress display
+};
+int run_dry_run(const DryRunOptions& options);
 
 int run_config_show(const std::string& config_file);
 int run_config_check(const std::string& config_file);

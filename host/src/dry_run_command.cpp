@@ -1,0 +1,282 @@
+// mmprint dry-run: plan a sliced part into the whole robot's trajectory, one CSV row per
+// control period, without moving anything; then say what the robot would do.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "mmprint/control/feedforward.hpp"
+#include "mmprint/core/config.hpp"
+#include "mmprint/core/error.hpp"
+#include "mmprint/core/units.hpp"
+#include "mmprint/gcode/reader.hpp"
+#include "mmprint/host/commands.hpp"
+#include "mmprint/host/dry_run.hpp"
+#include "mmprint/host/joint_plan.hpp"
+#include "mmprint/kinematics/robot_model.hpp"
+#include "mmprint/host/diagnostics.hpp"
+#include "mmprint/host/progress.hpp"
+#include "mmprint/host/text.hpp"
+#include "mmprint/host/trajectory_csv.hpp"
+#include "mmprint/planner/trajectory.hpp"
+
+namespace mmprint::host {
+
+namespace {
+
+using kinematics::IkStatus;
+
+constexpr const char* kEtaNames[5] = {"v", "omega", "rot_dot", "z_dot", "r_dot"};
+
+std::string lines_list(const std::set<std::uint64_t>& lines, std::uint64_t total) {
+  std::string s;
+  for (const auto l : lines) s += fmt::format("{}{}", s.empty() ? "" : ", ", l);
+  if (total > lines.size()) s += ", …";
+  return s;
+}
+
+void print_summary(const std::string& name, const std::string& out, const Config& c,
+                   const DryRunReport& f, const TrajectoryCsv& csv) {
+  const planner::PlannerStats& s = f.planner;
+  const double duration = f.duration;
+  fmt::print("{} → {}\n", name, out);
+  const auto row = [](const char* key, const std::string& value) {
+    fmt::print("  {:<15} {}\n", key, value);
+  };
+  row("duration", fmt::format("{} ({} rows at {:g} Hz)", format_duration(duration),
+                              format_count(csv.rows()), c.control.rate_hz));
+  row("distance", fmt::format("{:.3f} m of nozzle path in {} moves", s.distance,
+                              format_count(s.moves)));
+  row("filament", fmt::format("{:.3f} mm net, {:.3f} mm pushed", units::m_to_mm(f.e_last),
+                              units::m_to_mm(f.e_pushed)));
+  if (s.barriers > 0 || s.dwell > 0)
+    row("stops", fmt::format("{} (waits, dwells, syncs), {} dwelling", format_count(s.barriers),
+                             format_duration(s.dwell)));
+  std::string peaks;
+  for (int i = 0; i < 5; ++i)
+    peaks += fmt::format("{}{} {:.0f}% (line {})", i ? ", " : "", kEtaNames[i], 100 * f.peak[i],
+                         f.peak_line[i]);
+  row("peak speed", peaks + " of each limit");
+  const planner::JointCaps& k = f.caps;
+  if (s.slowed == 0) {
+    row("slowed", "no move: the feeds are within what the joints allow");
+  } else {
+    std::string by;
+    for (int i = 1; i < 4; ++i)
+      if (s.slowed_by[i])
+        by += fmt::format("{}{} by {}", by.empty() ? "" : ", ", format_count(s.slowed_by[i]),
+                          planner::to_string(static_cast<planner::CapSource>(i)));
+    row("slowed", fmt::format("{} of {} moves by the joints' limits ({}); the joints allow the "
+                              "nozzle {:.1f} mm/s across, {:.1f} mm/s up and down",
+                              format_count(s.slowed), format_count(s.moves), by,
+                              units::m_to_mm(k.v_xy), units::m_to_mm(k.v_z)));
+    auto worst = s.worst;
+    std::sort(worst.begin(), worst.end(), [](const auto& a, const auto& b) {
+      return a.v_max / a.v_cartesian < b.v_max / b.v_cartesian;
+    });
+    for (const auto& w : worst)
+      fmt::print("    line {}: {:.1f} → {:.1f} mm/s ({:.0f}% of the feed, {})\n", w.line,
+                 units::m_to_mm(w.v_cartesian), units::m_to_mm(w.v_max),
+                 100 * w.v_max / w.v_cartesian, planner::to_string(w.by));
+  }
+  row("tracking", fmt::format("max {:.4f} mm between the planned nozzle and FK(q) (line {})",
+                              units::m_to_mm(f.max_tracking), f.max_tracking_line));
+  if (f.degraded == 0 && f.failed == 0) {
+    row("IK", "every step exact (no limit saturated, no damping)");
+  } else {
+    row("IK", fmt::format("{} degraded steps (a limit saturated or damped near a singularity), "
+                          "{} failed; lines {}",
+                          format_count(f.degraded), format_count(f.failed),
+                          lines_list(f.degraded_lines, f.degraded + f.failed)));
+  }
+  if (f.beta_clamped > 0)
+    row("beta", fmt::format("{} bytes clamped to 0..255", format_count(f.beta_clamped)));
+}
+
+}  // namespace
+
+DryRunReport plan_to_csv(gcode::Reader& reader, TrajectoryCsv& csv, const Config& config,
+                         Progress* progress) {
+  DryRunReport f;
+  control::Feedforward robot(config);
+  planner::Planner planner(config);
+  planner.set_start(robot.nozzle());
+  planner::Sampler sampler(config.control.rate_hz);
+  sampler.set_start(robot.nozzle());
+  const QuasiLimits& v = config.limits.velocity;
+  const double limit[5] = {v.v, v.omega, v.rot_dot, v.z_dot, v.r_dot};
+
+  TrajectoryRow row;
+  planner::Sample now, next;
+  bool have_now = false;
+  const auto emit = [&](const planner::Sample& a, const planner::Sample& b) {
+    const control::FeedforwardStep& st = robot.step(a.position, b.position);
+    row.t = a.t;
+    row.line = a.line;
+    row.x_d = a.position;
+    row.x = st.nozzle;
+    row.q = st.q;
+    row.eta = st.eta;
+    row.beta = st.beta;
+    row.e_mm = units::m_to_mm(a.e);
+    csv.add(row);
+    for (int i = 0; i < 5; ++i) {
+      const double u = std::abs(st.eta[i]) / limit[i];
+      if (u > f.peak[i]) {
+        f.peak[i] = u;
+        f.peak_line[i] = a.line;
+      }
+    }
+    const double err = (st.nozzle - a.position).norm();
+    if (err > f.max_tracking) {
+      f.max_tracking = err;
+      f.max_tracking_line = a.line;
+    }
+    if (st.ik.status != IkStatus::ok) {
+      (st.ik.status == IkStatus::failed ? f.failed : f.degraded) += 1;
+      if (f.degraded_lines.size() < DryRunReport::kLinesKept) f.degraded_lines.insert(a.line);
+    }
+    f.beta_clamped += static_cast<std::uint64_t>(st.beta_clamped);
+    if (a.e > f.e_last) f.e_pushed += a.e - f.e_last;
+    f.e_last = a.e;
+  };
+  const auto run_samples = [&] {
+    planner::Segment seg;
+    while (planner.pop(seg)) sampler.push(seg);
+    while (sampler.next(next)) {
+      if (have_now) emit(now, next);
+      now = next;
+      have_now = true;
+    }
+  };
+
+  while (const gcode::Item* item = reader.next()) {
+    if (item->type == gcode::Item::Type::move)
+      planner.add(item->move);
+    else
+      planner.add(item->action);
+    run_samples();
+    if (progress) progress->update(reader.bytes_read());
+    if (interrupted()) {
+      f.interrupted = true;
+      return f;
+    }
+  }
+  planner.finish();
+  sampler.finish();
+  run_samples();
+  if (have_now) emit(now, now);  // the last row: standing at the end
+  f.duration = now.t;
+  f.rows = csv.rows();
+  f.lines = reader.lines();
+  f.planner = planner.stats();
+  f.caps = planner.joint_caps();
+  return f;
+}
+
+DryRunReport plan_joints_to_csv(planner::JointTrajectory& traj, TrajectoryCsv& csv,
+                                const Config& config) {
+  DryRunReport f;
+  const kinematics::RobotModel model(config.geometry);
+  const control::MotorModel motors(config);
+  const QuasiLimits& v = config.limits.velocity;
+  const double limit[5] = {v.v, v.omega, v.rot_dot, v.z_dot, v.r_dot};
+  const double T = 1 / config.control.rate_hz;
+  TrajectoryRow row;
+  planner::JointSample s;
+  Eigen::Vector3d rates_before = Eigen::Vector3d::Zero();
+  while (traj.next(s)) {
+    row.t = s.t;
+    row.line = s.line;
+    row.q = s.q;
+    row.x_d = row.x = model.nozzle(s.q);  // planned in joint space: the nozzle is where q puts it
+    row.eta = s.eta;
+    const Eigen::Vector3d rates(s.eta[2], s.eta[3], s.eta[4]);
+    int clamped = 0;
+    row.beta = motors.betas(s.eta,
+                            control::arm_loads(config.dynamics, Eigen::Vector3d(s.q[3], s.q[4], s.q[5]),
+                                               rates, (rates - rates_before) / T),
+                            &clamped);
+    rates_before = rates;
+    f.beta_clamped += static_cast<std::uint64_t>(clamped);
+    csv.add(row);
+    for (int i = 0; i < 5; ++i) {
+      const double u = std::abs(s.eta[i]) / limit[i];
+      if (u > f.peak[i]) {
+        f.peak[i] = u;
+        f.peak_line[i] = s.line;
+      }
+    }
+    if (interrupted()) {
+      f.interrupted = true;
+      return f;
+    }
+  }
+  f.duration = s.t;
+  f.rows = csv.rows();
+  return f;
+}
+
+int run_dry_run(const DryRunOptions& o) {
+  Config config;
+  try {
+    config = o.config.empty() ? default_config() : load_config(o.config);
+    if (o.rate_hz) {
+      if (!(*o.rate_hz >= 1 && *o.rate_hz <= 10000))
+        throw ConfigError({}, "control.rate_hz",
+                          fmt::format("--rate {:g}: must be within 1 … 10000 Hz", *o.rate_hz));
+      config.control.rate_hz = *o.rate_hz;
+    }
+  } catch (const Error& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return kExitUsage;
+  }
+  DiagnosticLog log;
+  gcode::Options options;
+  options.on_diagnostic = [&log](const gcode::Diagnostic& d) { log.add(d); };
+
+  try {
+    if (is_joint_plan_file(o.file)) {
+      planner::JointTrajectory traj = load_joint_plan(o.file, config);
+      TrajectoryCsv csv(o.output);
+      const DryRunReport r = plan_joints_to_csv(traj, csv, config);
+      if (r.interrupted) {
+        fmt::print(stderr, "{}: interrupted; no output written\n", o.file);
+        return kExitInterrupted;
+      }
+      csv.commit();
+      fmt::print("{} → {}\n", o.file, o.output);
+      fmt::print("  {:<15} {} ({} rows at {:g} Hz), {} joint-space pieces on cubic laws\n",
+                 "duration", format_duration(r.duration), format_count(r.rows),
+                 config.control.rate_hz, traj.pieces().size());
+      std::string peaks;
+      for (int i = 0; i < 5; ++i)
+        peaks += fmt::format("{}{} {:.0f}% (line {})", i ? ", " : "", kEtaNames[i],
+                             100 * r.peak[i], r.peak_line[i]);
+      fmt::print("  {:<15} {} of each limit\n", "peak speed", peaks);
+      return kExitOk;
+    }
+    gcode::Reader reader(gcode::open_source(o.file), o.file == "-" ? "<stdin>" : o.file, config,
+                         options);
+    TrajectoryCsv csv(o.output);
+    Progress progress("dry-run", reader.size(), !o.quiet && stderr_is_terminal());
+    const DryRunReport r = plan_to_csv(reader, csv, config, &progress);
+    progress.clear();
+    if (r.interrupted) {
+      fmt::print(stderr, "{}: interrupted at line {}; no output written\n", reader.name(),
+                 reader.lines());
+      return kExitInterrupted;
+    }
+    csv.commit();
+    print_summary(reader.name(), o.output, config, r, csv);
+    for (const std::string& w : log.warning_lines()) fmt::print(stderr, "{}\n", w);
+  } catch (const Error& e) {  // bad input, or the output cannot be written
+    fmt::print(stderr, "{}\n", e.what());
+    return kExitInput;
+  }
+  return kExitOk;
+}
+
+}  // namespace mmprint::host

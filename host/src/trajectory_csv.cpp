@@ -1,0 +1,136 @@
+#include "mmprint/host/trajectory_csv.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+namespace mmprint::host {
+
+namespace {
+constexpr std::size_t kBuffer = 1 << 20;  // flushed when less than a row's worth is left
+constexpr std::size_t kRowMax = 25 * 32;
+constexpr std::uint64_t kPow10[] = {1,      10,      100,      1000,      10000,
+                                    100000, 1000000, 10000000, 100000000, 1000000000};
+}  // namespace
+
+namespace {
+
+constexpr char kPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+// write_fixed for a decimals count known when compiling: its divisions become multiplications,
+// and the digits come two at a time from a table. This is most of the cost of a row.
+template <int D>
+char* fixed(char* p, double v) {
+  static_assert(D >= 1 && D <= 9);
+  constexpr std::uint64_t scale = kPow10[D];
+  const double a = v < 0 ? -v : v;
+  if (!(a < 1e9)) {  // also NaN and infinities
+    const int n = std::snprintf(p, 32, "%.17g", v);
+    return p + (n > 0 ? n : 0);
+  }
+  const auto units = static_cast<std::uint64_t>(a * static_cast<double>(scale) + 0.5);
+  if (units == 0) {  // no "-0"
+    *p++ = '0';
+    return p;
+  }
+  if (v < 0) *p++ = '-';
+  const std::uint64_t whole = units / scale;
+  std::uint64_t frac = units - whole * scale;
+  if (whole < 10)
+    *p++ = static_cast<char>('0' + whole);
+  else
+    p = std::to_chars(p, p + 20, whole).ptr;
+  if (frac == 0) return p;
+  // Trailing zeros dropped ("0.25", not "0.2500000": fewer bytes to write), then the digits
+  // written straight to the output from the right (a stack buffer read back whole stalls on
+  // store forwarding).
+  int n = D;
+  while (frac % 10 == 0) {
+    frac /= 10;
+    --n;
+  }
+  *p++ = '.';
+  char* q = p + n;
+  const char* const end = q;
+  while (q - p >= 2) {
+    q -= 2;
+    std::memcpy(q, kPairs + 2 * (frac % 100), 2);
+    frac /= 100;
+  }
+  if (q > p) *--q = static_cast<char>('0' + frac);
+  return const_cast<char*>(end);
+}
+
+}  // namespace
+
+char* write_fixed(char* p, double v, int decimals) {
+  switch (decimals) {
+    case 1: return fixed<1>(p, v);
+    case 2: return fixed<2>(p, v);
+    case 3: return fixed<3>(p, v);
+    case 4: return fixed<4>(p, v);
+    case 5: return fixed<5>(p, v);
+    case 6: return fixed<6>(p, v);
+    case 7: return fixed<7>(p, v);
+    case 8: return fixed<8>(p, v);
+    case 9: return fixed<9>(p, v);
+    default: {
+      const int n = std::snprintf(p, 32, "%.0f", v == 0 ? 0.0 : v);
+      return p + (n > 0 ? n : 0);
+    }
+  }
+}
+
+const char* TrajectoryCsv::header() {
+  return "t,line,x_d,y_d,z_d,x,y,z,x_q,y_q,theta_q,rot_q,z_q,r_q,v,omega,rot_dot,z_dot,r_dot,"
+         "beta_left,beta_right,beta_rot,beta_z,beta_r,e";
+}
+
+TrajectoryCsv::TrajectoryCsv(const std::string& path) : file_(path), buffer_(kBuffer, '\0') {
+  const std::size_t n = std::strlen(header());
+  std::memcpy(buffer_.data(), header(), n);
+  buffer_[n] = '\n';
+  used_ = n + 1;
+}
+
+void TrajectoryCsv::add(const TrajectoryRow& r) {
+  if (kBuffer - used_ < kRowMax) flush();
+  char* const start = buffer_.data() + used_;
+  char* p = start;
+  const auto num = [&p](double v) {
+    p = fixed<7>(p, v);
+    *p++ = ',';
+  };
+  num(r.t);
+  p = std::to_chars(p, p + 20, r.line).ptr;
+  *p++ = ',';
+  for (int i = 0; i < 3; ++i) num(r.x_d[i]);
+  for (int i = 0; i < 3; ++i) num(r.x[i]);
+  for (int i = 0; i < 6; ++i) num(r.q[i]);
+  for (int i = 0; i < 5; ++i) num(r.eta[i]);
+  for (const std::uint8_t b : r.beta) {
+    p = std::to_chars(p, p + 3, static_cast<unsigned>(b)).ptr;
+    *p++ = ',';
+  }
+  p = fixed<6>(p, r.e_mm);
+  *p++ = '\n';
+  used_ += static_cast<std::size_t>(p - start);
+  ++rows_;
+}
+
+void TrajectoryCsv::flush() {
+  file_.write(std::string_view(buffer_.data(), used_));
+  bytes_ += used_;
+  used_ = 0;
+}
+
+void TrajectoryCsv::commit() {
+  flush();
+  file_.commit();
+}
+
+}  // namespace mmprint::host
