@@ -32,6 +32,15 @@ mmprint_test(test_distribution test_distribution.cpp)
 target_link_libraries(test_distribution PRIVATE mmprint::kinematics)
 mmprint_test(test_dynamics test_dynamics.cpp)
 target_link_libraries(test_dynamics PRIVATE mmprint::kinematics)
+mmprint_test(test_plot test_plot.cpp)
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+target_link_libraries(test_plot PRIVATE opencv_core opencv_imgcodecs)
+mmprint_test(test_time_law test_time_law.cpp)
+target_link_libraries(test_time_law PRIVATE mmprint::planner)
+mmprint_test(test_planner test_planner.cpp)
+target_link_libraries(test_planner PRIVATE mmprint::planner mmprint::control)
+mmprint_test(test_motor_model test_motor_model.cpp)
+target_link_libraries(test_motor_model PRIVATE mmprint::control)
 mmprint_test(test_cli test_cli.cpp)
 target_compile_definitions(test_cli PRIVATE MMPRINT_BINARY="$<TARGET_FILE:mmprint>")
 add_dependencies(test_cli mmprint)
@@ -56,3 +65,33 @@ foreach(part ${_parts})
                    ${part} ${CMAKE_CURRENT_BINARY_DIR}/mmcheck_${stem}.csv)
   set_tests_properties(mmcheck_moves.${stem} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
+
+# The trajectory CSV of `mmprint dry-run` on parts from three slicers: ../shared's checker (FK,
+# tracking, path, coverage, eq. 6, limits, β, filament) and the line-by-line checker beside
+# this file. The parts of ../shared whose paths turn back on themselves get the second alone.
+set(_dryrun_parts ${CMAKE_CURRENT_SOURCE_DIR}/parts/ring_prusa_dryrun.gcode
+                  ${CMAKE_CURRENT_SOURCE_DIR}/parts/ring_slic3r_dryrun.gcode
+                  ${PROJECT_SOURCE_DIR}/../shared/parts/tube_cura.gcode)
+set(_dryrun_lines_only ${PROJECT_SOURCE_DIR}/examples/parts/cube20.gcode
+                       ${PROJECT_SOURCE_DIR}/../shared/parts/tube_prusa.gcode
+                       ${PROJECT_SOURCE_DIR}/../shared/parts/tube_slic3r.gcode)
+foreach(part ${_dryrun_parts} ${_dryrun_lines_only})
+  get_filename_component(stem ${part} NAME_WE)
+  set(mode follower)
+  if(part IN_LIST _dryrun_lines_only)
+    set(mode lines-only)
+  endif()
+  add_test(NAME mmcheck_dryrun.${stem}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mmcheck_dryrun.sh $<TARGET_FILE:mmprint> ${MMCHECK}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/check_dryrun_lines.py ${part}
+                   ${CMAKE_CURRENT_BINARY_DIR}/dryrun_${stem}.csv ${mode})
+  set_tests_properties(mmcheck_dryrun.${stem} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()
+
+# The line-by-line checker can fail: corruptions of a good CSV, each caught by its check.
+add_test(NAME check_dryrun_lines.selftest
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_dryrun_lines_selftest.py
+                 $<TARGET_FILE:mmprint> ${CMAKE_CURRENT_SOURCE_DIR}/parts/ring_slic3r_dryrun.gcode
+                 ${CMAKE_CURRENT_BINARY_DIR}/selftest)
+set_tests_properties(check_dryrun_lines.selftest PROPERTIES
+                     ENVIRONMENT "MMPRINT_SHARED=${PROJECT_SOURCE_DIR}/../shared")
