@@ -94,4 +94,5 @@ add_test(NAME check_dryrun_lines.selftest
                  $<TARGET_FILE:mmprint> ${CMAKE_CURRENT_SOURCE_DIR}/parts/ring_slic3r_dryrun.gcode
                  ${CMAKE_CURRENT_BINARY_DIR}/selftest)
 set_tests_properties(check_dryrun_lines.selftest PROPERTIES
-                     ENVIRONMENT "MMPRINT_SHARED=${PROJECT_SOURCE_DIR}/../shared")
+                     ENVIRONMENT "MMPRINT_SHARED=${PROJECT_SOURCE_DIR}/../shared"
+                     SKIP_RETURN_CODE 77)

@@ -9,6 +9,15 @@ import os, subprocess, sys
 
 mmprint, part, work = sys.argv[1:4]
 here = os.path.dirname(os.path.abspath(__file__))
+shared = os.environ.get('MMPRINT_SHARED', os.path.join(here, '..', '..', 'shared'))
+if not os.path.isfile(os.path.join(shared, 'checks', 'ref_path.py')):
+    print(f'skipped: no ref_path.py under {shared}/checks')
+    sys.exit(77)
+try:
+    import yaml  # noqa: F401
+except ImportError:
+    print('skipped: PyYAML missing')
+    sys.exit(77)
 checker = os.path.join(here, 'check_dryrun_lines.py')
 os.makedirs(work, exist_ok=True)
 good = os.path.join(work, 'selftest_good.csv')

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -49,7 +50,8 @@ const std::string kCube = std::string(MMPRINT_SOURCE_DIR) + "/examples/parts/cub
 
 TEST(Cli, HelpOnEveryCommand) {
   for (const char* c :
-       {"--help", "check --help", "config --help", "config show --help", "config check --help"}) {
+       {"--help", "check --help", "config --help", "config show --help", "config check --help",
+        "dry-run --help", "plot --help"}) {
     const Result r = sh(c);
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c << ": " << r.out;
@@ -142,4 +144,58 @@ TEST(Cli, ConfigShowAndCheck) {
   EXPECT_EQ(sh("config check " + example).code, 0);
   r = sh("config show --config " + example);
   EXPECT_NE(r.out.find("origin: [0.3, -0.275, 0.0]"), std::string::npos) << r.out;
+}
+
+TEST(Cli, DryRunWritesTheCsvAndSaysWhatItDid) {
+  const fs::path csv = temp("dry.csv");
+  const Result r = sh("dry-run -q " + std::string(MMPRINT_SOURCE_DIR) +
+                      "/tests/parts/ring_slic3r_dryrun.gcode -o " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* k : {"duration", "distance", "filament", "peak speed", "slowed", "tracking", "IK"})
+    EXPECT_NE(r.out.find(k), std::string::npos) << k << "\n" << r.out;
+  const std::string text = read_file(csv.string());
+  EXPECT_EQ(text.substr(0, text.find('\n')),
+            "t,line,x_d,y_d,z_d,x,y,z,x_q,y_q,theta_q,rot_q,z_q,r_q,v,omega,rot_dot,z_dot,r_dot,"
+            "beta_left,beta_right,beta_rot,beta_z,beta_r,e");
+  EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 40000);
+}
+
+TEST(Cli, DryRunAtAnotherRate) {
+  const fs::path csv = temp("rate.csv");
+  const Result r = sh("dry-run -q --rate 250 " + std::string(MMPRINT_SOURCE_DIR) +
+                      "/examples/thesis-trajectory.yaml -o " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string text = read_file(csv.string());
+  // 65 s at 250 Hz: 16 251 rows (both ends) and the header.
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 16252);
+  EXPECT_NE(text.find("\n0.004,"), std::string::npos);
+  EXPECT_EQ(sh("dry-run --rate 0 " + kCube + " -o " + temp("r0.csv").string()).code, 1);
+  EXPECT_FALSE(fs::exists(temp("r0.csv")));
+}
+
+TEST(Cli, DryRunOfBadGcodeLeavesNothing) {
+  const fs::path bad = temp("bad.gcode"), csv = temp("bad.csv");
+  std::ofstream(bad) << "G1 X1 F600\nG1 X2 Y3 E0.1\nG1 X1..2\n";
+  const Result r = sh("dry-run " + bad.string() + " -o " + csv.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(bad.string() + ":3:"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(csv));
+  EXPECT_EQ(sh("dry-run " + kCube).code, 1);  // -o is required
+  EXPECT_EQ(sh("dry-run /nonexistent.gcode -o " + csv.string()).code, 2);
+  EXPECT_FALSE(fs::exists(csv));
+}
+
+TEST(Cli, JointSpaceFileErrorsNameTheirPlace) {
+  const fs::path y = temp("bad.yaml"), csv = temp("j.csv");
+  std::ofstream(y) << "trajectory: joint-space\npieces:\n  - {hold: 1}\n  - {duration: 1, rot_q: 0.5}\n";
+  Result r = sh("dry-run " + y.string() + " -o " + csv.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(y.string() + ":4:"), std::string::npos) << r.err;  // too fast for rot_q
+  EXPECT_NE(r.err.find("rot_q"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(csv));
+  std::ofstream(y) << "pieces:\n  - {duration: 2, spin: 1}\n";
+  r = sh("dry-run " + y.string() + " -o " + csv.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(":2:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown key 'spin'"), std::string::npos) << r.err;
 }
