@@ -136,7 +136,7 @@ bool Planner::pop(Segment& out) {
 Sampler::Sampler(double rate_hz) : rate_(rate_hz) {}
 
 void Sampler::push(const Segment& s) {
-  segments_.emplace_back(end_, s);
+  segments_.push_back({end_, s});
   end_ += s.duration;
 }
 

@@ -15,13 +15,13 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
-#include <deque>
 #include <vector>
 
 #include "mmprint/core/config.hpp"
 #include "mmprint/core/job.hpp"
 #include "mmprint/planner/joint_caps.hpp"
 #include "mmprint/planner/lookahead.hpp"
+#include "mmprint/planner/ring_queue.hpp"
 #include "mmprint/planner/time_law.hpp"
 
 namespace mmprint::planner {
@@ -78,7 +78,7 @@ class Planner {
   Lookahead lookahead_;
   JointCaps caps_;
   double travel_feed_;
-  std::deque<Segment> ready_;
+  RingQueue<Segment> ready_;
   bool have_start_ = false, started_ = false;
   Eigen::Vector3d start_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d position_ = Eigen::Vector3d::Zero();  // end of the last move pushed
@@ -115,7 +115,7 @@ class Sampler {
   void evaluate(const Segment& s, double t0, double t, Sample& out) const;
 
   double rate_;
-  std::deque<std::pair<double, Segment>> segments_;  // with their start times
+  RingQueue<std::pair<double, Segment>> segments_;  // with their start times
   double end_ = 0;
   std::uint64_t tick_ = 0;
   bool finished_ = false, done_ = false;
