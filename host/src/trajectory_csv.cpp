@@ -23,21 +23,13 @@ constexpr char kPairs[] =
 
 // write_fixed for a decimals count known when compiling: its divisions become multiplications,
 // and the digits come two at a time from a table. This is most of the cost of a row.
+// The digits of units·10^−D, trailing zeros dropped ("0.25", not "0.2500000": fewer bytes to
+// write), written straight to the output from the right (a stack buffer read back whole would
+// stall on store forwarding); units > 0.
 template <int D>
-char* fixed(char* p, double v) {
-  static_assert(D >= 1 && D <= 9);
+char* fixed_units(char* p, std::uint64_t units, bool negative) {
   constexpr std::uint64_t scale = kPow10[D];
-  const double a = v < 0 ? -v : v;
-  if (!(a < 1e9)) {  // also NaN and infinities
-    const int n = std::snprintf(p, 32, "%.17g", v);
-    return p + (n > 0 ? n : 0);
-  }
-  const auto units = static_cast<std::uint64_t>(a * static_cast<double>(scale) + 0.5);
-  if (units == 0) {  // no "-0"
-    *p++ = '0';
-    return p;
-  }
-  if (v < 0) *p++ = '-';
+  if (negative) *p++ = '-';
   const std::uint64_t whole = units / scale;
   std::uint64_t frac = units - whole * scale;
   if (whole < 10)
@@ -45,9 +37,6 @@ char* fixed(char* p, double v) {
   else
     p = std::to_chars(p, p + 20, whole).ptr;
   if (frac == 0) return p;
-  // Trailing zeros dropped ("0.25", not "0.2500000": fewer bytes to write), then the digits
-  // written straight to the output from the right (a stack buffer read back whole stalls on
-  // store forwarding).
   int n = D;
   while (frac % 10 == 0) {
     frac /= 10;
@@ -55,14 +44,32 @@ char* fixed(char* p, double v) {
   }
   *p++ = '.';
   char* q = p + n;
-  const char* const end = q;
+  char* const end = q;
   while (q - p >= 2) {
     q -= 2;
     std::memcpy(q, kPairs + 2 * (frac % 100), 2);
     frac /= 100;
   }
   if (q > p) *--q = static_cast<char>('0' + frac);
-  return const_cast<char*>(end);
+  return end;
+}
+
+// write_fixed for a decimals count known when compiling: its divisions become multiplications,
+// and the digits come two at a time from a table.
+template <int D>
+char* fixed(char* p, double v) {
+  static_assert(D >= 1 && D <= 9);
+  const double a = v < 0 ? -v : v;
+  if (!(a < 1e9)) {  // also NaN and infinities
+    const int n = std::snprintf(p, 32, "%.17g", v);
+    return p + (n > 0 ? n : 0);
+  }
+  const auto units = static_cast<std::uint64_t>(a * static_cast<double>(kPow10[D]) + 0.5);
+  if (units == 0) {  // no "-0"
+    *p++ = '0';
+    return p;
+  }
+  return fixed_units<D>(p, units, v < 0);
 }
 
 }  // namespace
@@ -97,17 +104,48 @@ TrajectoryCsv::TrajectoryCsv(const std::string& path) : file_(path), buffer_(kBu
   used_ = n + 1;
 }
 
+template <int D>
+char* TrajectoryCsv::cached(char* p, double v, Cell& cell) {
+  const double a = v < 0 ? -v : v;
+  if (!(a < 1e9)) {
+    cell.text = nullptr;
+    return fixed<D>(p, v);
+  }
+  const auto units = static_cast<std::uint64_t>(a * static_cast<double>(kPow10[D]) + 0.5);
+  const std::int64_t key = v < 0 ? -static_cast<std::int64_t>(units) : static_cast<std::int64_t>(units);
+  if (key == cell.key && cell.text != nullptr) {
+    // The same text as in the row before: copied from there, a row back in the buffer (long
+    // stored: copying text just written would stall on store forwarding).
+    std::memcpy(p, cell.text, 24);
+    cell.text = p;
+    return p + cell.length;
+  }
+  char* const start = p;
+  if (units == 0)
+    *p++ = '0';
+  else
+    p = fixed_units<D>(p, units, v < 0);
+  cell.key = key;
+  cell.text = start;
+  cell.length = static_cast<std::uint8_t>(p - start);
+  return p;
+}
+
 void TrajectoryCsv::add(const TrajectoryRow& r) {
   if (kBuffer - used_ < kRowMax) flush();
   char* const start = buffer_.data() + used_;
   char* p = start;
-  const auto num = [&p](double v) {
-    p = fixed<7>(p, v);
-    *p++ = ',';
-  };
-  num(r.t);
+  p = fixed<7>(p, r.t);
+  *p++ = ',';
   p = std::to_chars(p, p + 20, r.line).ptr;
   *p++ = ',';
+  // Many columns repeat from row to row (a layer's z, a standing platform, a joint at rest):
+  // each keeps its last text.
+  Cell* cell = cells_.data();
+  const auto num = [&](double v) {
+    p = cached<7>(p, v, *cell++);
+    *p++ = ',';
+  };
   for (int i = 0; i < 3; ++i) num(r.x_d[i]);
   for (int i = 0; i < 3; ++i) num(r.x[i]);
   for (int i = 0; i < 6; ++i) num(r.q[i]);
@@ -116,13 +154,14 @@ void TrajectoryCsv::add(const TrajectoryRow& r) {
     p = std::to_chars(p, p + 3, static_cast<unsigned>(b)).ptr;
     *p++ = ',';
   }
-  p = fixed<6>(p, r.e_mm);
+  p = cached<6>(p, r.e_mm, *cell);
   *p++ = '\n';
   used_ += static_cast<std::size_t>(p - start);
   ++rows_;
 }
 
 void TrajectoryCsv::flush() {
+  for (Cell& c : cells_) c.text = nullptr;  // the buffer starts over
   file_.write(std::string_view(buffer_.data(), used_));
   bytes_ += used_;
   used_ = 0;

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <climits>
 #include <cstdint>
 #include <string>
 
@@ -38,7 +39,15 @@ class TrajectoryCsv {
   std::uint64_t bytes() const { return bytes_; }
 
  private:
+  struct Cell {  // a column's last value (in units of its last digit) and where its text is
+    std::int64_t key = INT64_MIN;
+    const char* text = nullptr;  // in the buffer (null after a flush)
+    std::uint8_t length = 0;
+  };
+  template <int D>
+  static char* cached(char* p, double v, Cell& cell);
   void flush();
+  std::array<Cell, 18> cells_{};
   AtomicFile file_;
   std::string buffer_;
   std::size_t used_ = 0;
