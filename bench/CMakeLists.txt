@@ -25,3 +25,7 @@ endif()
 
 add_executable(read_gcode read_gcode.cpp)
 target_link_libraries(read_gcode PRIVATE mmprint::gcode fmt::fmt)
+
+# The dry run end to end on the 200 000-move part.
+add_executable(bench_dryrun bench_dryrun.cpp)
+target_link_libraries(bench_dryrun PRIVATE mmprint_bench_support mmprint::host benchmark::benchmark)
