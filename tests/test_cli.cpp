@@ -180,6 +180,13 @@ TEST(Cli, DryRunOfBadGcodeLeavesNothing) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find(bad.string() + ":3:"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(csv));
+  std::ofstream(bad) << "G1 Z1 F600\nG1 X5 E1\nG1 Z160\nG1 X0\n";  // above the 150 mm stroke
+  const Result high = sh("dry-run " + bad.string() + " -o " + csv.string());
+  EXPECT_EQ(high.code, 2);
+  EXPECT_NE(high.err.find(bad.string() + ":3:1: error: the nozzle cannot reach z = 160.000 mm"),
+            std::string::npos)
+      << high.err;
+  EXPECT_FALSE(fs::exists(csv));
   EXPECT_EQ(sh("dry-run " + kCube).code, 1);  // -o is required
   EXPECT_EQ(sh("dry-run /nonexistent.gcode -o " + csv.string()).code, 2);
   EXPECT_FALSE(fs::exists(csv));

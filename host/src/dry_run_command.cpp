@@ -152,11 +152,25 @@ DryRunReport plan_to_csv(gcode::Reader& reader, TrajectoryCsv& csv, const Config
     }
   };
 
+  // The nozzle's vertical reach: the vertical leadscrew alone sets its height (z = z_q +
+  // hplat − ee). A move beyond it cannot be printed by any motion of the robot: refused at
+  // its line, before anything is written for it.
+  const double z_low = config.limits.z_q[0] + config.geometry.hplat - config.geometry.ee;
+  const double z_high = config.limits.z_q[1] + config.geometry.hplat - config.geometry.ee;
   while (const gcode::Item* item = reader.next()) {
-    if (item->type == gcode::Item::Type::move)
-      planner.add(item->move);
-    else
+    if (item->type == gcode::Item::Type::move) {
+      const Move& m = item->move;
+      if (m.end.z() < z_low - 1e-9 || m.end.z() > z_high + 1e-9)
+        throw InputError({reader.name(), m.line, 1},
+                         fmt::format("the nozzle cannot reach z = {:.3f} mm (world): the "
+                                     "vertical leadscrew gives {:.3f} … {:.3f} mm (limits.z_q, "
+                                     "geometry.hplat − geometry.ee, part.origin)",
+                                     units::m_to_mm(m.end.z()), units::m_to_mm(z_low),
+                                     units::m_to_mm(z_high)));
+      planner.add(m);
+    } else {
       planner.add(item->action);
+    }
     run_samples();
     if (progress) progress->update(reader.bytes_read());
     if (interrupted()) {
