@@ -4,3 +4,8 @@ foreach(target fuzz_gcode fuzz_config)
   target_link_libraries(${target} PRIVATE mmprint::gcode mmprint::core)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+
+# The joint-space trajectory files (host/joint_plan).
+add_executable(fuzz_joint_plan fuzz_joint_plan.cpp)
+target_link_libraries(fuzz_joint_plan PRIVATE mmprint::host mmprint::planner mmprint::core)
+target_link_options(fuzz_joint_plan PRIVATE -fsanitize=fuzzer)

@@ -26,6 +26,14 @@ double number(const std::string& file, const YAML::Node& n, const std::string& k
   return v;
 }
 
+// A day: a piece longer than that is a typing mistake (and a CSV of 8.6 M rows a day).
+constexpr double kMaxPiece = 86400;
+
+std::string key(const std::string& file, const YAML::Node& n) {
+  if (!n.IsScalar()) throw InputError(where(file, n), "expected a key name");
+  return n.Scalar();
+}
+
 bool has_extension(const std::string& path) {
   const auto dot = path.rfind('.');
   if (dot == std::string::npos) return false;
@@ -42,9 +50,14 @@ planner::JointTrajectory load_joint_plan(const std::string& file, const Config& 
   if (!in) throw Error(fmt::format("{}: cannot open the file", file));
   std::stringstream ss;
   ss << in.rdbuf();
+  return parse_joint_plan(ss.str(), file, c);
+}
+
+planner::JointTrajectory parse_joint_plan(const std::string& text, const std::string& file,
+                                          const Config& c) {
   YAML::Node root;
   try {
-    root = YAML::Load(ss.str());
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError({file, static_cast<std::uint64_t>(e.mark.line + 1),
                       static_cast<std::uint32_t>(e.mark.column + 1)},
@@ -52,13 +65,13 @@ planner::JointTrajectory load_joint_plan(const std::string& file, const Config& 
   }
   if (!root.IsMap()) throw InputError({file, 1, 1}, "expected a mapping with `pieces:`");
   for (const auto& kv : root) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = key(file, kv.first);
     if (k != "trajectory" && k != "start" && k != "pieces")
       throw InputError(where(file, kv.first),
                        fmt::format("unknown key '{}' (expected trajectory, start, pieces)", k));
   }
   if (root["trajectory"] && (!root["trajectory"].IsScalar() ||
-                             root["trajectory"].as<std::string>() != "joint-space"))
+                             root["trajectory"].Scalar() != "joint-space"))
     throw InputError(where(file, root["trajectory"]), "trajectory: only 'joint-space' is known");
 
   Eigen::Matrix<double, 6, 1> q;
@@ -68,7 +81,7 @@ planner::JointTrajectory load_joint_plan(const std::string& file, const Config& 
     if (!s.IsMap()) throw InputError(where(file, s), "start: expected a mapping of coordinates");
     static const char* names[6] = {"x_q", "y_q", "theta_q", "rot_q", "z_q", "r_q"};
     for (const auto& kv : s) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = key(file, kv.first);
       int i = 0;
       while (i < 6 && k != names[i]) ++i;
       if (i == 6)
@@ -77,6 +90,8 @@ planner::JointTrajectory load_joint_plan(const std::string& file, const Config& 
                                      "z_q, r_q)",
                                      k));
       q[i] = number(file, kv.second, "start." + k);
+      if (std::abs(q[i]) > 1e6)
+        throw InputError(where(file, kv.second), fmt::format("start.{}: {} is absurd", k, q[i]));
     }
     const JointLimits& L = c.limits;
     const double* strokes[3] = {L.rot_q, L.z_q, L.r_q};
@@ -98,12 +113,14 @@ planner::JointTrajectory load_joint_plan(const std::string& file, const Config& 
     p.line = where(file, n).line;
     bool has_duration = false;
     for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = key(file, kv.first);
       const double v = number(file, kv.second, k);
       if (k == "duration" || k == "hold") {
         if (has_duration)
           throw InputError(where(file, kv.first), "give either duration or hold, once");
-        if (!(v > 0)) throw InputError(where(file, kv.second), fmt::format("{}: must be above 0 s", k));
+        if (!(v > 0 && v <= kMaxPiece))
+          throw InputError(where(file, kv.second),
+                           fmt::format("{}: must be above 0 s and at most {:g} s", k, kMaxPiece));
         p.duration = v;
         has_duration = true;
       } else if (k == "forward") {

@@ -23,5 +23,8 @@ bool is_joint_plan_file(const std::string& path);
 // Reads the file against the configuration (the start pose, the rate); throws InputError
 // naming FILE:LINE:COL for anything malformed, and for a piece that would pass a limit.
 planner::JointTrajectory load_joint_plan(const std::string& path, const Config& config);
+// The same from the file's text (`name` for the messages).
+planner::JointTrajectory parse_joint_plan(const std::string& text, const std::string& name,
+                                          const Config& config);
 
 }  // namespace mmprint::host
