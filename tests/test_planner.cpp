@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mmprint/control/feedforward.hpp"
+#include "mmprint/host/joint_plan.hpp"
 #include "mmprint/planner/trajectory.hpp"
 #include "testing.hpp"
 
@@ -224,4 +225,46 @@ TEST(Feedforward, TracksASquareAndKeepsTheConstraints) {
     }
   }
   EXPECT_LT(worst, 0.01e-3);  // 10 µm
+}
+
+TEST(JointTrajectory, TheThesisExperiment) {
+  // examples/thesis-trajectory.yaml: section 3.2, every piece s(τ) = 3τ² − 2τ³.
+  const Config c = default_config();
+  JointTrajectory t = mmprint::host::load_joint_plan(
+      std::string(MMPRINT_SOURCE_DIR) + "/examples/thesis-trajectory.yaml", c);
+  EXPECT_NEAR(t.duration(), 65.0, 1e-12);
+  EXPECT_TRUE(t.check(c.limits).empty());
+  const auto q = [&](double s) { return t.at(s); };
+  // Half-way through the platform's 10 cm (t = 5 … 15 s): 5 cm, heading unchanged.
+  EXPECT_NEAR(q(10)[0], 0.05, 1e-12);
+  EXPECT_NEAR(q(15)[0], 0.10, 1e-12);
+  // The revolute joint at a quarter of its way out (τ = ¼: s = 5/32) and back at 35 s.
+  EXPECT_NEAR(q(15 + 2.5)[3], 0.25 * 5.0 / 32, 1e-12);
+  EXPECT_NEAR(q(25)[3], 0.25, 1e-12);
+  EXPECT_NEAR(q(35)[3], 0.0, 1e-12);
+  // The turn: 10° about the wheel-axis centre, which stays put.
+  EXPECT_NEAR(q(45)[2], 0.1745, 1e-12);
+  EXPECT_NEAR(q(45)[0], 0.10, 1e-12);
+  // Both prismatic joints 2 cm out at 55 s, back at 60 s; still until 65 s.
+  EXPECT_NEAR(q(55)[4] - q(45)[4], 0.02, 1e-12);
+  EXPECT_NEAR(q(55)[5] - q(45)[5], 0.02, 1e-12);
+  EXPECT_NEAR((q(65) - q(60)).norm(), 0, 1e-15);
+  EXPECT_NEAR(q(60)[5], q(0)[5], 1e-12);
+  // Sampled: η is the secant of q (q_{k+1} = q_k + η_k·T for the arm), and the speeds peak at
+  // 1.5·Δ/T in the middle of each piece: 15 mm/s for the platform's 10 cm in 10 s.
+  JointSample s, prev;
+  double vmax = 0;
+  int rows = 0;
+  bool first = true;
+  while (t.next(s)) {
+    if (!first) {
+      for (int k = 3; k < 6; ++k) EXPECT_NEAR(prev.q[k] + prev.eta[k - 1] * 0.01, s.q[k], 1e-12);
+    }
+    vmax = std::max(vmax, std::abs(s.eta[0]));
+    prev = s;
+    first = false;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 6501);
+  EXPECT_NEAR(vmax, 0.015, 1e-5);
 }
