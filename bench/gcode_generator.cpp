@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iterator>
 
@@ -83,11 +84,15 @@ void generate_part(std::string& out, std::uint64_t moves) {
   line("G1 X110 Y100 Z5 F6000");
   std::uint64_t n = 0;
   double z = 0;
+  // More perimeters a layer for a larger job, so that it stays within 80 mm of height (the
+  // arm's vertical stroke is 150 mm): 3 up to 20 rings of 10 … 1.45 mm radius.
+  const int loops = static_cast<int>(
+      std::clamp<std::uint64_t>((moves + 400 * 200 - 1) / (400 * 200), 3, 20));
   for (int layer = 0; n < moves; ++layer) {
     z += 0.2;
     line(";LAYER_CHANGE");
     line("G1 Z{:.3f} F720", z);
-    for (int loop = 0; loop < 3 && n < moves; ++loop) {
+    for (int loop = 0; loop < loops && n < moves; ++loop) {
       const double r = 10.0 - 0.45 * loop;
       const int chords = static_cast<int>(std::ceil(2 * kPi * r / 0.3));
       const double e = 2 * r * std::sin(kPi / chords) * 0.0333;  // 0.45 mm line, 0.2 mm layer
