@@ -16,6 +16,10 @@ option(MMPRINT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitize
 
 include(cmake/MmprintTargets.cmake)
 
+# Nothing here reads errno after a math call: without it, sqrt and friends compile to single
+# instructions instead of a call guarded for the error case (IEEE semantics are unchanged).
+add_compile_options(-fno-math-errno)
+
 if(MMPRINT_BUILD_FUZZ)
   # Coverage instrumentation and sanitizers for every library the fuzz targets link.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
