@@ -24,7 +24,8 @@ double smallest_eigenvalue(const Eigen::Matrix<double, M, M>& a) {
   }
 }
 
-double wrap_angle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+// Into [−π, π]: the IEEE remainder is exact.
+double wrap_angle(double a) { return std::remainder(a, 2 * 3.14159265358979323846); }
 
 }  // namespace
 

@@ -7,7 +7,8 @@ namespace mmprint::kinematics {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846, kHalfPi = kPi / 2;
-double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+// Into [−π, π]: the IEEE remainder is exact (no sines and an arctangent to do it).
+double wrap(double a) { return std::remainder(a, 2 * kPi); }
 }  // namespace
 
 GuideOptions GuideOptions::from_config(const Config& c) {
