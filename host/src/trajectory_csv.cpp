@@ -21,37 +21,33 @@ constexpr char kPairs[] =
     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
 
-// write_fixed for a decimals count known when compiling: its divisions become multiplications,
-// and the digits come two at a time from a table. This is most of the cost of a row.
-// The digits of units·10^−D, trailing zeros dropped ("0.25", not "0.2500000": fewer bytes to
-// write), written straight to the output from the right (a stack buffer read back whole would
-// stall on store forwarding); units > 0.
+// The digits of units·10^−D (units > 0), trailing zeros dropped ("0.25", not "0.2500000":
+// fewer bytes to write): the fraction in 32-bit arithmetic, two digits at a time from a
+// table, written straight to the output (a stack buffer read back whole would stall on store
+// forwarding).
 template <int D>
 char* fixed_units(char* p, std::uint64_t units, bool negative) {
   constexpr std::uint64_t scale = kPow10[D];
   if (negative) *p++ = '-';
   const std::uint64_t whole = units / scale;
-  std::uint64_t frac = units - whole * scale;
+  auto frac = static_cast<std::uint32_t>(units - whole * scale);
   if (whole < 10)
     *p++ = static_cast<char>('0' + whole);
   else
     p = std::to_chars(p, p + 20, whole).ptr;
   if (frac == 0) return p;
-  int n = D;
-  while (frac % 10 == 0) {
-    frac /= 10;
-    --n;
-  }
   *p++ = '.';
-  char* q = p + n;
-  char* const end = q;
-  while (q - p >= 2) {
-    q -= 2;
-    std::memcpy(q, kPairs + 2 * (frac % 100), 2);
-    frac /= 100;
+  int i = 0;
+  std::uint32_t div = static_cast<std::uint32_t>(scale / 100);
+  for (; i + 2 <= D; i += 2) {
+    const std::uint32_t pair = frac / div;
+    frac -= pair * div;
+    div /= 100;
+    std::memcpy(p + i, kPairs + 2 * pair, 2);
   }
-  if (q > p) *--q = static_cast<char>('0' + frac);
-  return end;
+  if (i < D) p[i++] = static_cast<char>('0' + frac);
+  while (p[i - 1] == '0') --i;
+  return p + i;
 }
 
 // write_fixed for a decimals count known when compiling: its divisions become multiplications,
