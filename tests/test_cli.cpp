@@ -73,6 +73,8 @@ TEST(Cli, CheckABundledPart) {
   EXPECT_NE(r.out.find("PrusaSlicer"), std::string::npos);
   EXPECT_NE(r.out.find("layers"), std::string::npos);
   EXPECT_NE(r.out.find("print time"), std::string::npos);
+  EXPECT_NE(r.out.find("on this robot (planned as dry-run plans it"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("for a Cartesian printer with these limits"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("warnings        none"), std::string::npos) << r.out;
 }
 

@@ -15,6 +15,7 @@
 #include "mmprint/host/job_stats.hpp"
 #include "mmprint/host/progress.hpp"
 #include "mmprint/host/text.hpp"
+#include "mmprint/planner/trajectory.hpp"
 
 namespace mmprint::host {
 
@@ -52,7 +53,7 @@ class MovesCsv {
 std::string mm(double metres) { return fmt::format("{:.3f}", units::m_to_mm(metres)); }
 
 void print_report(const gcode::Reader& reader, const JobStats& s, const DiagnosticLog& log,
-                  bool halted) {
+                  bool halted, double planned) {
   const gcode::SlicerInfo& info = reader.interpreter().slicer_info();
   std::string title = reader.name();
   if (!info.generator.empty()) title += " — " + info.generator;
@@ -86,13 +87,18 @@ void print_report(const gcode::Reader& reader, const JobStats& s, const Diagnost
   row("layers", fmt::format("{} (from the {})", s.layers(),
                             s.layers_tagged > 0 ? "slicer's layer tags" : "extrusion heights"));
   std::string time = fmt::format(
-      "≈ {} (from {} at the programmed feeds to {} stopping after "
-      "every move)",
+      "{} on this robot (planned as dry-run plans it: S-curves, the joints' limits, stops at "
+      "waits)",
+      format_duration(planned));
+  row("print time", time);
+  std::string cartesian = fmt::format(
+      "≈ {} for a Cartesian printer with these limits (from {} at the programmed feeds to {} "
+      "stopping after every move)",
       format_duration(s.time.estimate()), format_duration(s.time.lower()),
       format_duration(s.time.upper()));
   if (info.estimated_time)
-    time += fmt::format("; the slicer says {}", format_duration(*info.estimated_time));
-  row("print time", time);
+    cartesian += fmt::format("; the slicer says {}", format_duration(*info.estimated_time));
+  row("", cartesian);
   std::string heat;
   if (s.hotend_target) heat += fmt::format("hotend {:g} °C", *s.hotend_target);
   if (s.bed_target) heat += fmt::format("{}bed {:g} °C", heat.empty() ? "" : ", ", *s.bed_target);
@@ -132,13 +138,23 @@ int run_check(const CheckOptions& o) {
                          options);
     if (!o.moves_csv.empty()) csv = std::make_unique<MovesCsv>(o.moves_csv);
     Progress progress("check", reader.size(), !o.quiet && stderr_is_terminal());
+    // The print time as the dry-run would plan it: the sum of the timeline's segments.
+    planner::Planner planner(config);
+    double planned = 0;
+    const auto time_segments = [&] {
+      planner::Segment seg;
+      while (planner.pop(seg)) planned += seg.duration;
+    };
     while (const gcode::Item* item = reader.next()) {
       if (item->type == gcode::Item::Type::move) {
         stats.add(item->move);
+        planner.add(item->move);
         if (csv) csv->add(item->move);
       } else {
         stats.add(item->action);
+        planner.add(item->action);
       }
+      time_segments();
       progress.update(reader.bytes_read());
       if (interrupted()) {
         progress.clear();
@@ -148,9 +164,11 @@ int run_check(const CheckOptions& o) {
       }
     }
     stats.time.finish();
+    planner.finish();
+    time_segments();
     progress.clear();
     if (csv) csv->commit();
-    print_report(reader, stats, log, reader.halted());
+    print_report(reader, stats, log, reader.halted(), planned);
   } catch (const Error& e) {  // bad input, or the output cannot be written
     fmt::print(stderr, "{}\n", e.what());
     return kExitInput;
