@@ -13,6 +13,7 @@ mmprint_library(host
   src/joint_plan.cpp
   src/plot_canvas.cpp
   src/plot_command.cpp
+  src/plot_launcher.cpp
   src/progress.cpp
   src/signals.cpp
   src/text.cpp
@@ -26,4 +27,13 @@ add_executable(mmprint main.cpp)
 target_link_libraries(mmprint PRIVATE mmprint::host fmt::fmt CLI11::CLI11)
 target_compile_definitions(mmprint PRIVATE MMPRINT_VERSION="${PROJECT_VERSION}")
 set_target_properties(mmprint PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# mmprint never calls the drawing code (plot runs in mmprint-plot): --as-needed keeps OpenCV's
+# libraries out of its start-up.
+target_link_options(mmprint PRIVATE -Wl,--as-needed)
 mmprint_warnings(mmprint)
+
+add_executable(mmprint-plot plot_main.cpp)
+target_link_libraries(mmprint-plot PRIVATE mmprint::host fmt::fmt)
+set_target_properties(mmprint-plot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+mmprint_warnings(mmprint-plot)
+add_dependencies(mmprint mmprint-plot)  # built together: `mmprint plot` runs it

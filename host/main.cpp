@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
     if (dry_cmd->parsed()) return run_dry_run(dry);
     if (show_cmd->parsed()) return run_config_show(show_file);
     if (config_check_cmd->parsed()) return run_config_check(check_file);
-    if (plot_cmd->parsed()) return run_plot(plot);
+    if (plot_cmd->parsed()) return launch_plot(plot);
   } catch (const std::exception& e) {
     fmt::print(stderr, "mmprint: internal error: {}\n", e.what());
     return kExitInternal;

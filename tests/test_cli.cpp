@@ -208,3 +208,20 @@ TEST(Cli, JointSpaceFileErrorsNameTheirPlace) {
   EXPECT_NE(r.err.find(":2:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("unknown key 'spin'"), std::string::npos) << r.err;
 }
+
+TEST(Cli, PlotRunsItsOwnExecutable) {
+  // `mmprint plot` hands over to mmprint-plot (OpenCV stays out of every other command).
+  const fs::path csv = temp("plot.csv"), png = temp("plot.png"), bad = temp("plotbad.csv");
+  ASSERT_EQ(sh("dry-run -q " + std::string(MMPRINT_SOURCE_DIR) +
+               "/examples/thesis-trajectory.yaml -o " + csv.string())
+                .code,
+            0);
+  Result r = sh("plot " + csv.string() + " -o " + png.string() + " --size 800x600");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(read_file(png.string()).substr(1, 3), "PNG");
+  std::ofstream(bad) << "t,line\n0,1\n";
+  r = sh("plot " + bad.string() + " -o " + temp("bad.png").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("missing column"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(temp("bad.png")));
+}

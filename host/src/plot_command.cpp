@@ -1133,22 +1133,6 @@ void draw(Canvas& c, const std::string& path, const Scan& scan,
 
 }  // namespace
 
-bool parse_plot_size(std::string_view text, int& width, int& height) {
-  const std::size_t x = text.find_first_of("xX");
-  if (x == text.npos) return false;
-  int w = 0, h = 0;
-  const std::string_view a = text.substr(0, x), b = text.substr(x + 1);
-  const auto ra = std::from_chars(a.data(), a.data() + a.size(), w);
-  const auto rb = std::from_chars(b.data(), b.data() + b.size(), h);
-  if (ra.ec != std::errc() || ra.ptr != a.data() + a.size() || rb.ec != std::errc() ||
-      rb.ptr != b.data() + b.size())
-    return false;
-  if (w < kPlotMinWidth || h < kPlotMinHeight || w > kPlotMaxSize || h > kPlotMaxSize) return false;
-  width = w;
-  height = h;
-  return true;
-}
-
 int run_plot(const PlotOptions& o) {
   const std::optional<plot::Format> format = plot::format_of(o.output);
   if (!format) {

@@ -21,6 +21,10 @@ struct PlotOptions {
 // cannot be written), kExitInterrupted.
 int run_plot(const PlotOptions& options);
 
+// `mmprint plot`: replaces the process with mmprint-plot (beside mmprint), which calls
+// run_plot(); returns only if that cannot be run (kExitInternal, with the reason on stderr).
+int launch_plot(const PlotOptions& options);
+
 // Parses "WxH" (e.g. "1600x1200") into width and height within the sizes run_plot accepts;
 // false, and nothing changed, when it is not that.
 bool parse_plot_size(std::string_view text, int& width, int& height);

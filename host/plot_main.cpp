@@ -1,0 +1,30 @@
+// mmprint-plot CSV OUTPUT CONFIG WIDTH HEIGHT: the drawing half of `mmprint plot`, run by
+// mmprint after it has parsed the command line (see src/plot_launcher.cpp). CONFIG may be "".
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <exception>
+
+#include "mmprint/host/commands.hpp"
+#include "mmprint/host/plot.hpp"
+
+int main(int argc, char** argv) {
+  using namespace mmprint::host;
+  if (argc != 6) {
+    fmt::print(stderr, "mmprint-plot is run by `mmprint plot`; see `mmprint plot --help`\n");
+    return kExitUsage;
+  }
+  PlotOptions o;
+  o.csv = argv[1];
+  o.output = argv[2];
+  o.config = argv[3];
+  o.width = std::atoi(argv[4]);
+  o.height = std::atoi(argv[5]);
+  install_signal_handlers();
+  try {
+    return run_plot(o);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "mmprint: internal error: {}\n", e.what());
+    return kExitInternal;
+  }
+}
