@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
@@ -150,6 +151,37 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
   // The posture velocity the free variables start from, already inside this period's bounds:
   // the task is then met by the least (weighted) change from it.
   const Eta posture = eta_null.cwiseMax(lo).cwiseMin(hi);
+
+  // The common case first — every variable free, far from a singularity, nothing past a
+  // bound: η = posture + D·jwᵀ·A⁻¹·(ẋ − J·posture), the same as the first pass below with
+  // scale 1 and λ = 0, with A⁻¹ (3×3 or 4×4) from its cofactors, one product instead of a
+  // factorisation and two solves. Anything else goes through the full algorithm.
+  if (!conflict) {
+    const JM jw = J * w_inv_sqrt.asDiagonal();
+    const AM a = jw * jw.transpose();
+    const double tr = a.trace();
+    const double eps = o_.sigma_threshold;
+    if (tr > 0) {
+      const double k = (M - 1) / tr;
+      const double bound = a.determinant() * (M == 3 ? k * k : k * k * k);
+      if (bound >= eps * eps) {
+        const VM y = a.inverse() * (xdot - J * posture);
+        const Eta eta = posture + w_inv_sqrt.cwiseProduct(jw.transpose() * y);
+        bool inside = eta.allFinite();
+        for (int i = 0; i < kN && inside; ++i)
+          inside = eta[i] >= lo[i] - 1e-12 && eta[i] <= hi[i] + 1e-12;
+        if (inside) {
+          out.eta = eta.cwiseMax(lo).cwiseMin(hi);
+          out.sigma_min = std::sqrt(bound);
+          out.damping = 0;
+          out.task_scale = 1;
+          out.saturated = 0;
+          out.status = IkStatus::ok;
+          return out.status;
+        }
+      }
+    }
+  }
 
   // Saturation in the Null Space (Flacco, De Luca & Khatib 2012, Algorithm 1), with the
   // weighted, damped inverse in place of the pseudo-inverse.
