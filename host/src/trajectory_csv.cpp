@@ -21,6 +21,19 @@ constexpr char kPairs[] =
     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
 
+// Exactly N digits of v < 10^N, two at a time; every divisor a constant (a multiplication).
+template <int N>
+inline void put_digits(char* p, std::uint32_t v) {
+  if constexpr (N == 1) {
+    p[0] = static_cast<char>('0' + v);
+  } else if constexpr (N >= 2) {
+    constexpr auto low = static_cast<std::uint32_t>(kPow10[N - 2]);
+    const std::uint32_t pair = v / low;
+    std::memcpy(p, kPairs + 2 * pair, 2);
+    put_digits<N - 2>(p + 2, v - pair * low);
+  }
+}
+
 // The digits of units·10^−D (units > 0), trailing zeros dropped ("0.25", not "0.2500000":
 // fewer bytes to write): the fraction in 32-bit arithmetic, two digits at a time from a
 // table, written straight to the output (a stack buffer read back whole would stall on store
@@ -37,15 +50,8 @@ char* fixed_units(char* p, std::uint64_t units, bool negative) {
     p = std::to_chars(p, p + 20, whole).ptr;
   if (frac == 0) return p;
   *p++ = '.';
-  int i = 0;
-  std::uint32_t div = static_cast<std::uint32_t>(scale / 100);
-  for (; i + 2 <= D; i += 2) {
-    const std::uint32_t pair = frac / div;
-    frac -= pair * div;
-    div /= 100;
-    std::memcpy(p + i, kPairs + 2 * pair, 2);
-  }
-  if (i < D) p[i++] = static_cast<char>('0' + frac);
+  put_digits<D>(p, frac);
+  int i = D;
   while (p[i - 1] == '0') --i;
   return p + i;
 }
