@@ -12,7 +12,8 @@ MotorModel::MotorModel(const Config& c)
       half_track_(0.5 * c.platform.track_width),
       k_rot_(c.drive.worm_ratio),
       k_z_(2 * 3.14159265358979323846 / c.drive.lead_z),
-      k_r_(2 * 3.14159265358979323846 / c.drive.lead_r) {}
+      k_r_(2 * 3.14159265358979323846 / c.drive.lead_r),
+      steps_per_volt_(1.0 / (k_s_ * kBetaStep)) {}
 
 MotorVector MotorModel::speeds(const Eigen::Matrix<double, 5, 1>& eta) const {
   return {wheel_ * (eta[0] - half_track_ * eta[1]), wheel_ * (eta[0] + half_track_ * eta[1]),
@@ -25,12 +26,14 @@ MotorVector MotorModel::torques(const Eigen::Vector3d& loads) const {
 }
 
 std::uint8_t MotorModel::beta(double volts, bool* clamped) const {
-  const double steps = std::round(volts / k_s_ / kBetaStep);
-  const double b = 128.0 + steps;
-  const bool out = !(b >= 0.0 && b <= 255.0);  // NaN counts as out of range
+  const double x = volts * steps_per_volt_;  // (V/K_s)/0.16: steps of the unloaded speed
+  // Rounded half away from zero (std::round) without the library call: |x| is far below 2^52
+  // whenever the byte is in range, and out of range it is clamped anyway.
+  const bool out = !(x > -128.5 && x < 127.5);  // NaN counts as out of range
   if (clamped) *clamped = out;
-  if (std::isnan(b)) return 128;
-  return static_cast<std::uint8_t>(std::clamp(b, 0.0, 255.0));
+  if (out) return std::isnan(x) ? std::uint8_t{128} : (x < 0 ? std::uint8_t{0} : std::uint8_t{255});
+  const auto steps = static_cast<int>(x + (x < 0 ? -0.5 : 0.5));
+  return static_cast<std::uint8_t>(128 + steps);
 }
 
 std::array<std::uint8_t, kMotors> MotorModel::betas(const Eigen::Matrix<double, 5, 1>& eta,

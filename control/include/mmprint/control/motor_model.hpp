@@ -55,6 +55,7 @@ class MotorModel {
   double k_s_, r_a_;
   double wheel_, half_track_;        // 1/wheel_radius [1/m], track/2 [m]
   double k_rot_, k_z_, k_r_;         // [1], [rad/m], [rad/m]
+  double steps_per_volt_;            // [1/V] 1/(K_s·0.16 rad/s)
 };
 
 // The loads of the arm's joints for its motion (platform at rest), in closed form from the
