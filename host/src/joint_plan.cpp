@@ -139,7 +139,7 @@ planner::JointTrajectory parse_joint_plan(const std::string& text, const std::st
       }
     }
     if (!has_duration) throw InputError(where(file, n), "a piece needs a duration (or hold)");
-    if (n["hold"] && (p.forward || p.turn || p.rot || p.z || p.r))
+    if (n["hold"] && (p.forward != 0 || p.turn != 0 || p.rot != 0 || p.z != 0 || p.r != 0))
       throw InputError(where(file, n), "a hold moves nothing: use duration for a motion");
     pieces.push_back(p);
     at.push_back(where(file, n));

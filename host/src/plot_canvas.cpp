@@ -303,9 +303,9 @@ class SvgCanvas final : public Canvas {
   // A tenth of a pixel is finer than any viewer shows; "12" rather than "12.0" keeps it short.
   static std::string num(double v) {
     if (!std::isfinite(v)) v = 0;
+    if (std::abs(v) < 0.05) v = 0;  // no "-0"
     std::string s = fmt::format("{:.1f}", v);
     if (s.size() >= 2 && s.compare(s.size() - 2, 2, ".0") == 0) s.resize(s.size() - 2);
-    if (s == "-0") s = "0";
     return s;
   }
   void coordinates(std::span<const Point> points) {
