@@ -9,3 +9,8 @@ endforeach()
 add_executable(fuzz_joint_plan fuzz_joint_plan.cpp)
 target_link_libraries(fuzz_joint_plan PRIVATE mmprint::host mmprint::planner mmprint::core)
 target_link_options(fuzz_joint_plan PRIVATE -fsanitize=fuzzer)
+
+# `mmprint plot` on arbitrary CSV (host/plot_command).
+add_executable(fuzz_plot fuzz_plot.cpp)
+target_link_libraries(fuzz_plot PRIVATE mmprint::host mmprint::core)
+target_link_options(fuzz_plot PRIVATE -fsanitize=fuzzer)
