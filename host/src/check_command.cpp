@@ -118,14 +118,19 @@ void print_report(const gcode::Reader& reader, const JobStats& s, const Diagnost
 
 }  // namespace
 
-int run_check(const CheckOptions& o) {
-  Config config;
+std::optional<Config> command_config(const std::string& file) {
   try {
-    config = o.config.empty() ? default_config() : load_config(o.config);
+    return file.empty() ? default_config() : load_config(file);
   } catch (const Error& e) {
     fmt::print(stderr, "{}\n", e.what());
-    return kExitUsage;
+    return std::nullopt;
   }
+}
+
+int run_check(const CheckOptions& o) {
+  const std::optional<Config> loaded = command_config(o.config);
+  if (!loaded) return kExitUsage;
+  const Config& config = *loaded;
   DiagnosticLog log;
   gcode::Options options;
   options.strict = o.strict;

@@ -234,18 +234,17 @@ DryRunReport plan_joints_to_csv(planner::JointTrajectory& traj, TrajectoryCsv& c
 }
 
 int run_dry_run(const DryRunOptions& o) {
-  Config config;
-  try {
-    config = o.config.empty() ? default_config() : load_config(o.config);
-    if (o.rate_hz) {
-      if (!(*o.rate_hz >= 1 && *o.rate_hz <= 10000))
-        throw ConfigError({}, "control.rate_hz",
-                          fmt::format("--rate {:g}: must be within 1 … 10000 Hz", *o.rate_hz));
-      config.control.rate_hz = *o.rate_hz;
+  std::optional<Config> loaded = command_config(o.config);
+  if (!loaded) return kExitUsage;
+  Config& config = *loaded;
+  if (o.rate_hz) {
+    if (!(*o.rate_hz >= 1 && *o.rate_hz <= 10000)) {
+      fmt::print(stderr, "mmprint dry-run: error: --rate {:g}: must be within 1 … 10000 Hz (it "
+                         "stands for control.rate_hz)\n",
+                 *o.rate_hz);
+      return kExitUsage;
     }
-  } catch (const Error& e) {
-    fmt::print(stderr, "{}\n", e.what());
-    return kExitUsage;
+    config.control.rate_hz = *o.rate_hz;
   }
   DiagnosticLog log;
   gcode::Options options;

@@ -1150,14 +1150,9 @@ int run_plot(const PlotOptions& o) {
     fmt::print(stderr, "plot: error: the CSV is read twice: give a file, not standard input\n");
     return kExitUsage;
   }
-  Config config;
-  try {
-    config = o.config.empty() ? default_config() : load_config(o.config);
-  } catch (const Error& e) {
-    fmt::print(stderr, "{}\n", e.what());
-    return kExitUsage;
-  }
-  const std::array<Series, kSeries> series = series_of(config);
+  const std::optional<Config> config = command_config(o.config);
+  if (!config) return kExitUsage;
+  const std::array<Series, kSeries> series = series_of(*config);
 
   try {
     // Opened first, so that an output that cannot be written fails before a long read; only

@@ -4,6 +4,8 @@
 #include <optional>
 #include <string>
 
+#include "mmprint/core/config.hpp"
+
 namespace mmprint::host {
 
 // Exit codes shared by every command.
@@ -35,6 +37,10 @@ int run_dry_run(const DryRunOptions& options);
 
 int run_config_show(const std::string& config_file);
 int run_config_check(const std::string& config_file);
+
+// The configuration a command runs with: the file given by --config over the defaults, or the
+// defaults. On a bad file, prints its one message and returns nothing (exit with kExitUsage).
+std::optional<Config> command_config(const std::string& file);
 
 // Set by SIGINT/SIGTERM; long commands poll it and stop cleanly.
 bool interrupted();
