@@ -73,3 +73,24 @@ TEST(ArmLoads, MatchRecursiveNewtonEuler) {
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(got[i], ref[i], 1e-9) << "joint " << i << " case " << n;
   }
 }
+
+TEST(MotorModel, BytesForAMotionIncludeItsLoads) {
+  const Config c = default_config();
+  const MotorModel m(c);
+  Eigen::Matrix<double, 6, 1> q;
+  q << 0, 0, 0, 0.1, 0.05, 0.2;
+  Eigen::Matrix<double, 5, 1> eta, before;
+  eta << 0.01, 0.02, 0.1, 0.005, -0.004;
+  before << 0.01, 0.02, 0.09, 0.004, -0.003;
+  const double T = 0.01;
+  const auto b = m.betas_for_motion(q, eta, before, T);
+  const Eigen::Vector3d loads = arm_loads(c.dynamics, q.tail<3>(), eta.tail<3>(),
+                                          (eta.tail<3>() - before.tail<3>()) / T);
+  EXPECT_EQ(b, m.betas(eta, loads));
+  // Standing still, the vertical screw holds the arm: one step above stop (4.4 N on an 8 mm
+  // lead is 5.6 mN·m at the motor, R_a·τ/K_s² ≈ 0.1 rad/s, 0.6 of a step).
+  const auto still = m.betas_for_motion(q, Eigen::Matrix<double, 5, 1>::Zero(),
+                                        Eigen::Matrix<double, 5, 1>::Zero(), T);
+  EXPECT_EQ(still[kZMotor], 129);
+  EXPECT_EQ(still[kRotMotor], 128);
+}

@@ -17,7 +17,6 @@ Feedforward::Feedforward(const Config& c)
       ik_(model_, options_),
       guide_(model_, options_, GuideOptions::from_config(c)),
       motors_(c),
-      dynamics_(c.dynamics),
       period_(1.0 / c.control.rate_hz),
       q_(initial_q(c)) {
   guide_.reset(q_);
@@ -36,13 +35,8 @@ const FeedforwardStep& Feedforward::step(const Eigen::Vector3d& x_d,
   o.q = q_;
   o.nozzle = o.ik.position;  // FK(q), from the IK's own evaluation
   o.eta = o.ik.eta;
-  // The arm's loads for this period's motion: rates η, accelerations from the change of η.
-  const Eigen::Vector3d qa(q_[kRotQ], q_[kZq], q_[kRq]);
-  const Eigen::Vector3d qd(o.eta[kRotDot], o.eta[kZDot], o.eta[kRDot]);
-  const Eigen::Vector3d qdd =
-      (qd - Eigen::Vector3d(eta_[kRotDot], eta_[kZDot], eta_[kRDot])) / period_;
   o.beta_clamped = 0;
-  o.beta = motors_.betas(o.eta, arm_loads(dynamics_, qa, qd, qdd), &o.beta_clamped);
+  o.beta = motors_.betas_for_motion(q_, o.eta, eta_, period_, &o.beta_clamped);
   q_ = ik_.integrate(q_, o.eta);
   eta_ = o.eta;
   return o;

@@ -6,7 +6,8 @@
 namespace mmprint::control {
 
 MotorModel::MotorModel(const Config& c)
-    : k_s_(c.motor.voltage / c.motor.no_load_speed),
+    : dynamics_(c.dynamics),
+      k_s_(c.motor.voltage / c.motor.no_load_speed),
       r_a_(c.motor.voltage / c.motor.stall_current),
       wheel_(1.0 / c.platform.wheel_radius),
       half_track_(0.5 * c.platform.track_width),
@@ -47,6 +48,14 @@ std::array<std::uint8_t, kMotors> MotorModel::betas(const Eigen::Matrix<double, 
     if (c && clamped) ++*clamped;
   }
   return out;
+}
+
+std::array<std::uint8_t, kMotors> MotorModel::betas_for_motion(
+    const Eigen::Matrix<double, 6, 1>& q, const Eigen::Matrix<double, 5, 1>& eta,
+    const Eigen::Matrix<double, 5, 1>& eta_previous, double period, int* clamped) const {
+  const Eigen::Vector3d rates = eta.tail<3>();
+  const Eigen::Vector3d accel = (rates - eta_previous.tail<3>()) / period;
+  return betas(eta, arm_loads(dynamics_, q.tail<3>(), rates, accel), clamped);
 }
 
 Eigen::Vector3d arm_loads(const ArmDynamics& m, const Eigen::Vector3d& q,

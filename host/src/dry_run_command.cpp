@@ -200,20 +200,16 @@ DryRunReport plan_joints_to_csv(planner::JointTrajectory& traj, TrajectoryCsv& c
   const double T = 1 / config.control.rate_hz;
   TrajectoryRow row;
   planner::JointSample s;
-  Eigen::Vector3d rates_before = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 5, 1> eta_before = Eigen::Matrix<double, 5, 1>::Zero();
   while (traj.next(s)) {
     row.t = s.t;
     row.line = s.line;
     row.q = s.q;
     row.x_d = row.x = model.nozzle(s.q);  // planned in joint space: the nozzle is where q puts it
     row.eta = s.eta;
-    const Eigen::Vector3d rates(s.eta[2], s.eta[3], s.eta[4]);
     int clamped = 0;
-    row.beta = motors.betas(s.eta,
-                            control::arm_loads(config.dynamics, Eigen::Vector3d(s.q[3], s.q[4], s.q[5]),
-                                               rates, (rates - rates_before) / T),
-                            &clamped);
-    rates_before = rates;
+    row.beta = motors.betas_for_motion(s.q, s.eta, eta_before, T, &clamped);
+    eta_before = s.eta;
     f.beta_clamped += static_cast<std::uint64_t>(clamped);
     csv.add(row);
     for (int i = 0; i < 5; ++i) {

@@ -46,7 +46,6 @@ class Feedforward {
   kinematics::DlsIk ik_;
   kinematics::PlatformGuide guide_;
   MotorModel motors_;
-  ArmDynamics dynamics_;
   double period_;
   kinematics::Q q_;
   kinematics::Eta eta_ = kinematics::Eta::Zero();

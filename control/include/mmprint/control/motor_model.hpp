@@ -47,11 +47,18 @@ class MotorModel {
   std::array<std::uint8_t, kMotors> betas(const Eigen::Matrix<double, 5, 1>& eta,
                                           const Eigen::Vector3d& arm_loads,
                                           int* clamped = nullptr) const;
+  // The bytes for one period of commanded motion: η over the period from q, the arm's loads
+  // (arm_loads below) from q, η and the change from the previous period's η.
+  std::array<std::uint8_t, kMotors> betas_for_motion(const Eigen::Matrix<double, 6, 1>& q,
+                                                     const Eigen::Matrix<double, 5, 1>& eta,
+                                                     const Eigen::Matrix<double, 5, 1>& eta_previous,
+                                                     double period, int* clamped = nullptr) const;
 
   double k_s() const { return k_s_; }  // [V·s/rad]
   double r_a() const { return r_a_; }  // [Ω]
 
  private:
+  ArmDynamics dynamics_;
   double k_s_, r_a_;
   double wheel_, half_track_;        // 1/wheel_radius [1/m], track/2 [m]
   double k_rot_, k_z_, k_r_;         // [1], [rad/m], [rad/m]
