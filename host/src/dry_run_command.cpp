@@ -37,6 +37,15 @@ std::string lines_list(const std::set<std::uint64_t>& lines, std::uint64_t total
   return s;
 }
 
+// "v 28% (line 33), omega 20% (line 0), … of each limit"
+std::string peaks_text(const DryRunReport& f) {
+  std::string s;
+  for (int i = 0; i < 5; ++i)
+    s += fmt::format("{}{} {:.0f}% (line {})", i ? ", " : "", kEtaNames[i], 100 * f.peak[i],
+                     f.peak_line[i]);
+  return s + " of each limit";
+}
+
 void print_summary(const std::string& name, const std::string& out, const Config& c,
                    const DryRunReport& f, const TrajectoryCsv& csv) {
   const planner::PlannerStats& s = f.planner;
@@ -54,11 +63,7 @@ void print_summary(const std::string& name, const std::string& out, const Config
   if (s.barriers > 0 || s.dwell > 0)
     row("stops", fmt::format("{} (waits, dwells, syncs), {} dwelling", format_count(s.barriers),
                              format_duration(s.dwell)));
-  std::string peaks;
-  for (int i = 0; i < 5; ++i)
-    peaks += fmt::format("{}{} {:.0f}% (line {})", i ? ", " : "", kEtaNames[i], 100 * f.peak[i],
-                         f.peak_line[i]);
-  row("peak speed", peaks + " of each limit");
+  row("peak speed", peaks_text(f));
   const planner::JointCaps& k = f.caps;
   if (s.slowed == 0) {
     row("slowed", "no move: the feeds are within what the joints allow");
@@ -122,14 +127,8 @@ DryRunReport plan_to_csv(gcode::Reader& reader, TrajectoryCsv& csv, const Config
     row.beta = st.beta;
     row.e_mm = units::m_to_mm(a.e);
     csv.add(row);
-    for (int i = 0; i < 5; ++i) {
-      const double u = std::abs(st.eta[i]) / limit[i];
-      if (u > f.peak[i]) {
-        f.peak[i] = u;
-        f.peak_line[i] = a.line;
-      }
-    }
-    const double err = (st.nozzle - a.position).norm();
+    f.record_peaks(st.eta, a.line, limit);
+    const double err = st.ik.error;  // |x_d − FK(q)|, from the IK
     if (err > f.max_tracking) {
       f.max_tracking = err;
       f.max_tracking_line = a.line;
@@ -212,13 +211,7 @@ DryRunReport plan_joints_to_csv(planner::JointTrajectory& traj, TrajectoryCsv& c
     eta_before = s.eta;
     f.beta_clamped += static_cast<std::uint64_t>(clamped);
     csv.add(row);
-    for (int i = 0; i < 5; ++i) {
-      const double u = std::abs(s.eta[i]) / limit[i];
-      if (u > f.peak[i]) {
-        f.peak[i] = u;
-        f.peak_line[i] = s.line;
-      }
-    }
+    f.record_peaks(s.eta, s.line, limit);
     if (interrupted()) {
       f.interrupted = true;
       return f;
@@ -260,11 +253,7 @@ int run_dry_run(const DryRunOptions& o) {
       fmt::print("  {:<15} {} ({} rows at {:g} Hz), {} joint-space pieces on cubic laws\n",
                  "duration", format_duration(r.duration), format_count(r.rows),
                  config.control.rate_hz, traj.pieces().size());
-      std::string peaks;
-      for (int i = 0; i < 5; ++i)
-        peaks += fmt::format("{}{} {:.0f}% (line {})", i ? ", " : "", kEtaNames[i],
-                             100 * r.peak[i], r.peak_line[i]);
-      fmt::print("  {:<15} {} of each limit\n", "peak speed", peaks);
+      fmt::print("  {:<15} {}\n", "peak speed", peaks_text(r));
       return kExitOk;
     }
     gcode::Reader reader(gcode::open_source(o.file), o.file == "-" ? "<stdin>" : o.file, config,

@@ -2,6 +2,8 @@
 // figures of the summary (also what the benchmark drives).
 #pragma once
 
+#include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <set>
 
@@ -27,6 +29,18 @@ struct DryRunReport {
   planner::JointCaps caps;
   bool interrupted = false;  // by SIGINT/SIGTERM: the CSV is not complete
   static constexpr std::size_t kLinesKept = 8;
+
+  // Each |η_i| against its limit, keeping the largest and its line.
+  void record_peaks(const Eigen::Matrix<double, 5, 1>& eta, std::uint64_t line,
+                    const double (&limit)[5]) {
+    for (int i = 0; i < 5; ++i) {
+      const double u = std::abs(eta[i]) / limit[i];
+      if (u > peak[i]) {
+        peak[i] = u;
+        peak_line[i] = line;
+      }
+    }
+  }
 };
 
 // Reads the job to its end, writing one row per control period (not committed: the caller
