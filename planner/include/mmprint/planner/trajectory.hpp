@@ -108,8 +108,6 @@ class Sampler {
   // of the last segment, one sample at the end (at the next tick), then done().
   bool next(Sample& out);
   bool done() const { return done_; }
-  double end_time() const { return end_; }  // [s] end of the segments pushed so far
-  std::uint64_t ticks() const { return tick_; }
 
  private:
   void evaluate(const Segment& s, double t0, double t, Sample& out) const;
