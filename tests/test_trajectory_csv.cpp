@@ -1,0 +1,106 @@
+// The trajectory CSV's number writer and rows: round trips within half a unit of the last
+// digit, no "-0", no trailing zeros, and rows that repeat (the copied columns) or cross the
+// buffer's flush read back exactly like rows written afresh.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "mmprint/host/trajectory_csv.hpp"
+#include "testing.hpp"
+
+using mmprint::host::TrajectoryCsv;
+using mmprint::host::TrajectoryRow;
+using mmprint::host::write_fixed;
+
+namespace {
+std::string fixed(double v, int d) {
+  char buf[64];
+  return std::string(buf, write_fixed(buf, v, d));
+}
+}  // namespace
+
+TEST(TrajectoryCsv, FixedPointExamples) {
+  EXPECT_EQ(fixed(0.25, 7), "0.25");
+  EXPECT_EQ(fixed(-1.5, 7), "-1.5");
+  EXPECT_EQ(fixed(12, 7), "12");
+  EXPECT_EQ(fixed(-0.00000004, 7), "0");  // rounds to zero: no "-0"
+  EXPECT_EQ(fixed(-0.00000005, 7), "-0.0000001");
+  EXPECT_EQ(fixed(0.1234567, 7), "0.1234567");
+  EXPECT_EQ(fixed(123456.000001, 6), "123456.000001");
+  EXPECT_EQ(fixed(2e9, 7), "2000000000");  // beyond the fast path
+  EXPECT_EQ(fixed(std::nan(""), 7), "nan");
+}
+
+TEST(TrajectoryCsv, FixedPointRoundTrips) {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> mag(-9, 8.9);
+  for (int d = 1; d <= 9; ++d) {
+    for (int n = 0; n < 20000; ++n) {
+      const double v = (rng() & 1 ? -1 : 1) * std::pow(10.0, mag(rng));
+      const std::string s = fixed(v, d);
+      const double back = std::strtod(s.c_str(), nullptr);
+      ASSERT_LE(std::abs(back - v), 0.5 * std::pow(10.0, -d) * (1 + 1e-9) + std::abs(v) * 1e-15)
+          << v << " → " << s;
+      ASSERT_NE(s, "-0");
+      if (s.find('.') != std::string::npos) {
+        ASSERT_NE(s.back(), '0') << s;
+      }
+    }
+  }
+}
+
+TEST(TrajectoryCsv, RepeatedAndFlushedRowsReadBackExactly) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "mmprint_test_trajectory.csv";
+  std::vector<TrajectoryRow> rows;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  TrajectoryRow r;
+  for (int i = 0; i < 20000; ++i) {  // ~3 MB: the 1 MiB buffer flushes a few times
+    r.t = i * 0.01;
+    r.line = static_cast<std::uint64_t>(i / 7);
+    if (i % 3 != 0) {  // two rows in three change, the third repeats every column
+      r.x_d = Eigen::Vector3d(u(rng), u(rng), 0.0002 * (i / 1000));
+      r.x = r.x_d + Eigen::Vector3d::Constant(1e-6 * u(rng));
+      for (int k = 0; k < 6; ++k) r.q[k] = u(rng);
+      for (int k = 0; k < 5; ++k) r.eta[k] = i % 5 ? 0.0 : 0.01 * u(rng);
+      r.e_mm = 0.01 * i;
+    }
+    rows.push_back(r);
+  }
+  {
+    TrajectoryCsv csv(path.string());
+    for (const TrajectoryRow& x : rows) csv.add(x);
+    csv.commit();
+    EXPECT_EQ(csv.rows(), rows.size());
+  }
+  std::istringstream in(mmprint::testing::read_file(path.string()));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, TrajectoryCsv::header());
+  for (const TrajectoryRow& x : rows) {
+    ASSERT_TRUE(std::getline(in, line));
+    std::vector<double> f;
+    std::stringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) f.push_back(std::strtod(cell.c_str(), nullptr));
+    ASSERT_EQ(f.size(), 25u) << line;
+    const double q = 0.5e-7 * (1 + 1e-9);
+    EXPECT_NEAR(f[0], x.t, q);
+    EXPECT_EQ(f[1], static_cast<double>(x.line));
+    for (int k = 0; k < 3; ++k) ASSERT_NEAR(f[2 + k], x.x_d[k], q) << line;
+    for (int k = 0; k < 3; ++k) ASSERT_NEAR(f[5 + k], x.x[k], q) << line;
+    for (int k = 0; k < 6; ++k) ASSERT_NEAR(f[8 + k], x.q[k], q) << line;
+    for (int k = 0; k < 5; ++k) ASSERT_NEAR(f[14 + k], x.eta[k], q) << line;
+    for (int k = 0; k < 5; ++k) ASSERT_EQ(f[19 + k], 128);
+    ASSERT_NEAR(f[24], x.e_mm, 0.5e-6 * (1 + 1e-9));
+  }
+  EXPECT_FALSE(std::getline(in, line));
+  std::filesystem::remove(path);
+}
