@@ -6,10 +6,7 @@
 # check_dryrun_lines.py, which matches every row against its own G-code line. Exit 77 = skipped.
 set -eu
 mmprint=$1 checker=$2 lines=$3 part=$4 out=$5 mode=${6:-follower}
-if [ ! -f "$checker" ]; then echo "skipped: no checker at $checker"; exit 77; fi
-py=/usr/bin/python3
-[ -x "$py" ] || py=python3
-if ! "$py" -c 'import yaml' 2>/dev/null; then echo "skipped: PyYAML missing"; exit 77; fi
+. "$(dirname "$0")/mmcheck_env.sh"
 cfg=${out%.csv}.yaml
 "$mmprint" config show > "$cfg"
 "$mmprint" dry-run -q "$part" -o "$out"
