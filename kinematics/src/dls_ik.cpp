@@ -25,6 +25,17 @@ double smallest_eigenvalue(const Eigen::Matrix<double, M, M>& a) {
   }
 }
 
+// A lower bound of the smallest eigenvalue of a symmetric positive semi-definite M×M matrix:
+// λ_min ≥ det(A)·(M−1)^(M−1)/tr(A)^(M−1), since the other eigenvalues' product is at most
+// (tr/(M−1))^(M−1). Zero for a zero matrix.
+template <int M>
+double eigenvalue_bound(const Eigen::Matrix<double, M, M>& a) {
+  const double tr = a.trace();
+  if (!(tr > 0)) return 0;
+  const double k = (M - 1) / tr;
+  return a.determinant() * (M == 3 ? k * k : k * k * k);
+}
+
 // Into [−π, π]: the IEEE remainder is exact.
 double wrap_angle(double a) { return std::remainder(a, 2 * 3.14159265358979323846); }
 
@@ -159,26 +170,21 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
   if (!conflict) {
     const JM jw = J * w_inv_sqrt.asDiagonal();
     const AM a = jw * jw.transpose();
-    const double tr = a.trace();
-    const double eps = o_.sigma_threshold;
-    if (tr > 0) {
-      const double k = (M - 1) / tr;
-      const double bound = a.determinant() * (M == 3 ? k * k : k * k * k);
-      if (bound >= eps * eps) {
-        const VM y = a.inverse() * (xdot - J * posture);
-        const Eta eta = posture + w_inv_sqrt.cwiseProduct(jw.transpose() * y);
-        bool inside = eta.allFinite();
-        for (int i = 0; i < kN && inside; ++i)
-          inside = eta[i] >= lo[i] - 1e-12 && eta[i] <= hi[i] + 1e-12;
-        if (inside) {
-          out.eta = eta.cwiseMax(lo).cwiseMin(hi);
-          out.sigma_min = std::sqrt(bound);
-          out.damping = 0;
-          out.task_scale = 1;
-          out.saturated = 0;
-          out.status = IkStatus::ok;
-          return out.status;
-        }
+    const double bound = eigenvalue_bound<M>(a);
+    if (bound >= o_.sigma_threshold * o_.sigma_threshold) {
+      const VM y = a.inverse() * (xdot - J * posture);
+      const Eta eta = posture + w_inv_sqrt.cwiseProduct(jw.transpose() * y);
+      bool inside = eta.allFinite();
+      for (int i = 0; i < kN && inside; ++i)
+        inside = eta[i] >= lo[i] - 1e-12 && eta[i] <= hi[i] + 1e-12;
+      if (inside) {
+        out.eta = eta.cwiseMax(lo).cwiseMin(hi);
+        out.sigma_min = std::sqrt(bound);
+        out.damping = 0;
+        out.task_scale = 1;
+        out.saturated = 0;
+        out.status = IkStatus::ok;
+        return out.status;
       }
     }
   }
@@ -199,15 +205,9 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
     const JM jw = J * d.asDiagonal();
     AM a = jw * jw.transpose();
     const double eps = o_.sigma_threshold;
-    // λ_min ≥ det(A)·(M−1)^(M−1)/tr(A)^(M−1) for a symmetric positive semi-definite A (the
-    // other eigenvalues' product is at most (tr/(M−1))^(M−1)): when that bound already clears
-    // ε², no eigen-decomposition is needed and σ is reported as the bound.
-    const double tr = a.trace();
-    double bound = 0;
-    if (tr > 0) {
-      const double k = (M - 1) / tr;
-      bound = a.determinant() * (M == 3 ? k * k : k * k * k);
-    }
+    // When the lower bound of λ_min already clears ε², no eigen-decomposition is needed and σ
+    // is reported as the bound.
+    const double bound = eigenvalue_bound<M>(a);
     const double s2 = bound >= eps * eps ? bound : std::max(0.0, smallest_eigenvalue<M>(a));
     const double sv = std::sqrt(s2);
     const double lambda2 =
