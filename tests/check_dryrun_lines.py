@@ -15,57 +15,14 @@ back, the filament follows the path (e within --e-mm of the reference's e interp
 row's position along its segment), and the total agrees. Prints one line per check and
 `RESULT: ok` or `RESULT: FAIL`; exits 0/1. Standard library + PyYAML.
 """
-import argparse, csv, math, os, subprocess, sys
+import argparse, csv, math, os, sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SHARED = os.environ.get('MMPRINT_SHARED', os.path.join(HERE, '..', '..', 'shared'))
 sys.path.insert(0, os.path.join(SHARED, 'checks'))
-import ref_path  # noqa: E402
-import yaml  # noqa: E402
-
-FAILS = []
-
-
-def report(ok, name, detail):
-    print(('ok    ' if ok else 'FAIL  ') + name + ': ' + detail)
-    if not ok:
-        FAILS.append(name)
-
-
-def load_config(path):
-    if path:
-        with open(path) as f:
-            return yaml.safe_load(f)
-    exe = os.environ.get('MMPRINT', 'build/mmprint')
-    return yaml.safe_load(subprocess.run([exe, 'config', 'show'], capture_output=True,
-                                         text=True, check=True).stdout)
-
-
-def vertices(gcode, cfg):
-    part = cfg.get('part', {}) or {}
-    origin = part.get('origin', [0, 0, 0]) or [0, 0, 0]
-    yaw = float(part.get('yaw', 0) or 0)
-    c, s = math.cos(yaw), math.sin(yaw)
-    out = []
-
-    def sink(x, y, z, e, f, kind, line):
-        x, y, z = x / 1000, y / 1000, z / 1000
-        out.append((origin[0] + c * x - s * y, origin[1] + s * x + c * y, origin[2] + z, e, line))
-    p = ref_path.Path(sink=sink)
-    with open(gcode, errors='replace') as fh:
-        for n, raw in enumerate(fh, 1):
-            p.feed_line(raw, n)
-    return out
-
-
-def on_segment(p, a, b):
-    """Distance from p to segment ab, and the fraction along it of the nearest point."""
-    ab = [b[i] - a[i] for i in range(3)]
-    ap = [p[i] - a[i] for i in range(3)]
-    L2 = sum(v * v for v in ab)
-    t = 0.0 if L2 == 0 else max(0.0, min(1.0, sum(ab[i] * ap[i] for i in range(3)) / L2))
-    return math.sqrt(sum((ap[i] - t * ab[i]) ** 2 for i in range(3))), t
-
+# The G-code's reading, its placement in the world and the configuration come from mmcheck.py
+# beside ref_path.py (written apart from mmprint); only the matching is this file's own.
+from mmcheck import FAILS, load_config, reference, report, seg_dist as on_segment  # noqa: E402,E501
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -75,7 +32,7 @@ def main():
     ap.add_argument('--no-e', action='store_true', help='skip the filament checks (firmware retraction)')
     a = ap.parse_args()
     cfg = load_config(a.config)
-    verts = vertices(a.gcode, cfg)
+    verts, _ = reference(a.gcode, cfg)
     # Groups of consecutive vertices by line: (line, first index, last index).
     groups = []
     for i, v in enumerate(verts[1:], 1):
