@@ -24,6 +24,7 @@ sys.path.insert(0, os.path.join(SHARED, 'checks'))
 # beside ref_path.py (written apart from mmprint); only the matching is this file's own.
 from mmcheck import FAILS, load_config, reference, report, seg_dist as on_segment  # noqa: E402,E501
 
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('gcode'); ap.add_argument('csv'); ap.add_argument('--config')
