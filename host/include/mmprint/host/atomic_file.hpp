@@ -2,7 +2,6 @@
 // target, renamed over it by commit(). Destroyed without commit(), it leaves nothing behind.
 #pragma once
 
-#include <cstdio>
 #include <string>
 #include <string_view>
 
@@ -15,14 +14,17 @@ class AtomicFile {
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
+  // Unbuffered: one write(2) per call, so callers hand it large pieces (their own buffers).
   void write(std::string_view bytes);  // throws mmprint::Error on a write error
-  void commit();                       // flush, close, rename into place
+  void commit();                       // fsync, close, rename into place
   const std::string& path() const { return path_; }
 
  private:
   std::string path_;
   std::string temp_;
-  std::FILE* file_ = nullptr;
+  int fd_ = -1;
+  long long written_ = 0;  // bytes written so far
+  long long started_ = 0;  // bytes whose writeback has been started
 };
 
 }  // namespace mmprint::host
