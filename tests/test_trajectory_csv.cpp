@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <random>
@@ -51,6 +52,30 @@ TEST(TrajectoryCsv, FixedPointRoundTrips) {
       if (s.find('.') != std::string::npos) {
         ASSERT_NE(s.back(), '0') << s;
       }
+    }
+  }
+}
+
+// Every fraction a 7-decimal column can show (0.0000001 … 0.9999999, in steps of 1e-7 over a
+// stride that visits all digit positions), and then some whole parts, against printf's text.
+TEST(TrajectoryCsv, FixedPointDigitsMatchPrintf) {
+  char want[64];
+  for (std::uint32_t f = 1; f < 10000000; f += 7) {
+    for (const std::uint32_t whole : {0u, 3u, 41u}) {
+      const double v = whole + f * 1e-7;
+      std::snprintf(want, sizeof want, "%.7f", v);
+      std::string w = want;
+      while (w.back() == '0') w.pop_back();
+      ASSERT_EQ(fixed(v, 7), w) << f;
+    }
+  }
+  for (int d = 1; d <= 9; ++d) {
+    for (const double v : {0.5, 0.1, 0.05, 0.123456789, 0.987654321, 0.999999999}) {
+      std::snprintf(want, sizeof want, "%.*f", d, v);
+      std::string w = want;
+      while (w.back() == '0') w.pop_back();
+      if (w.back() == '.') w.pop_back();
+      ASSERT_EQ(fixed(v, d), w) << d << " " << v;
     }
   }
 }

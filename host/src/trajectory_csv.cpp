@@ -1,5 +1,7 @@
 #include "mmprint/host/trajectory_csv.hpp"
 
+#include <bit>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -34,10 +36,21 @@ inline void put_digits(char* p, std::uint32_t v) {
   }
 }
 
+// The eight decimal digits of v < 10^8, one per byte, the first in the lowest byte (raw
+// values 0..9, not yet characters): split into halves of four digits, then pairs, then
+// digits, every lane of the 64-bit word at once (SWAR: each multiplication by a reciprocal
+// stays inside its lane).
+inline std::uint64_t digits8(std::uint32_t v) {
+  const std::uint32_t hi = v / 10000;
+  std::uint64_t x = hi | (std::uint64_t{v - hi * 10000} << 32);            // 2 lanes of 4
+  const std::uint64_t h100 = ((x * 10486) >> 20) & 0x0000007F0000007FULL;  // lane / 100
+  x = h100 | ((x - h100 * 100) << 16);                                      // 4 lanes of 2
+  const std::uint64_t h10 = ((x * 103) >> 10) & 0x000F000F000F000FULL;      // lane / 10
+  return h10 | ((x - h10 * 10) << 8);                                       // 8 lanes of 1
+}
+
 // The digits of units·10^−D (units > 0), trailing zeros dropped ("0.25", not "0.2500000":
-// fewer bytes to write): the fraction in 32-bit arithmetic, two digits at a time from a
-// table, written straight to the output (a stack buffer read back whole would stall on store
-// forwarding).
+// fewer bytes to write), written straight to the output with room for 8 bytes past the end.
 template <int D>
 char* fixed_units(char* p, std::uint64_t units, bool negative) {
   constexpr std::uint64_t scale = kPow10[D];
@@ -50,10 +63,19 @@ char* fixed_units(char* p, std::uint64_t units, bool negative) {
     p = std::to_chars(p, p + 20, whole).ptr;
   if (frac == 0) return p;
   *p++ = '.';
-  put_digits<D>(p, frac);
-  int i = D;
-  while (p[i - 1] == '0') --i;
-  return p + i;
+  if constexpr (D <= 8 && std::endian::native == std::endian::little) {
+    // frac as eight digits, D of them significant: its leading 8 − D are zeros.
+    const std::uint64_t d = digits8(frac);
+    const int trailing_zeros = std::countl_zero(d) / 8;  // d ≠ 0: frac > 0
+    const std::uint64_t text = (d + 0x3030303030303030ULL) >> (8 * (8 - D));
+    std::memcpy(p, &text, 8);
+    return p + (D - trailing_zeros);
+  } else {
+    put_digits<D>(p, frac);
+    int i = D;
+    while (p[i - 1] == '0') --i;
+    return p + i;
+  }
 }
 
 // write_fixed for a decimals count known when compiling: its divisions become multiplications,
@@ -73,6 +95,25 @@ char* fixed(char* p, double v) {
   }
   return fixed_units<D>(p, units, v < 0);
 }
+
+// "0," … "255,": a byte and its comma, four bytes copied at once.
+struct ByteText {
+  char text[4];
+  std::uint8_t length;
+};
+constexpr std::array<ByteText, 256> kByteText = [] {
+  std::array<ByteText, 256> t{};
+  for (int b = 0; b < 256; ++b) {
+    ByteText& e = t[static_cast<std::size_t>(b)];
+    int n = 0;
+    if (b >= 100) e.text[n++] = static_cast<char>('0' + b / 100);
+    if (b >= 10) e.text[n++] = static_cast<char>('0' + b / 10 % 10);
+    e.text[n++] = static_cast<char>('0' + b % 10);
+    e.text[n++] = ',';
+    e.length = static_cast<std::uint8_t>(n);
+  }
+  return t;
+}();
 
 }  // namespace
 
@@ -153,8 +194,9 @@ void TrajectoryCsv::add(const TrajectoryRow& r) {
   for (int i = 0; i < 6; ++i) num(r.q[i]);
   for (int i = 0; i < 5; ++i) num(r.eta[i]);
   for (const std::uint8_t b : r.beta) {
-    p = std::to_chars(p, p + 3, static_cast<unsigned>(b)).ptr;
-    *p++ = ',';
+    const ByteText& t = kByteText[b];
+    std::memcpy(p, t.text, 4);
+    p += t.length;
   }
   p = cached<6>(p, r.e_mm, *cell);
   *p++ = '\n';

@@ -56,6 +56,7 @@ class TrajectoryCsv {
 
 // Appends v in fixed point rounded to `decimals` (≤ 9) digits after the point, trailing zeros
 // dropped, at p; returns the end. "-0" never appears. Falls back to %.17g for |v| ≥ 1e9.
+// p needs room for 32 bytes: the digits are stored 8 at a time, past the end.
 char* write_fixed(char* p, double v, int decimals);
 
 }  // namespace mmprint::host
