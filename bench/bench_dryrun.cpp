@@ -37,6 +37,11 @@ void BM_DryRun200kMoves(benchmark::State& state) {
       (std::filesystem::temp_directory_path() / "mmprint_bench_traj.csv").string();
   std::uint64_t lines = 0, rows = 0, bytes = 0;
   for (auto _ : state) {
+    // The last iteration's output goes first, outside the timing: deleting a 90-MB file drops
+    // its pages from the cache (about 50 ms here), a cost of the old file, not of this run.
+    state.PauseTiming();
+    std::filesystem::remove(out);
+    state.ResumeTiming();
     mmprint::gcode::Reader reader(mmprint::gcode::open_source(part_file()), part_file(), config);
     mmprint::host::TrajectoryCsv csv(out);
     const auto r = mmprint::host::plan_to_csv(reader, csv, config);
