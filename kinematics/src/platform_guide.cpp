@@ -78,9 +78,10 @@ void PlatformGuide::update(const Q& q, const Zeta& x_d, IkInput& in) {
   const Eigen::Vector2d d(b_r.x() - q[kXq], b_r.y() - q[kYq]);
   const double e_x = ct * d.x() + st * d.y();
   const double e_y = -st * d.x() + ct * d.y();
-  const double e_t = wrap(theta_r_ - th);
-  in.v_preferred = v_r * std::cos(e_t) + o_.k_x * e_x;
-  in.omega_preferred = omega_r + v_r * o_.k_y * e_y + o_.k_theta * std::sin(e_t);
+  // cos and sin of the heading error e_θ = θ_r − θ by the difference formulas.
+  const double cos_e = cr * ct + sr * st, sin_e = sr * ct - cr * st;
+  in.v_preferred = v_r * cos_e + o_.k_x * e_x;
+  in.omega_preferred = omega_r + v_r * o_.k_y * e_y + o_.k_theta * sin_e;
 }
 
 }  // namespace mmprint::kinematics

@@ -8,7 +8,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 }
 
-RobotModel::RobotModel(const Geometry& geometry) : g_(geometry) {}
+RobotModel::RobotModel(const Geometry& geometry)
+    : g_(geometry), sin_alpha_(std::sin(geometry.alpha)), cos_alpha_(std::cos(geometry.alpha)) {}
 
 Eigen::Vector3d RobotModel::nozzle(const Q& q) const {
   const double base = q[kThetaQ] - g_.alpha;
@@ -64,11 +65,11 @@ JacobianQv RobotModel::jacobian_qv(const Q& q) const {
 }
 
 void RobotModel::task_and_jacobian_qv(const Q& q, Zeta& x, JacobianQv& jq) const {
-  const double base = q[kThetaQ] - g_.alpha;
   const double arm = q[kThetaQ] + q[kRotQ];
-  const double sb = std::sin(base), cb = std::cos(base);
   const double sa = std::sin(arm), ca = std::cos(arm);
   const double st = std::sin(q[kThetaQ]), ct = std::cos(q[kThetaQ]);
+  // The base's angle θ_q − α by the difference formulas: α is constant.
+  const double sb = st * cos_alpha_ - ct * sin_alpha_, cb = ct * cos_alpha_ + st * sin_alpha_;
   const double r = q[kRq];
   x << q[kXq] + g_.dbase * sb + r * sa, q[kYq] - g_.dbase * cb - r * ca, q[kZq] + g_.hplat - g_.ee,
       -kPi + arm;

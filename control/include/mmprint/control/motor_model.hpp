@@ -63,6 +63,9 @@ class MotorModel {
   double wheel_, half_track_;        // 1/wheel_radius [1/m], track/2 [m]
   double k_rot_, k_z_, k_r_;         // [1], [rad/m], [rad/m]
   double steps_per_volt_;            // [1/V] 1/(K_s·0.16 rad/s)
+  double steps_per_rate_[kMotors];   // β steps per unit of joint rate (eq. 38, 37, 40)
+  double steps_per_load_[kMotors];   // β steps per unit of joint load (N·m or N)
+  static std::uint8_t beta_of_steps(double steps, bool* clamped);
 };
 
 // The loads of the arm's joints for its motion (platform at rest), in closed form from the

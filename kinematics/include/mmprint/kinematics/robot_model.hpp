@@ -50,6 +50,7 @@ class RobotModel {
 
  private:
   Geometry g_;
+  double sin_alpha_, cos_alpha_;  // of the base offset angle α
 };
 
 }  // namespace mmprint::kinematics
