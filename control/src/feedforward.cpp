@@ -26,6 +26,7 @@ const FeedforwardStep& Feedforward::step(const Eigen::Vector3d& x_d,
                                          const Eigen::Vector3d& x_d_next) {
   IkInput in;
   in.q = q_;
+  in.heading = Heading::of(q_);
   in.eta_previous = eta_;
   in.x_desired << x_d, 0;
   in.xdot_desired << (x_d_next - x_d) / period_, 0;
@@ -37,7 +38,7 @@ const FeedforwardStep& Feedforward::step(const Eigen::Vector3d& x_d,
   o.eta = o.ik.eta;
   o.beta_clamped = 0;
   o.beta = motors_.betas_for_motion(q_, o.eta, eta_, period_, &o.beta_clamped);
-  q_ = ik_.integrate(q_, o.eta);
+  q_ = ik_.integrate(q_, *in.heading, o.eta);
   eta_ = o.eta;
   return o;
 }

@@ -52,7 +52,7 @@ inline std::uint64_t digits8(std::uint32_t v) {
 // The digits of units·10^−D (units > 0), trailing zeros dropped ("0.25", not "0.2500000":
 // fewer bytes to write), written straight to the output with room for 8 bytes past the end.
 template <int D>
-char* fixed_units(char* p, std::uint64_t units, bool negative) {
+[[gnu::always_inline]] inline char* fixed_units(char* p, std::uint64_t units, bool negative) {
   constexpr std::uint64_t scale = kPow10[D];
   if (negative) *p++ = '-';
   const std::uint64_t whole = units / scale;

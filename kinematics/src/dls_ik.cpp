@@ -36,6 +36,38 @@ double eigenvalue_bound(const Eigen::Matrix<double, M, M>& a) {
   return a.determinant() * (M == 3 ? k * k : k * k * k);
 }
 
+// y = A⁻¹·b for a symmetric positive semi-definite A whose eigenvalue_bound() is at least
+// `floor`; returns that bound (y untouched when it is below). For 3×3, from A's cofactors,
+// the determinant shared by the bound and the inverse (the IK's common case, every period).
+template <int M>
+double solve_spd_if_bounded(const Eigen::Matrix<double, M, M>& a,
+                            const Eigen::Matrix<double, M, 1>& b, double floor,
+                            Eigen::Matrix<double, M, 1>& y) {
+  if constexpr (M == 3) {
+    const double tr = a(0, 0) + a(1, 1) + a(2, 2);
+    if (!(tr > 0)) return 0;
+    // Cofactors of the symmetric matrix (the adjugate is symmetric too).
+    const double c00 = a(1, 1) * a(2, 2) - a(1, 2) * a(1, 2);
+    const double c01 = a(0, 2) * a(1, 2) - a(0, 1) * a(2, 2);
+    const double c02 = a(0, 1) * a(1, 2) - a(0, 2) * a(1, 1);
+    const double c11 = a(0, 0) * a(2, 2) - a(0, 2) * a(0, 2);
+    const double c12 = a(0, 1) * a(0, 2) - a(0, 0) * a(1, 2);
+    const double c22 = a(0, 0) * a(1, 1) - a(0, 1) * a(0, 1);
+    const double det = a(0, 0) * c00 + a(0, 1) * c01 + a(0, 2) * c02;
+    const double k = 2 / tr;
+    const double bound = det * k * k;
+    if (bound < floor) return bound;
+    const double inv = 1 / det;
+    y << (c00 * b[0] + c01 * b[1] + c02 * b[2]) * inv, (c01 * b[0] + c11 * b[1] + c12 * b[2]) * inv,
+        (c02 * b[0] + c12 * b[1] + c22 * b[2]) * inv;
+    return bound;
+  } else {
+    const double bound = eigenvalue_bound<M>(a);
+    if (bound >= floor) y = a.inverse() * b;
+    return bound;
+  }
+}
+
 // Into [−π, π]: the IEEE remainder is exact.
 double wrap_angle(double a) { return std::remainder(a, 2 * 3.14159265358979323846); }
 
@@ -57,7 +89,8 @@ IkOptions IkOptions::from_config(const Config& c) {
   return o;
 }
 
-DlsIk::DlsIk(const RobotModel& model, const IkOptions& options) : model_(model), o_(options) {
+DlsIk::DlsIk(const RobotModel& model, const IkOptions& options)
+    : model_(model), o_(options), w_inv_sqrt_(options.weights.cwiseSqrt().cwiseInverse()) {
   // The distance an arm joint needs to stop from its velocity limit in steps of T (see the
   // braking bound in solve()); beyond it the stroke does not restrict the velocity.
   const JointLimits& L = o_.limits;
@@ -86,7 +119,7 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
   // Closed-loop task velocity (eq. 12): feed-forward plus K_P times the error.
   Zeta x;
   JacobianQv jqv;
-  model_.task_and_jacobian_qv(q, x, jqv);
+  model_.task_and_jacobian_qv(q, in.heading ? *in.heading : Heading::of(q), x, jqv);
   VM e = (in.x_desired - x).template head<M>();
   if constexpr (M == 4) e[3] = wrap_angle(e[3]);
   out.error = e.template head<3>().norm();
@@ -158,7 +191,7 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
   eta_null[kRotDot] = -o_.posture_gain * (q[kRotQ] - o_.rot_preferred);
   eta_null[kRDot] = -o_.posture_gain * (q[kRq] - o_.r_preferred);
 
-  const Eta w_inv_sqrt = o_.weights.cwiseSqrt().cwiseInverse();
+  const Eta& w_inv_sqrt = w_inv_sqrt_;
   // The posture velocity the free variables start from, already inside this period's bounds:
   // the task is then met by the least (weighted) change from it.
   const Eta posture = eta_null.cwiseMax(lo).cwiseMin(hi);
@@ -170,9 +203,10 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
   if (!conflict) {
     const JM jw = J * w_inv_sqrt.asDiagonal();
     const AM a = jw * jw.transpose();
-    const double bound = eigenvalue_bound<M>(a);
+    const VM rhs = xdot - J * posture;
+    VM y = VM::Zero();
+    const double bound = solve_spd_if_bounded<M>(a, rhs, o_.sigma_threshold * o_.sigma_threshold, y);
     if (bound >= o_.sigma_threshold * o_.sigma_threshold) {
-      const VM y = a.inverse() * (xdot - J * posture);
       const Eta eta = posture + w_inv_sqrt.cwiseProduct(jw.transpose() * y);
       bool inside = eta.allFinite();
       for (int i = 0; i < kN && inside; ++i)
@@ -301,18 +335,29 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
   return out.status;
 }
 
-Q DlsIk::integrate(const Q& q, const Eta& eta) const noexcept {
+Q DlsIk::integrate(const Q& q, const Heading& h, const Eta& eta) const noexcept {
   const double T = o_.period;
   Q n = q;
-  const double v = eta[kV], w = eta[kOmega], th = q[kThetaQ];
+  const double v = eta[kV], w = eta[kOmega];
   // The unicycle's exact motion for constant v and ω over T: a chord of length
-  // v·T·sinc(ω·T/2) along the mean heading θ + ω·T/2 (sinc by its series near 0, so that
-  // the motion stays exactly along the heading, eq. 6).
+  // v·T·sinc(ω·T/2) along the mean heading θ + ω·T/2 (eq. 6 integrated). The half turn's
+  // sine and cosine by their series where it is small — the usual case, |ω·T/2| ≤ 0.01 rad:
+  // the first term left out is below 10⁻²² — and the mean heading by the sum formulas.
   const double half = 0.5 * w * T;
-  const double sinc = std::abs(half) < 1e-4 ? 1 - half * half / 6 : std::sin(half) / half;
+  double sinc, sh, ch;
+  if (std::abs(half) < 1e-2) {
+    const double h2 = half * half;
+    sinc = 1 - h2 / 6 * (1 - h2 / 20 * (1 - h2 / 42));
+    sh = half * sinc;
+    ch = 1 - h2 / 2 * (1 - h2 / 12 * (1 - h2 / 30 * (1 - h2 / 56)));
+  } else {
+    sh = std::sin(half);
+    ch = std::cos(half);
+    sinc = sh / half;
+  }
   const double chord = v * T * sinc;
-  n[kXq] += chord * std::cos(th + half);
-  n[kYq] += chord * std::sin(th + half);
+  n[kXq] += chord * (h.c * ch - h.s * sh);  // cos(θ + ω·T/2)
+  n[kYq] += chord * (h.s * ch + h.c * sh);  // sin(θ + ω·T/2)
   n[kThetaQ] += w * T;
   const double* strokes[3] = {o_.limits.rot_q, o_.limits.z_q, o_.limits.r_q};
   for (int k = 0; k < 3; ++k)

@@ -73,8 +73,8 @@ void PlatformGuide::update(const Q& q, const Zeta& x_d, IkInput& in) {
       c_f_dot_ - omega_r * Eigen::Vector2d(-world_offset.y(), world_offset.x());
   const double v_r = bdot_r.dot(Eigen::Vector2d(cr, sr));
   // Kanayama's law in the platform frame.
-  const double th = q[kThetaQ];
-  const double ct = std::cos(th), st = std::sin(th);
+  const Heading h = in.heading ? *in.heading : Heading::of(q);
+  const double ct = h.c, st = h.s;
   const Eigen::Vector2d d(b_r.x() - q[kXq], b_r.y() - q[kYq]);
   const double e_x = ct * d.x() + st * d.y();
   const double e_y = -st * d.x() + ct * d.y();

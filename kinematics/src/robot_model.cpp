@@ -64,10 +64,11 @@ JacobianQv RobotModel::jacobian_qv(const Q& q) const {
   return jq;
 }
 
-void RobotModel::task_and_jacobian_qv(const Q& q, Zeta& x, JacobianQv& jq) const {
+void RobotModel::task_and_jacobian_qv(const Q& q, const Heading& h, Zeta& x,
+                                      JacobianQv& jq) const {
   const double arm = q[kThetaQ] + q[kRotQ];
   const double sa = std::sin(arm), ca = std::cos(arm);
-  const double st = std::sin(q[kThetaQ]), ct = std::cos(q[kThetaQ]);
+  const double st = h.s, ct = h.c;
   // The base's angle θ_q − α by the difference formulas: α is constant.
   const double sb = st * cos_alpha_ - ct * sin_alpha_, cb = ct * cos_alpha_ + st * sin_alpha_;
   const double r = q[kRq];

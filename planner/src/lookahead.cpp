@@ -28,7 +28,7 @@ void Lookahead::push(const Move& m) {
   p.v_max = p.v_cartesian = c.v;
   double accel = c.a;
   if (len > 0) {  // what the joints allow along this direction
-    const double xy = std::hypot(p.direction.x(), p.direction.y());
+    const double xy = p.direction.head<2>().norm();
     const double z = std::abs(p.direction.z());
     const auto limit = [&](double& value, double cap_xy, double cap_z, CapSource s_xy,
                            CapSource s_z, CapSource* source) {
@@ -66,7 +66,7 @@ void Lookahead::push(const Move& m) {
     }  // else a reversal: stop
     // The joints turn the velocity within one control period: its jump must be within theirs.
     const Eigen::Vector3d du = p.direction - prev->direction;
-    const double jxy = std::hypot(du.x(), du.y()), jz = std::abs(du.z());
+    const double jxy = du.head<2>().norm(), jz = std::abs(du.z());
     if (jxy > 1e-12) v2 = std::min(v2, (caps_.jump_xy / jxy) * (caps_.jump_xy / jxy));
     if (jz > 1e-12) v2 = std::min(v2, (caps_.jump_z / jz) * (caps_.jump_z / jz));
   }

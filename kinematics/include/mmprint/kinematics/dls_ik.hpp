@@ -24,6 +24,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 
 #include "mmprint/core/config.hpp"
 #include "mmprint/kinematics/robot_model.hpp"
@@ -57,6 +58,8 @@ struct IkInput {
   // such as PlatformGuide sets them; zero: the platform moves only as the task needs).
   double v_preferred = 0;      // [m/s]
   double omega_preferred = 0;  // [rad/s]
+  // Heading::of(q), when the caller has it already (else the step computes it).
+  std::optional<Heading> heading = std::nullopt;
 };
 
 struct IkResult {
@@ -80,7 +83,8 @@ class DlsIk {
 
   // q after one period of η: the platform on the exact arc of constant (v, ω), the arm joints
   // by η·T, each arm joint clamped into its stroke.
-  Q integrate(const Q& q, const Eta& eta) const noexcept;
+  Q integrate(const Q& q, const Eta& eta) const noexcept { return integrate(q, Heading::of(q), eta); }
+  Q integrate(const Q& q, const Heading& h, const Eta& eta) const noexcept;  // h = Heading::of(q)
 
   const IkOptions& options() const { return o_; }
 
@@ -91,6 +95,7 @@ class DlsIk {
   const RobotModel& model_;
   IkOptions o_;
   double stop_distance_[3] = {0, 0, 0};  // [rad, m, m] rot_q, z_q, r_q
+  Eta w_inv_sqrt_;                        // W^(−1/2): the weights' inverse square roots
 };
 
 }  // namespace mmprint::kinematics

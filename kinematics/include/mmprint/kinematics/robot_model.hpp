@@ -14,6 +14,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "mmprint/core/config.hpp"
 #include "mmprint/kinematics/dh_chain.hpp"
@@ -31,6 +32,13 @@ using JacobianQv = Eigen::Matrix<double, 4, 5>;  // ∂ζ/∂η = J·S (eq. 9)
 enum QIndex : int { kXq = 0, kYq, kThetaQ, kRotQ, kZq, kRq };
 enum EtaIndex : int { kV = 0, kOmega, kRotDot, kZDot, kRDot };
 
+// cos θ_q and sin θ_q: computed once per control period and shared by the steps that need
+// them (the platform guide, the IK, the integration), as pinocchio keeps a Data beside its Model.
+struct Heading {
+  double c = 1, s = 0;
+  static Heading of(const Q& q) { return {std::cos(q[kThetaQ]), std::sin(q[kThetaQ])}; }
+};
+
 class RobotModel {
  public:
   explicit RobotModel(const Geometry& geometry);
@@ -43,7 +51,11 @@ class RobotModel {
   static SMatrix s_matrix(const Q& q);       // eq. 8
   JacobianQv jacobian_qv(const Q& q) const;  // eq. 9 in closed form (not the J·S product)
   // task() and jacobian_qv() together, sharing their sines and cosines (the IK's hot path).
-  void task_and_jacobian_qv(const Q& q, Zeta& task, JacobianQv& jqv) const;
+  void task_and_jacobian_qv(const Q& q, Zeta& task, JacobianQv& jqv) const {
+    task_and_jacobian_qv(q, Heading::of(q), task, jqv);
+  }
+  // The same with θ_q's cosine and sine given (h = Heading::of(q)).
+  void task_and_jacobian_qv(const Q& q, const Heading& h, Zeta& task, JacobianQv& jqv) const;
 
   // The 12-row chain of Table 1 (coordinates in q order); its forward() is T_world_nozzle.
   DhChain dh_chain() const;
