@@ -205,3 +205,42 @@ TEST(DlsIk, NoHeapAllocationInTheCycle) {
     EXPECT_EQ(g_allocations.load() - before, 0) << (yaw ? "4-D task" : "3-D task");
   }
 }
+
+// The platform's step against the unicycle's closed-form arc for constant v and ω:
+//   x += v/ω·(sin(θ + ωT) − sin θ),  y += −v/ω·(cos(θ + ωT) − cos θ),  θ += ωT
+// on both sides of the half turn |ωT/2| = 0.01 rad where integrate() switches from the
+// series to the library's sine and cosine, and for a straight line (ω = 0).
+TEST(DlsIk, IntegrationFollowsTheExactArc) {
+  const Config c = default_config();
+  const RobotModel model(c.geometry);
+  const IkOptions o = IkOptions::from_config(c);
+  const DlsIk ik(model, o);
+  const double T = o.period;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> angle(-kPi, kPi), speed(-0.05, 0.05);
+  for (const double half : {0.0, 1e-9, 1e-5, 0.003, 0.0099999, 0.0100001, 0.02, -0.0099999, -0.05}) {
+    for (int n = 0; n < 50; ++n) {
+      Q q = start_pose(o);
+      q[kXq] = speed(rng);
+      q[kYq] = speed(rng);
+      q[kThetaQ] = angle(rng);
+      Eta eta = Eta::Zero();
+      eta[kV] = speed(rng);
+      eta[kOmega] = 2 * half / T;
+      const Q next = ik.integrate(q, eta);
+      const double th = q[kThetaQ], w = eta[kOmega], v = eta[kV];
+      double dx = v * T * std::cos(th), dy = v * T * std::sin(th);
+      if (w != 0) {
+        // sin(θ+ωT) − sin θ = 2·cos(θ + ωT/2)·sin(ωT/2): no cancellation for a small turn.
+        dx = v / w * 2 * std::cos(th + half) * std::sin(half);
+        dy = v / w * 2 * std::sin(th + half) * std::sin(half);
+      }
+      ASSERT_NEAR(next[kXq] - q[kXq], dx, 1e-17 + 1e-14 * std::abs(dx)) << half;
+      ASSERT_NEAR(next[kYq] - q[kYq], dy, 1e-17 + 1e-14 * std::abs(dy)) << half;
+      ASSERT_DOUBLE_EQ(next[kThetaQ], th + w * T);
+      // The heading given or computed: the same step.
+      const Q given = ik.integrate(q, Heading::of(q), eta);
+      ASSERT_EQ(given, next);
+    }
+  }
+}
