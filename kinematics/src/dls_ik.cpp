@@ -223,6 +223,19 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
     }
   }
 
+  return saturate<M>(J, xdot, lo, hi, posture, conflict, out);
+}
+
+// Everything the fast path does not cover: some variable at a bound, damping near a
+// singularity, or a task that must be scaled down. Out of line, so that the common case keeps
+// a small frame.
+template <int M>
+IkStatus DlsIk::saturate(const Eigen::Matrix<double, M, 5>& J,
+                         const Eigen::Matrix<double, M, 1>& xdot, const Eta& lo, const Eta& hi,
+                         const Eta& posture, bool conflict, IkResult& out) const noexcept {
+  using JM = Eigen::Matrix<double, M, kN>;
+  using AM = Eigen::Matrix<double, M, M>;
+  const Eta& w_inv_sqrt = w_inv_sqrt_;
   // Saturation in the Null Space (Flacco, De Luca & Khatib 2012, Algorithm 1), with the
   // weighted, damped inverse in place of the pseudo-inverse.
   Eta free = Eta::Ones();   // 1: the variable is free, 0: fixed at a bound

@@ -91,6 +91,11 @@ class DlsIk {
  private:
   template <int M>
   IkStatus solve(const IkInput& in, IkResult& out) const noexcept;
+  template <int M>
+  [[gnu::noinline]] IkStatus saturate(const Eigen::Matrix<double, M, 5>& J,
+                                      const Eigen::Matrix<double, M, 1>& xdot, const Eta& lo,
+                                      const Eta& hi, const Eta& posture, bool conflict,
+                                      IkResult& out) const noexcept;
 
   const RobotModel& model_;
   IkOptions o_;
