@@ -88,7 +88,10 @@ char* fixed(char* p, double v) {
     const int n = std::snprintf(p, 32, "%.17g", v);
     return p + (n > 0 ? n : 0);
   }
-  const auto units = static_cast<std::uint64_t>(a * static_cast<double>(kPow10[D]) + 0.5);
+  // Through int64: |v| < 1e9 keeps a·10^D below 2^63, and the signed conversion is one
+  // instruction (the unsigned one a compare and two paths).
+  const auto units = static_cast<std::uint64_t>(
+      static_cast<std::int64_t>(a * static_cast<double>(kPow10[D]) + 0.5));
   if (units == 0) {  // no "-0"
     *p++ = '0';
     return p;
@@ -154,7 +157,10 @@ char* TrajectoryCsv::cached(char* p, double v, Cell& cell) {
     cell.text = nullptr;
     return fixed<D>(p, v);
   }
-  const auto units = static_cast<std::uint64_t>(a * static_cast<double>(kPow10[D]) + 0.5);
+  // Through int64: |v| < 1e9 keeps a·10^D below 2^63, and the signed conversion is one
+  // instruction (the unsigned one a compare and two paths).
+  const auto units = static_cast<std::uint64_t>(
+      static_cast<std::int64_t>(a * static_cast<double>(kPow10[D]) + 0.5));
   const std::int64_t key = v < 0 ? -static_cast<std::int64_t>(units) : static_cast<std::int64_t>(units);
   if (key == cell.key && cell.text != nullptr) {
     // The same text as in the row before: copied from there, a row back in the buffer (long
@@ -180,7 +186,17 @@ void TrajectoryCsv::add(const TrajectoryRow& r) {
   char* p = start;
   p = fixed<7>(p, r.t);
   *p++ = ',';
-  p = std::to_chars(p, p + 20, r.line).ptr;
+  // The line too repeats (a move takes a few periods).
+  const auto line = static_cast<std::int64_t>(r.line);
+  if (line == line_cell_.key && line_cell_.text != nullptr) {
+    std::memcpy(p, line_cell_.text, 24);
+    line_cell_.text = p;
+    p += line_cell_.length;
+  } else {
+    char* const at = p;
+    p = std::to_chars(p, p + 20, r.line).ptr;
+    line_cell_ = {line, at, static_cast<std::uint8_t>(p - at)};
+  }
   *p++ = ',';
   // Many columns repeat from row to row (a layer's z, a standing platform, a joint at rest):
   // each keeps its last text.
@@ -206,6 +222,7 @@ void TrajectoryCsv::add(const TrajectoryRow& r) {
 
 void TrajectoryCsv::flush() {
   for (Cell& c : cells_) c.text = nullptr;  // the buffer starts over
+  line_cell_.text = nullptr;
   file_.write(std::string_view(buffer_.data(), used_));
   bytes_ += used_;
   used_ = 0;

@@ -48,6 +48,7 @@ class TrajectoryCsv {
   static char* cached(char* p, double v, Cell& cell);
   void flush();
   std::array<Cell, 18> cells_{};
+  Cell line_cell_;
   AtomicFile file_;
   std::string buffer_;
   std::size_t used_ = 0;
