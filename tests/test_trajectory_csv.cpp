@@ -61,7 +61,7 @@ TEST(TrajectoryCsv, FixedPointRoundTrips) {
 TEST(TrajectoryCsv, FixedPointDigitsMatchPrintf) {
   char want[64];
   for (std::uint32_t f = 1; f < 10000000; f += 7) {
-    for (const std::uint32_t whole : {0u, 3u, 41u}) {
+    for (const std::uint32_t whole : {0u, 3u, 41u, 999u, 4690u, 12345u}) {
       const double v = whole + f * 1e-7;
       std::snprintf(want, sizeof want, "%.7f", v);
       std::string w = want;

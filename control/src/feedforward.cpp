@@ -26,7 +26,11 @@ const FeedforwardStep& Feedforward::step(const Eigen::Vector3d& x_d,
                                          const Eigen::Vector3d& x_d_next) {
   IkInput in;
   in.q = q_;
-  in.heading = Heading::of(q_);
+  if (q_[kThetaQ] != heading_theta_) {
+    heading_theta_ = q_[kThetaQ];
+    heading_ = Heading::of(q_);
+  }
+  in.heading = heading_;
   in.eta_previous = eta_;
   in.x_desired << x_d, 0;
   in.xdot_desired << (x_d_next - x_d) / period_, 0;

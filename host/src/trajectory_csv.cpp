@@ -57,10 +57,24 @@ template <int D>
   if (negative) *p++ = '-';
   const std::uint64_t whole = units / scale;
   auto frac = static_cast<std::uint32_t>(units - whole * scale);
-  if (whole < 10)
+  // The integer part: up to four digits (times below 2.7 h, filament below 10 m) from the
+  // pairs' table, longer ones by to_chars.
+  if (whole < 10) {
     *p++ = static_cast<char>('0' + whole);
-  else
+  } else if (whole < 100) {
+    std::memcpy(p, kPairs + 2 * whole, 2);
+    p += 2;
+  } else if (whole < 1000) {
+    p[0] = static_cast<char>('0' + whole / 100);
+    std::memcpy(p + 1, kPairs + 2 * (whole % 100), 2);
+    p += 3;
+  } else if (whole < 10000) {
+    std::memcpy(p, kPairs + 2 * (whole / 100), 2);
+    std::memcpy(p + 2, kPairs + 2 * (whole % 100), 2);
+    p += 4;
+  } else {
     p = std::to_chars(p, p + 20, whole).ptr;
+  }
   if (frac == 0) return p;
   *p++ = '.';
   if constexpr (D <= 8 && std::endian::native == std::endian::little) {
@@ -151,7 +165,7 @@ TrajectoryCsv::TrajectoryCsv(const std::string& path) : file_(path), buffer_(kBu
 }
 
 template <int D>
-char* TrajectoryCsv::cached(char* p, double v, Cell& cell) {
+[[gnu::always_inline]] inline char* TrajectoryCsv::cached(char* p, double v, Cell& cell) {
   const double a = v < 0 ? -v : v;
   if (!(a < 1e9)) {
     cell.text = nullptr;

@@ -64,7 +64,12 @@ void PlatformGuide::update(const Q& q, const Zeta& x_d, IkInput& in) {
   }
   theta_r_ += T * omega_r_;
   const double omega_r = omega_r_;
-  const double cr = std::cos(theta_r_), sr = std::sin(theta_r_);
+  if (theta_r_ != trig_theta_) {  // θ_r stands still whenever the platform does not turn
+    trig_theta_ = theta_r_;
+    cos_r_ = std::cos(theta_r_);
+    sin_r_ = std::sin(theta_r_);
+  }
+  const double cr = cos_r_, sr = sin_r_;
   const Eigen::Vector2d world_offset(cr * offset_.x() - sr * offset_.y(),
                                      sr * offset_.x() + cr * offset_.y());
   const Eigen::Vector2d b_r = c_f_ - world_offset;

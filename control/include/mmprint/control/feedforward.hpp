@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "mmprint/control/motor_model.hpp"
 #include "mmprint/kinematics/platform_guide.hpp"
@@ -49,6 +50,8 @@ class Feedforward {
   double period_;
   kinematics::Q q_;
   kinematics::Eta eta_ = kinematics::Eta::Zero();
+  kinematics::Heading heading_;  // of θ_q = heading_theta_ (recomputed when the platform turns)
+  double heading_theta_ = std::numeric_limits<double>::quiet_NaN();
   FeedforwardStep out_{};
 };
 

@@ -18,6 +18,8 @@
 // never print accuracy.
 #pragma once
 
+#include <limits>
+
 #include "mmprint/kinematics/dls_ik.hpp"
 
 namespace mmprint::kinematics {
@@ -59,6 +61,8 @@ class PlatformGuide {
   Eigen::Vector2d c_f_ = Eigen::Vector2d::Zero();  // filtered, and its velocity:
   Eigen::Vector2d c_f_dot_ = Eigen::Vector2d::Zero();
   double theta_r_ = 0, omega_r_ = 0;
+  double trig_theta_ = std::numeric_limits<double>::quiet_NaN();  // θ_r of cos_r_, sin_r_
+  double cos_r_ = 1, sin_r_ = 0;
 };
 
 }  // namespace mmprint::kinematics
