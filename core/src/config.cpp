@@ -190,6 +190,40 @@ const std::vector<Field>& schema() {
        "fastest turn of the reference heading", MM_AT(c.control.ik.max_turn_rate)},
       {"control.ik.max_turn_accel", 1, false, 0.0, 1000.0, true, "rad/s^2",
        "largest angular acceleration of the reference heading", MM_AT(c.control.ik.max_turn_accel)},
+      // --- the simulated hardware (drivers/sim): what the datasheets do not say ---
+      {"sim.seed", 1, true, 0, 2147483647, false, "1",
+       "seed of every random flaw of the simulator: a run is deterministic for a given seed",
+       nullptr, [](Config& c) -> int* { return &c.sim.seed; }},
+      {"sim.motor.no_load_current", 1, false, 0.0, 10.0, false, "A",
+       "EMG30 current at its no-load speed (datasheet: 150 mA); sets K = (V - R*i0)/w0 and the "
+       "gearbox friction K*i0",
+       MM_AT(c.sim.motor.no_load_current)},
+      {"sim.motor.inductance", 1, false, 0.0, 1.0, true, "H",
+       "EMG30 armature inductance; assumed: not in the datasheet, 2 mH is typical of a 12 V "
+       "motor of this size (L/R = 0.4 ms)",
+       MM_AT(c.sim.motor.inductance)},
+      {"sim.motor.inertia", 1, false, 0.0, 1.0, true, "kg*m^2",
+       "rotor and gearbox inertia at the output shaft; assumed: gives the EMG30 a mechanical "
+       "time constant J*R/K^2 of about 40 ms",
+       MM_AT(c.sim.motor.inertia)},
+      {"sim.motor.coulomb_share", 1, false, 0.0, 1.0, false, "1",
+       "share of the no-load friction that is Coulomb (the rest viscous); assumed: a gearbox "
+       "loses mostly to sliding friction",
+       MM_AT(c.sim.motor.coulomb_share)},
+      {"sim.md25.battery_voltage", 1, false, 0.0, 30.0, true, "V",
+       "open-circuit battery voltage; a charged 12 V lead-acid battery reads 12.6 V",
+       MM_AT(c.sim.md25.battery_voltage)},
+      {"sim.md25.battery_resistance", 1, false, 0.0, 10.0, false, "ohm",
+       "battery internal resistance with its wiring (the voltage sags with the motors' "
+       "current); assumed",
+       MM_AT(c.sim.md25.battery_resistance)},
+      {"sim.md25.regulation_period", 1, false, 0.0, 1.0, true, "s",
+       "loop period of the MD25's speed regulation (encoder feedback); assumed: not documented",
+       MM_AT(c.sim.md25.regulation_period)},
+      {"sim.md25.regulation_gain", 1, false, 0.0, 1000.0, false, "1/s",
+       "the regulator's integral gain: PWM duty added per second per unit of relative speed "
+       "error; assumed: not documented",
+       MM_AT(c.sim.md25.regulation_gain)},
       // --- the part and its G-code ---
       {"part.origin", 3, false, -1e6, 1e6, false, "m",
        "where the G-code origin lands in the world (DESIGN.md placement)", MM_AT(c.part.origin[0])},

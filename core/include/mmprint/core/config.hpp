@@ -51,6 +51,7 @@ struct Config {
   ControlConfig control;
   PartPlacement part;
   GcodeConfig gcode;
+  SimConfig sim;
   MotionLimits motion = default_motion_limits();
 
   static MotionLimits default_motion_limits();

@@ -87,6 +87,28 @@ struct IkConfig {
   double max_turn_accel = 0.5;    // [rad/s²] its largest angular acceleration
 };
 
+// The simulated hardware's flaws and the figures the datasheets do not give (drivers/sim).
+// Each default is documented in config.cpp's schema: value, unit, why.
+struct SimMotorConfig {
+  double no_load_current = 0.15;  // [A] EMG30 datasheet: 150 mA at 216 rpm, 12 V
+  double inductance = 2e-3;       // [H] armature; assumed
+  double inertia = 1.5e-3;        // [kg·m²] rotor and gearbox at the output shaft; assumed
+  double coulomb_share = 0.6;     // [1] of the no-load friction that is Coulomb; assumed
+};
+
+struct SimMd25Config {
+  double battery_voltage = 12.6;    // [V] open-circuit, a charged 12 V lead-acid battery
+  double battery_resistance = 0.1;  // [Ω] internal, with the wiring; assumed
+  double regulation_period = 0.01;  // [s] the speed regulator's loop; assumed
+  double regulation_gain = 2.0;     // [1/s] duty added per unit of relative speed error; assumed
+};
+
+struct SimConfig {
+  int seed = 1;  // [1] of every random flaw: a run is deterministic for a given seed
+  SimMotorConfig motor;
+  SimMd25Config md25;
+};
+
 struct ControlConfig {
   double rate_hz = 100.0;  // [Hz] control and trajectory sampling rate
   IkConfig ik;
