@@ -2,4 +2,5 @@
 mmprint_library(sim
   src/emg30.cpp
   src/md25.cpp
-  PUBLIC mmprint::core)
+  src/robot.cpp
+  PUBLIC mmprint::core Eigen3::Eigen)

@@ -11,8 +11,9 @@ constexpr int kSpeed1 = 0, kSpeed2 = 1, kEnc1 = 2, kEnc2 = 6, kVolts = 10, kCurr
               kCurrent2 = 12, kRevisionReg = 13, kAccel = 14, kMode = 15, kCommand = 16;
 }  // namespace
 
-Md25::Md25(const Emg30Params& motor, const MotorConfig& rated, const SimMd25Config& config)
-    : motors_{Emg30(motor), Emg30(motor)},
+Md25::Md25(const Emg30Params& motor1, const Emg30Params& motor2, const MotorConfig& rated,
+           const SimMd25Config& config)
+    : motors_{Emg30(motor1), Emg30(motor2)},
       rated_(rated),
       c_(config),
       battery_(config.battery_voltage) {

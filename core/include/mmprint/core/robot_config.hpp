@@ -103,10 +103,30 @@ struct SimMd25Config {
   double regulation_gain = 2.0;     // [1/s] duty added per unit of relative speed error; assumed
 };
 
+struct SimPlatformConfig {
+  double wheel_radius_error[2] = {0.004, -0.003};  // [1] left, right: true/nominal − 1
+  double track_width_error = 0.01;                 // [1] true/nominal − 1
+  double mass = 4.0;                 // [kg] platform with the arm
+  double inertia = 0.06;             // [kg·m²] about the vertical through the wheel axis
+  double rolling_resistance = 0.02;  // [1] rolling-resistance coefficient of the wheels
+  double slip = 0.003;               // [1] standard deviation of each wheel's slip ratio
+  double slip_time = 0.5;            // [s] correlation time of the slip
+  double floor_noise = 2e-4;         // [rad/√m] heading random walk of an uneven floor
+};
+
+struct SimJointsConfig {
+  double backlash[3] = {3e-3, 0.05e-3, 0.05e-3};  // [rad, m, m] rot_q, z_q, r_q
+  double friction[3] = {0.05, 4.0, 3.0};          // [N·m, N, N] Coulomb, at each joint
+};
+
 struct SimConfig {
-  int seed = 1;  // [1] of every random flaw: a run is deterministic for a given seed
+  int seed = 1;   // [1] of every random flaw: a run is deterministic for a given seed
+  int ideal = 0;  // [1] 1: no flaw of the robot itself (errors, slip, floor, backlash, drive
+                  //     friction); the motors, boards and encoders stay as they are
   SimMotorConfig motor;
   SimMd25Config md25;
+  SimPlatformConfig platform;
+  SimJointsConfig joints;
 };
 
 struct ControlConfig {

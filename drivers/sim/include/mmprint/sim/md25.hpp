@@ -37,7 +37,11 @@ class Md25 {
   static constexpr double kTimeout = 2.0;       // [s] without bus access: motors stop
   static constexpr std::uint8_t kRevision = 10;
 
-  Md25(const Emg30Params& motor, const MotorConfig& rated, const SimMd25Config& config);
+  Md25(const Emg30Params& motor, const MotorConfig& rated, const SimMd25Config& config)
+      : Md25(motor, motor, rated, config) {}
+  // Each motor with its own parameters (its load's inertia and friction reflected into it).
+  Md25(const Emg30Params& motor1, const Emg30Params& motor2, const MotorConfig& rated,
+       const SimMd25Config& config);
 
   // The bus side: every access (read or write, any register) restarts the timeout.
   void write(int reg, std::uint8_t value);
