@@ -79,7 +79,8 @@ void print_summary(const std::string& name, const std::string& out, const Config
                               units::m_to_mm(k.v_xy), units::m_to_mm(k.v_z)));
     auto worst = s.worst;
     std::sort(worst.begin(), worst.end(), [](const auto& a, const auto& b) {
-      return a.v_max / a.v_cartesian < b.v_max / b.v_cartesian;
+      const double ra = a.v_max / a.v_cartesian, rb = b.v_max / b.v_cartesian;
+      return ra != rb ? ra < rb : a.line < b.line;  // the most slowed first, then by line
     });
     for (const auto& w : worst)
       fmt::print("    line {}: {:.1f} → {:.1f} mm/s ({:.0f}% of the feed, {})\n", w.line,

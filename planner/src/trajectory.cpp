@@ -58,17 +58,26 @@ void Planner::drain() {
       const SlowedMove s{p.move.line, p.v_cartesian, p.v_max, p.slowed_by};
       auto& w = stats_.worst;
       const auto ratio = [](const SlowedMove& x) { return x.v_max / x.v_cartesian; };
-      // Keep the most slowed, one entry per line.
-      auto same = std::find_if(w.begin(), w.end(), [&](const SlowedMove& x) { return x.line == s.line; });
-      if (same != w.end()) {
-        if (ratio(s) < ratio(*same)) *same = s;
-      } else if (w.size() < PlannerStats::kWorst) {
-        w.push_back(s);
-      } else {
-        auto least = std::max_element(w.begin(), w.end(), [&](const SlowedMove& a, const SlowedMove& b) {
-          return ratio(a) < ratio(b);
-        });
-        if (ratio(s) < ratio(*least)) *least = s;
+      // Keep the most slowed, one entry per line. A full list whose least slowed entry is
+      // slowed as much as this move or more takes nothing from it (an entry of the same line
+      // would have to be less slowed than it): the common case, decided without a search.
+      const double r = ratio(s);
+      if (w.size() < PlannerStats::kWorst || r < worst_threshold_) {
+        auto same = std::find_if(w.begin(), w.end(), [&](const SlowedMove& x) { return x.line == s.line; });
+        if (same != w.end()) {
+          if (r < ratio(*same)) *same = s;
+        } else if (w.size() < PlannerStats::kWorst) {
+          w.push_back(s);
+        } else {
+          auto least = std::max_element(w.begin(), w.end(), [&](const SlowedMove& a, const SlowedMove& b) {
+            return ratio(a) < ratio(b);
+          });
+          if (r < ratio(*least)) *least = s;
+        }
+        if (w.size() == PlannerStats::kWorst) {
+          worst_threshold_ = 0;
+          for (const SlowedMove& x : w) worst_threshold_ = std::max(worst_threshold_, ratio(x));
+        }
       }
     }
     Segment s;

@@ -79,6 +79,7 @@ class Planner {
   JointCaps caps_;
   double travel_feed_;
   RingQueue<Segment> ready_;
+  double worst_threshold_ = 0;  // the least slowed ratio in a full stats_.worst
   bool have_start_ = false, started_ = false;
   Eigen::Vector3d start_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d position_ = Eigen::Vector3d::Zero();  // end of the last move pushed
