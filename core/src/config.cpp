@@ -261,6 +261,28 @@ const std::vector<Field>& schema() {
        "the regulator's integral gain: PWM duty added per second per unit of relative speed "
        "error; assumed: not documented",
        MM_AT(c.sim.md25.regulation_gain)},
+      {"control.platform.law", 1, true, 0, 1, false, "1",
+       "the platform's tracking law: 0 the thesis' eq. 35 (with its k4*sign(e_D)*e_L^2 term), "
+       "1 Kanayama et al. 1990 (the same without it: smooth, with a Lyapunov proof)",
+       nullptr, [](Config& c) -> int* { return &c.control.platform.law; }},
+      {"control.platform.k1", 1, false, 0.0, 1000.0, true, "1/s",
+       "gain on the error along the driving direction: it decays as exp(-k1*t); 3/s closes it "
+       "in about a second, slow against the 100 Hz loop",
+       MM_AT(c.control.platform.k1)},
+      {"control.platform.k2", 1, false, 0.0, 1e8, true, "1/m^2",
+       "lateral gain: the lateral error's natural frequency is v*sqrt(k2), 0.5 rad/s at the "
+       "platform's typical 1 cm/s",
+       MM_AT(c.control.platform.k2)},
+      {"control.platform.k3", 1, false, 0.0, 1e5, true, "1/m",
+       "heading gain; k3^2 = 4*k2 damps the lateral error critically (Kanayama's linearisation)",
+       MM_AT(c.control.platform.k3)},
+      {"control.platform.k4", 1, false, 0.0, 1e6, false, "1/(m*s)",
+       "the thesis' extra term k4*sign(e_D)*e_L^2 in v (law 0 only); assumed",
+       MM_AT(c.control.platform.k4)},
+      {"control.odometry.wheel_noise", 1, false, 0.0, 1.0, false, "m^2/m",
+       "variance of each wheel's travel per metre rolled (slip, radius errors): the odometry "
+       "EKF's process noise; 1e-5 is 3 mm of one sigma per metre",
+       MM_AT(c.control.odometry.wheel_noise)},
       // --- the part and its G-code ---
       {"part.origin", 3, false, -1e6, 1e6, false, "m",
        "where the G-code origin lands in the world (DESIGN.md placement)", MM_AT(c.part.origin[0])},

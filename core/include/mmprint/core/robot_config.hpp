@@ -129,9 +129,25 @@ struct SimConfig {
   SimJointsConfig joints;
 };
 
+// The platform's tracking law (control/platform_law.hpp).
+struct PlatformLawConfig {
+  int law = 1;        // [1] 0: the thesis' eq. 35, 1: Kanayama et al. 1990
+  double k1 = 3.0;    // [1/s] along the driving direction
+  double k2 = 2500;   // [1/m²] lateral
+  double k3 = 100;    // [1/m] heading (k3² = 4·k2: critically damped)
+  double k4 = 50;     // [1/(m·s)] the thesis' k4·sign(e_D)·e_L² term (law 0 only)
+};
+
+// Wheel odometry in the EKF (control/odometry_ekf.hpp).
+struct OdometryConfig {
+  double wheel_noise = 1e-5;  // [m²/m] variance of each wheel's travel per metre rolled
+};
+
 struct ControlConfig {
   double rate_hz = 100.0;  // [Hz] control and trajectory sampling rate
   IkConfig ik;
+  PlatformLawConfig platform;
+  OdometryConfig odometry;
 };
 
 }  // namespace mmprint

@@ -1,0 +1,29 @@
+#include "mmprint/control/platform_law.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace mmprint::control {
+
+PlatformTracking PlatformTracking::from_config(const Config& c) {
+  return PlatformTracking(c.control.platform.law == 0 ? Law::thesis : Law::kanayama,
+                          c.control.platform);
+}
+
+PlatformErrors PlatformTracking::errors(const Eigen::Vector3d& pose, const Eigen::Vector3d& ref) {
+  const double c = std::cos(pose[2]), s = std::sin(pose[2]);
+  const double dx = ref[0] - pose[0], dy = ref[1] - pose[1];
+  return {c * dx + s * dy, -s * dx + c * dy, std::remainder(ref[2] - pose[2], 2 * std::numbers::pi)};
+}
+
+PlatformCommand PlatformTracking::command(const Eigen::Vector3d& pose,
+                                          const PlatformReference& ref) const {
+  const PlatformErrors e = errors(pose, ref.pose);
+  PlatformCommand u;
+  u.v = ref.v * std::cos(e.theta) + k_.k1 * e.d;
+  if (law_ == Law::thesis) u.v += k_.k4 * (e.d < 0 ? -1.0 : 1.0) * e.l * e.l;  // eq. 36
+  u.omega = ref.omega + ref.v * (k_.k2 * e.l + k_.k3 * std::sin(e.theta));
+  return u;
+}
+
+}  // namespace mmprint::control
