@@ -1,4 +1,5 @@
 mmprint_library(control
+  src/arm_control.cpp
   src/feedforward.cpp
   src/motor_model.cpp
   src/odometry_ekf.cpp

@@ -279,6 +279,23 @@ const std::vector<Field>& schema() {
       {"control.platform.k4", 1, false, 0.0, 1e6, false, "1/(m*s)",
        "the thesis' extra term k4*sign(e_D)*e_L^2 in v (law 0 only); assumed",
        MM_AT(c.control.platform.k4)},
+      {"control.arm.law", 1, true, 0, 1, false, "1",
+       "the arm joints' law: 0 Merabet & Gu's nonlinear predictive control (eq. 28-32) on the "
+       "Newton-Euler model, 1 feed-forward rates with a PI loop on the joint positions",
+       nullptr, [](Config& c) -> int* { return &c.control.arm.law; }},
+      {"control.arm.prediction_time", 1, false, 0.0, 10.0, true, "s",
+       "the NMPC's prediction time tau: K1 = 10/(3 tau^2), K2 = 5/(2 tau) (docs: derived from "
+       "eq. 28-30); 0.1 s gives 18 rad/s and a damping of 0.68, slow against the 100 Hz loop",
+       MM_AT(c.control.arm.prediction_time)},
+      {"control.arm.observer_rate", 1, false, 0.0, 1000.0, false, "1/s",
+       "rate of the NMPC's uncertainty estimate (eq. 32, L = B0*rate): a constant disturbance "
+       "is learnt with this time constant's inverse",
+       MM_AT(c.control.arm.observer_rate)},
+      {"control.arm.kp", 1, false, 0.0, 1000.0, false, "1/s",
+       "the PI baseline's proportional gain on the joint position error",
+       MM_AT(c.control.arm.kp)},
+      {"control.arm.ki", 1, false, 0.0, 1e5, false, "1/s^2", "the PI baseline's integral gain",
+       MM_AT(c.control.arm.ki)},
       {"control.odometry.wheel_noise", 1, false, 0.0, 1.0, false, "m^2/m",
        "variance of each wheel's travel per metre rolled (slip, radius errors): the odometry "
        "EKF's process noise; 1e-5 is 3 mm of one sigma per metre",

@@ -138,6 +138,15 @@ struct PlatformLawConfig {
   double k4 = 50;     // [1/(m·s)] the thesis' k4·sign(e_D)·e_L² term (law 0 only)
 };
 
+// The arm joints' control law (control/arm_control.hpp).
+struct ArmLawConfig {
+  int law = 0;                   // [1] 0: Merabet & Gu's NMPC (eq. 28–32), 1: feed-forward + PI
+  double prediction_time = 0.1;  // [s] τ of the NMPC: K1 = 10/(3τ²), K2 = 5/(2τ)
+  double observer_rate = 5.0;    // [1/s] of the uncertainty estimate (eq. 32): L = B0·rate
+  double kp = 5.0;               // [1/s] the PI baseline's proportional gain
+  double ki = 2.0;               // [1/s²] its integral gain
+};
+
 // Wheel odometry in the EKF (control/odometry_ekf.hpp).
 struct OdometryConfig {
   double wheel_noise = 1e-5;  // [m²/m] variance of each wheel's travel per metre rolled
@@ -147,6 +156,7 @@ struct ControlConfig {
   double rate_hz = 100.0;  // [Hz] control and trajectory sampling rate
   IkConfig ik;
   PlatformLawConfig platform;
+  ArmLawConfig arm;
   OdometryConfig odometry;
 };
 
