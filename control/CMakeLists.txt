@@ -1,7 +1,8 @@
 mmprint_library(control
   src/arm_control.cpp
+  src/closed_loop.cpp
   src/feedforward.cpp
   src/motor_model.cpp
   src/odometry_ekf.cpp
   src/platform_law.cpp
-  PUBLIC mmprint::core mmprint::kinematics Eigen3::Eigen)
+  PUBLIC mmprint::core mmprint::kinematics mmprint::drivers Eigen3::Eigen)

@@ -14,12 +14,13 @@ mmprint_library(host
   src/plot_canvas.cpp
   src/plot_command.cpp
   src/plot_launcher.cpp
+  src/print_command.cpp
   src/progress.cpp
   src/signals.cpp
   src/text.cpp
   src/trajectory_csv.cpp
   PUBLIC mmprint::core mmprint::gcode mmprint::planner
-  PRIVATE mmprint::control fmt::fmt yaml-cpp)
+  PRIVATE mmprint::control mmprint::sim fmt::fmt yaml-cpp)
 target_link_libraries(mmprint_host PRIVATE opencv_core opencv_imgproc PNG::PNG)
 target_include_directories(mmprint_host SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 

@@ -7,6 +7,7 @@
 
 #include "mmprint/host/commands.hpp"
 #include "mmprint/host/plot.hpp"
+#include "mmprint/host/print.hpp"
 
 #ifndef MMPRINT_VERSION
 #define MMPRINT_VERSION "0.0.0"
@@ -70,6 +71,38 @@ int main(int argc, char** argv) {
   dry_cmd->add_flag("-q,--quiet", dry.quiet, "No progress display");
   dry_cmd->footer(kExitCodes);
 
+  PrintOptions print;
+  CLI::App* print_cmd = app.add_subcommand(
+      "print",
+      "Print a G-code file: plan, split the motion between platform and arm, close the loop "
+      "on the encoders and drive the five motors (--sim: on the built-in simulated robot)");
+  print_cmd->add_option("file", print.file, "G-code file ('-' reads standard input)")
+      ->required()
+      ->type_name("FILE");
+  print_cmd->add_option("--port", print.port, "Serial device of the bridge (e.g. /dev/ttyACM0)")
+      ->type_name("DEV");
+  print_cmd->add_flag("--sim", print.sim, "Print on the built-in simulated robot (sim: keys of the configuration)");
+  print_cmd->add_flag("--fast", print.fast, "With --sim: as fast as the CPU allows, not in real time");
+  print_cmd
+      ->add_option("--truth-log", print.truth_log,
+                   "With --sim: the simulated robot's true state per period: "
+                   "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e")
+      ->type_name("T.csv");
+  print_cmd
+      ->add_option("--log", print.log,
+                   "What the host measured and commanded per period: the estimated and planned "
+                   "q, the commanded speeds, the five bytes, the battery")
+      ->type_name("L.csv");
+  print_cmd->add_option("--config", print.config, "Robot configuration (YAML) over the defaults")
+      ->type_name("F");
+  print_cmd
+      ->add_option("--method", print.method,
+                   "mmprint (default) or thesis: the thesis' controllers as published, for comparison")
+      ->check(CLI::IsMember({"mmprint", "thesis"}))
+      ->type_name("NAME");
+  print_cmd->add_flag("-q,--quiet", print.quiet, "No progress display");
+  print_cmd->footer(kExitCodes);
+
   CLI::App* config_cmd = app.add_subcommand("config", "Show or validate the robot configuration");
   config_cmd->require_subcommand(1);
   std::string show_file, check_file;
@@ -120,6 +153,7 @@ int main(int argc, char** argv) {
   try {
     if (check_cmd->parsed()) return run_check(check);
     if (dry_cmd->parsed()) return run_dry_run(dry);
+    if (print_cmd->parsed()) return run_print(print);
     if (show_cmd->parsed()) return run_config_show(show_file);
     if (config_check_cmd->parsed()) return run_config_check(check_file);
     if (plot_cmd->parsed()) return launch_plot(plot);

@@ -21,8 +21,14 @@ PlatformCommand PlatformTracking::command(const Eigen::Vector3d& pose,
   const PlatformErrors e = errors(pose, ref.pose);
   PlatformCommand u;
   u.v = ref.v * std::cos(e.theta) + k_.k1 * e.d;
-  if (law_ == Law::thesis) u.v += k_.k4 * (e.d < 0 ? -1.0 : 1.0) * e.l * e.l;  // eq. 36
-  u.omega = ref.omega + ref.v * (k_.k2 * e.l + k_.k3 * std::sin(e.theta));
+  if (law_ == Law::thesis) {  // eq. 35 and 36 as published
+    u.v += k_.k4 * (e.d < 0 ? -1.0 : 1.0) * e.l * e.l;
+    u.omega = ref.omega + ref.v * (k_.k2 * e.l + k_.k3 * std::sin(e.theta));
+    return u;
+  }
+  // Kanayama's law, driving either way: the heading term takes |v_d| (with v_d it would push
+  // the heading the wrong way in reverse), and k5 turns a standing platform.
+  u.omega = ref.omega + ref.v * k_.k2 * e.l + (std::abs(ref.v) * k_.k3 + k_.k5) * std::sin(e.theta);
   return u;
 }
 

@@ -124,6 +124,11 @@ const std::vector<Field>& schema() {
        MM_AT(c.drive.lead_z)},
       {"drive.lead_r", 1, false, 0.0, 0.1, true, "m/rev",
        "travel per turn of the horizontal leadscrew; assumed: as lead_z", MM_AT(c.drive.lead_r)},
+      {"drive.backlash", 3, false, 0.0, 0.1, false, "rad, m, m",
+       "backlash of the revolute drive and the two leadscrews as measured on the robot: the "
+       "host estimates each joint through this gap (0 = not compensated); the simulator's own "
+       "gap is sim.joints.backlash",
+       MM_AT(c.drive.backlash[0])},
       {"motor.voltage", 1, false, 0.0, 100.0, true, "V", "EMG30 rated voltage (datasheet)",
        MM_AT(c.motor.voltage)},
       {"motor.rated_speed", 1, false, 0.0, 1000.0, true, "rad/s",
@@ -199,11 +204,13 @@ const std::vector<Field>& schema() {
        "backlash, drive friction); motors, boards and encoders stay real",
        nullptr, [](Config& c) -> int* { return &c.sim.ideal; }},
       {"sim.platform.wheel_radius_error", 2, false, -0.2, 0.2, false, "1",
-       "left and right wheel radius, true over nominal minus 1; assumed: tyre tolerance and "
-       "load (+0.4 %, -0.3 %)",
+       "left and right wheel radius, true over nominal minus 1: what is left after a "
+       "calibration such as Borenstein's UMBmark (+0.1 %, -0.08 %; uncalibrated rubber wheels "
+       "differ by 0.5 % and more)",
        MM_AT(c.sim.platform.wheel_radius_error[0])},
       {"sim.platform.track_width_error", 1, false, -0.2, 0.2, false, "1",
-       "track width, true over nominal minus 1; assumed: the contact patches' width (+1 %)",
+       "track width, true over nominal minus 1, after calibration (+0.2 %; the contact "
+       "patches' width makes it uncertain by 1 % and more before)",
        MM_AT(c.sim.platform.track_width_error)},
       {"sim.platform.mass", 1, false, 0.0, 1000.0, true, "kg",
        "the platform with the arm, as the wheels carry it; assumed", MM_AT(c.sim.platform.mass)},
@@ -231,6 +238,10 @@ const std::vector<Field>& schema() {
        "Coulomb friction of the revolute drive (at the joint) and of each leadscrew nut; "
        "assumed: the drag of a plastic gear and of T8 nuts, a few newtons",
        MM_AT(c.sim.joints.friction[0])},
+      {"sim.link.latency", 1, false, 0.0, 1.0, false, "s",
+       "from the host's command to the MD25's register: a USB frame (1 ms), the bridge's loop "
+       "and three I2C writes at 100 kHz; assumed 4 ms",
+       MM_AT(c.sim.link.latency)},
       {"sim.motor.no_load_current", 1, false, 0.0, 10.0, false, "A",
        "EMG30 current at its no-load speed (datasheet: 150 mA); sets K = (V - R*i0)/w0 and the "
        "gearbox friction K*i0",
@@ -296,6 +307,10 @@ const std::vector<Field>& schema() {
        MM_AT(c.control.arm.kp)},
       {"control.arm.ki", 1, false, 0.0, 1e5, false, "1/s^2", "the PI baseline's integral gain",
        MM_AT(c.control.arm.ki)},
+      {"control.platform.k5", 1, false, 0.0, 100.0, false, "1/s",
+       "heading gain independent of the speed (law 1): Kanayama's law alone cannot turn a "
+       "standing platform; k5*sin(e_theta) keeps its Lyapunov function decreasing",
+       MM_AT(c.control.platform.k5)},
       {"control.odometry.wheel_noise", 1, false, 0.0, 1.0, false, "m^2/m",
        "variance of each wheel's travel per metre rolled (slip, radius errors): the odometry "
        "EKF's process noise; 1e-5 is 3 mm of one sigma per metre",

@@ -3,4 +3,5 @@ mmprint_library(sim
   src/emg30.cpp
   src/md25.cpp
   src/robot.cpp
-  PUBLIC mmprint::core Eigen3::Eigen)
+  src/sim_device.cpp
+  PUBLIC mmprint::core mmprint::drivers Eigen3::Eigen)

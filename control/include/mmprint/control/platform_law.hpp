@@ -12,7 +12,10 @@
 // Noguchi's law (ICRA 1990), stable for v_d > 0 with the Lyapunov function
 // V = (e_D² + e_L²)/2 + (1 − cos e_θ)/k2; linearised about zero error at constant v_d the
 // lateral error obeys ë_L + v_d·k3·ė_L + v_d²·k2·e_L = 0, critically damped at k3² = 4·k2.
-// The k4 term is discontinuous where e_D changes sign, so mmprint's default is Kanayama's.
+// The k4 term is discontinuous where e_D changes sign, so mmprint's default is Kanayama's —
+// with two changes (law 1): the heading term uses |v_d|, so that the law also holds driving
+// backwards (linearised, ë_L + |v_d|·k3·ė_L + v_d²·k2·e_L = 0 either way), and a term
+// k5·sin e_θ that does not vanish at v_d = 0 (V̇ gains −(k5/k2)·sin² e_θ ≤ 0).
 #pragma once
 
 #include <Eigen/Core>

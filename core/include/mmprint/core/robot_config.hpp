@@ -45,6 +45,9 @@ struct DriveConfig {
   double worm_ratio = 30.0;  // [1] motor output turns per turn of the revolute joint
   double lead_z = 8e-3;      // [m/rev] vertical leadscrew travel per turn
   double lead_r = 8e-3;      // [m/rev] horizontal leadscrew travel per turn
+  // [rad, m, m] the drives' backlash as measured on the robot: the host's estimate of each
+  // joint keeps the gap between motor and joint (0: none compensated).
+  double backlash[3] = {3e-3, 0.05e-3, 0.05e-3};
 };
 
 // EMG30 gear motor, at its output shaft (after the 30:1 gearbox).
@@ -104,8 +107,8 @@ struct SimMd25Config {
 };
 
 struct SimPlatformConfig {
-  double wheel_radius_error[2] = {0.004, -0.003};  // [1] left, right: true/nominal − 1
-  double track_width_error = 0.01;                 // [1] true/nominal − 1
+  double wheel_radius_error[2] = {0.001, -0.0008};  // [1] left, right: true/nominal − 1
+  double track_width_error = 0.002;                 // [1] true/nominal − 1
   double mass = 4.0;                 // [kg] platform with the arm
   double inertia = 0.06;             // [kg·m²] about the vertical through the wheel axis
   double rolling_resistance = 0.02;  // [1] rolling-resistance coefficient of the wheels
@@ -119,6 +122,10 @@ struct SimJointsConfig {
   double friction[3] = {0.05, 4.0, 3.0};          // [N·m, N, N] Coulomb, at each joint
 };
 
+struct SimLinkConfig {
+  double latency = 0.004;  // [s] host command to MD25 register (USB, bridge loop, I2C)
+};
+
 struct SimConfig {
   int seed = 1;   // [1] of every random flaw: a run is deterministic for a given seed
   int ideal = 0;  // [1] 1: no flaw of the robot itself (errors, slip, floor, backlash, drive
@@ -127,6 +134,7 @@ struct SimConfig {
   SimMd25Config md25;
   SimPlatformConfig platform;
   SimJointsConfig joints;
+  SimLinkConfig link;
 };
 
 // The platform's tracking law (control/platform_law.hpp).
@@ -136,6 +144,7 @@ struct PlatformLawConfig {
   double k2 = 2500;   // [1/m²] lateral
   double k3 = 100;    // [1/m] heading (k3² = 4·k2: critically damped)
   double k4 = 50;     // [1/(m·s)] the thesis' k4·sign(e_D)·e_L² term (law 0 only)
+  double k5 = 0.5;    // [1/s] heading gain that does not vanish at standstill (law 1 only)
 };
 
 // The arm joints' control law (control/arm_control.hpp).

@@ -1,0 +1,138 @@
+#include "mmprint/control/closed_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mmprint::control {
+
+namespace {
+constexpr double kTwoPi = 6.283185307179586;
+std::int32_t counts_since(std::int32_t now, std::int32_t then) {
+  return static_cast<std::int32_t>(static_cast<std::uint32_t>(now) - static_cast<std::uint32_t>(then));
+}
+}  // namespace
+
+StateEstimator::StateEstimator(const Config& c) : ekf_(OdometryEkf::from_config(c)) {
+  const double n = c.motor.encoder_counts;
+  per_count_[0] = per_count_[1] = kTwoPi * c.platform.wheel_radius / n;
+  per_count_[2] = kTwoPi / (n * c.drive.worm_ratio);
+  per_count_[3] = c.drive.lead_z / n;
+  per_count_[4] = c.drive.lead_r / n;
+  for (int j = 0; j < 3; ++j) backlash_[j] = c.drive.backlash[j];
+}
+
+void StateEstimator::reset(const kinematics::Q& q0, const drivers::Telemetry& t) {
+  q0_ = q0;
+  start_ = last_ = t.encoders;
+  last_time_ = t.time;
+  ekf_.reset(q0.head<3>());
+  arm_ = q0.tail<3>();
+  arm_rates_.setZero();
+}
+
+void StateEstimator::update(const drivers::Telemetry& t) {
+  const double dt = t.time - last_time_;
+  if (!(dt > 0)) return;
+  ekf_.predict(counts_since(t.encoders[0], last_[0]) * per_count_[0],
+               counts_since(t.encoders[1], last_[1]) * per_count_[1]);
+  Eigen::Vector3d arm;
+  for (int j = 0; j < 3; ++j) {
+    const double pushed =
+        q0_[3 + j] + counts_since(t.encoders[2 + j], start_[2 + j]) * per_count_[2 + j];
+    arm[j] = std::clamp(arm_[j], pushed - backlash_[j], pushed);  // through the gap
+  }
+  const double a = dt / (filter_time_ + dt);
+  arm_rates_ += a * ((arm - arm_) / dt - arm_rates_);
+  arm_ = arm;
+  last_ = t.encoders;
+  last_time_ = t.time;
+}
+
+kinematics::Q StateEstimator::q() const {
+  kinematics::Q q;
+  q << ekf_.pose(), arm_;
+  return q;
+}
+
+Controller::Controller(const Config& c, bool thesis_method)
+    : g_(c.geometry),
+      limits_(c.limits),
+      dynamics_(c.dynamics),
+      motors_(c),
+      platform_(thesis_method ? PlatformTracking(PlatformTracking::Law::thesis, c.control.platform)
+                              : PlatformTracking::from_config(c)),
+      nmpc_(ArmNmpc::from_config(c)),
+      pi_(ArmPi::from_config(c)),
+      law_(thesis_method ? 0 : c.control.arm.law),
+      thesis_(thesis_method),
+      period_(1.0 / c.control.rate_hz) {}
+
+Eigen::Vector3d Controller::arm_for(const Eigen::Vector3d& n, const Eigen::Vector3d& pose,
+                                    double rot_near) const {
+  const double base = pose[2] - g_.alpha;
+  const double dx = n.x() - (pose[0] + g_.dbase * std::sin(base));
+  const double dy = n.y() - (pose[1] - g_.dbase * std::cos(base));
+  // x = b_x + r·sin(θ + rot), y = b_y − r·cos(θ + rot): the bearing θ + rot = atan2(dx, −dy).
+  const double bearing = std::atan2(dx, -dy);
+  const double rot = rot_near + std::remainder(bearing - pose[2] - rot_near, kTwoPi);
+  return {std::clamp(rot, limits_.rot_q[0], limits_.rot_q[1]),
+          std::clamp(n.z() - g_.hplat + g_.ee, limits_.z_q[0], limits_.z_q[1]),
+          std::clamp(std::hypot(dx, dy), limits_.r_q[0], limits_.r_q[1])};
+}
+
+drivers::MotorCommand Controller::step(const JointReference& ref, const StateEstimator& est) {
+  const kinematics::Q q = est.q();
+  PlatformReference pr;
+  pr.pose = ref.q.head<3>();
+  pr.v = ref.eta[kinematics::kV];
+  pr.omega = ref.eta[kinematics::kOmega];
+  const PlatformCommand pc = platform_.command(q.head<3>(), pr);
+
+  ArmState s;
+  s.q = q.tail<3>();
+  s.qd = est.arm_rates();
+  ArmReference ar;
+  if (thesis_) {  // the thesis: the planned joints
+    ar.q = ref.q.tail<3>();
+    ar.qd = ref.eta.tail<3>();
+    ar.qdd = (ref.eta.tail<3>() - ref.eta_previous.tail<3>()) / period_;
+  } else {  // the joints that reach x_d from the estimated platform
+    const Eigen::Vector3d pose = q.head<3>();
+    const double v = ref.eta[kinematics::kV] , w = ref.eta[kinematics::kOmega];
+    const double half = 0.5 * w * period_;
+    const Eigen::Vector3d ahead(pose[0] + v * period_ * std::cos(pose[2] + half),
+                                pose[1] + v * period_ * std::sin(pose[2] + half),
+                                pose[2] + w * period_);
+    ar.q = arm_for(ref.nozzle, pose, ref.q[kinematics::kRotQ]);
+    const Eigen::Vector3d next = arm_for(ref.nozzle_next, ahead, ar.q[0]);
+    ar.qd = (next - ar.q) / period_;
+    ar.qdd = started_ ? Eigen::Vector3d((ar.qd - arm_rates_) / period_) : Eigen::Vector3d::Zero();
+    arm_rates_ = ar.qd;
+    started_ = true;
+  }
+
+  drivers::MotorCommand out;
+  clamped_ = 0;
+  if (thesis_) {
+    // As published: the NMPC's torques through eq. 37 with the planned rates, then eq. 40.
+    const Eigen::Vector3d tau = nmpc_.torques(s, ar);
+    eta_ << pc.v, pc.omega, ar.qd;
+    out.beta = motors_.betas(eta_, tau, &clamped_);
+    return out;
+  }
+  Eigen::Vector3d rates;
+  if (law_ == 0) {
+    const Eigen::Vector3d tau = nmpc_.torques(s, ar);
+    const ArmModel m = ArmModel::at(dynamics_, s);
+    const Eigen::Vector3d a = (tau - m.bias).cwiseQuotient(m.mass);  // the law's acceleration
+    rates = ar.qd + period_ * (a - ar.qdd);
+  } else {
+    rates = pi_.rates(s, ar);
+  }
+  eta_ << pc.v, pc.omega, rates;
+  // The loads at the commanded motion (gravity on the vertical screw, the arm's inertia).
+  out.beta = motors_.betas(eta_, arm_loads(dynamics_, s.q, rates, ar.qdd), &clamped_);
+  return out;
+}
+
+}  // namespace mmprint::control

@@ -1,0 +1,49 @@
+// `mmprint print`: the closed loop on a robot — for now the built-in simulator (in process,
+// behind the drivers::Device seam the serial link will also implement).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "mmprint/core/config.hpp"
+#include "mmprint/gcode/reader.hpp"
+
+namespace mmprint::host {
+
+class Progress;
+
+struct PrintOptions {
+  std::string file;
+  std::string port;       // --port DEV (the serial link: not yet)
+  bool sim = false;       // --sim: the built-in simulator
+  bool fast = false;      // --fast: as fast as the CPU allows
+  std::string truth_log;  // --truth-log T.csv: the simulated robot's true state
+  std::string log;        // --log L.csv: what the host measured and commanded
+  std::string config;
+  std::string method = "mmprint";  // --method: mmprint or thesis (as published)
+  bool quiet = false;
+};
+int run_print(const PrintOptions& options);
+
+struct PrintRun {
+  bool fast = true;
+  std::string truth_log, log;
+  bool thesis_method = false;
+};
+
+struct PrintReport {
+  double duration = 0;  // [s] simulated
+  double wall = 0;      // [s]
+  double rms = 0, p95 = 0, max = 0;  // [m] true nozzle against the plan while extruding
+  std::uint64_t extruding_samples = 0;
+  std::uint64_t last_line = 0;
+  double final_error = 0;  // [m]
+  std::uint64_t beta_clamped = 0;
+  bool interrupted = false;
+};
+
+// The whole print on the simulator (in process); the logs written when named.
+PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const PrintRun& run,
+                         Progress* progress = nullptr);
+
+}  // namespace mmprint::host
