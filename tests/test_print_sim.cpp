@@ -48,10 +48,10 @@ TEST(PrintSim, IdealRobotTracksThePlan) {
   c.drive.backlash[0] = c.drive.backlash[1] = c.drive.backlash[2] = 0;  // the host knows it
   const host::PrintReport r = print(c);
   EXPECT_GT(r.extruding_samples, 100u);
-  // What the loop itself leaves (measured 0.29 mm rms, 0.74 mm max): the link's latency, the
+  // What the loop itself leaves (measured 0.12 mm rms, 0.25 mm max): the link's latency, the
   // MD25's speed ramp at the square's corners, the quantised bytes and encoders.
-  EXPECT_LT(r.rms, 0.35e-3);
-  EXPECT_LT(r.max, 1.0e-3);
+  EXPECT_LT(r.rms, 0.2e-3);
+  EXPECT_LT(r.max, 0.5e-3);
   EXPECT_FALSE(r.interrupted);
 }
 
@@ -59,9 +59,9 @@ TEST(PrintSim, DefaultFlawsStayWithinAFewTenthsAndAreDeterministic) {
   const Config c = here(default_config());
   const std::string path = (std::filesystem::temp_directory_path() / "mmprint_test_truth.csv").string();
   const host::PrintReport a = print(c, path), b = print(c);
-  // Measured 0.34 mm rms, 1.18 mm max: backlash and friction on top of the loop's own.
-  EXPECT_LT(a.rms, 0.4e-3);
-  EXPECT_LT(a.max, 1.5e-3);
+  // Measured 0.14 mm rms, 0.51 mm max: backlash and friction on top of the loop's own.
+  EXPECT_LT(a.rms, 0.25e-3);
+  EXPECT_LT(a.max, 1.0e-3);
   EXPECT_EQ(a.rms, b.rms);  // the same seed, the same run
   EXPECT_EQ(a.max, b.max);
   // The truth log: the columns of DESIGN.md, a row per period.

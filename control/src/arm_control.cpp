@@ -28,7 +28,8 @@ ArmNmpc ArmNmpc::from_config(const Config& c) {
 
 Eigen::Vector3d ArmNmpc::torques(const ArmState& s, const ArmReference& r) {
   const Eigen::Vector3d e = s.q - r.q, ed = s.qd - r.qd;  // e_Y = Y − Y_d (eq. 29)
-  integral_ += period_ * e;
+  last_ = period_ * e;
+  integral_ += last_;
   const ArmModel m = ArmModel::at(m_, s);
   delta_ = rate_ * m.mass.cwiseProduct(ed + k2_ * e + k1_ * integral_);  // eq. 32
   return m.mass.cwiseProduct(r.qdd - k1_ * e - k2_ * ed) + m.bias - delta_;  // eq. 31
@@ -40,7 +41,8 @@ ArmPi ArmPi::from_config(const Config& c) {
 
 Eigen::Vector3d ArmPi::rates(const ArmState& s, const ArmReference& r) {
   const Eigen::Vector3d e = r.q - s.q;
-  integral_ += period_ * e;
+  last_ = period_ * e;
+  integral_ += last_;
   return r.qd + kp_ * e + ki_ * integral_;
 }
 

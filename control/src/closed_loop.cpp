@@ -103,9 +103,13 @@ drivers::MotorCommand Controller::step(const JointReference& ref, const StateEst
     const Eigen::Vector3d ahead(pose[0] + v * period_ * std::cos(pose[2] + half),
                                 pose[1] + v * period_ * std::sin(pose[2] + half),
                                 pose[2] + w * period_);
+    const Eigen::Vector3d ahead2(ahead[0] + v * period_ * std::cos(ahead[2] + half),
+                                 ahead[1] + v * period_ * std::sin(ahead[2] + half),
+                                 ahead[2] + w * period_);
     ar.q = arm_for(ref.nozzle, pose, ref.q[kinematics::kRotQ]);
     const Eigen::Vector3d next = arm_for(ref.nozzle_next, ahead, ar.q[0]);
-    ar.qd = (next - ar.q) / period_;
+    const Eigen::Vector3d after = arm_for(ref.nozzle_ahead, ahead2, next[0]);
+    ar.qd = (after - next) / period_;  // one period ahead
     ar.qdd = started_ ? Eigen::Vector3d((ar.qd - arm_rates_) / period_) : Eigen::Vector3d::Zero();
     arm_rates_ = ar.qd;
     started_ = true;
@@ -129,7 +133,18 @@ drivers::MotorCommand Controller::step(const JointReference& ref, const StateEst
   } else {
     rates = pi_.rates(s, ar);
   }
-  eta_ << pc.v, pc.omega, rates;
+  // Within the joints' velocity limits; a clamped joint does not integrate its error on
+  // (anti-windup: the integral would only grow while the motor cannot do more).
+  const double vmax[3] = {limits_.velocity.rot_dot, limits_.velocity.z_dot, limits_.velocity.r_dot};
+  Eigen::Array3d clamped = Eigen::Array3d::Zero();
+  for (int j = 0; j < 3; ++j) {
+    const double r = std::clamp(rates[j], -vmax[j], vmax[j]);
+    if (r != rates[j]) clamped[j] = 1;
+    rates[j] = r;
+  }
+  if (clamped.any()) (law_ == 0 ? nmpc_.unwind(clamped) : pi_.unwind(clamped));
+  eta_ << std::clamp(pc.v, -limits_.velocity.v, limits_.velocity.v),
+      std::clamp(pc.omega, -limits_.velocity.omega, limits_.velocity.omega), rates;
   // The loads at the commanded motion (gravity on the vertical screw, the arm's inertia).
   out.beta = motors_.betas(eta_, arm_loads(dynamics_, s.q, rates, ar.qdd), &clamped_);
   return out;

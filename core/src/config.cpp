@@ -270,7 +270,8 @@ const std::vector<Field>& schema() {
        MM_AT(c.sim.md25.regulation_period)},
       {"sim.md25.regulation_gain", 1, false, 0.0, 1000.0, false, "1/s",
        "the regulator's integral gain: PWM duty added per second per unit of relative speed "
-       "error; assumed: not documented",
+       "error; assumed (not documented): 30/s makes up a motor's friction at a few steps' "
+       "speed within about 0.1 s, 'dynamically' as the board's documentation says",
        MM_AT(c.sim.md25.regulation_gain)},
       {"control.platform.law", 1, true, 0, 1, false, "1",
        "the platform's tracking law: 0 the thesis' eq. 35 (with its k4*sign(e_D)*e_L^2 term), "
@@ -300,10 +301,12 @@ const std::vector<Field>& schema() {
        MM_AT(c.control.arm.prediction_time)},
       {"control.arm.observer_rate", 1, false, 0.0, 1000.0, false, "1/s",
        "rate of the NMPC's uncertainty estimate (eq. 32, L = B0*rate): a constant disturbance "
-       "is learnt with this time constant's inverse",
+       "is learnt with this time constant's inverse; 20/s, tuned on the simulator (40 still "
+       "stable at tau = 0.1 s)",
        MM_AT(c.control.arm.observer_rate)},
       {"control.arm.kp", 1, false, 0.0, 1000.0, false, "1/s",
-       "the PI baseline's proportional gain on the joint position error",
+       "the PI baseline's proportional gain on the joint position error (tuned on the "
+       "simulator: 30/s with ki 50 oscillates)",
        MM_AT(c.control.arm.kp)},
       {"control.arm.ki", 1, false, 0.0, 1e5, false, "1/s^2", "the PI baseline's integral gain",
        MM_AT(c.control.arm.ki)},

@@ -122,7 +122,8 @@ PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const Prin
   std::uint64_t tick = 0;
   double e_before = 0;
 
-  const auto period = [&](const planner::Sample& a, const planner::Sample& b) {
+  const auto period = [&](const planner::Sample& a, const planner::Sample& b,
+                          const planner::Sample& c) {
     const control::FeedforwardStep& ff = plan.step(a.position, b.position);
     control::JointReference ref;
     ref.q = ff.q;
@@ -130,6 +131,7 @@ PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const Prin
     ref.eta_previous = eta_previous;
     ref.nozzle = a.position;
     ref.nozzle_next = b.position;
+    ref.nozzle_ahead = c.position;
     eta_previous = ff.eta;
     if (device.read(tel)) estimate.update(tel);
     const drivers::MotorCommand cmd = controller.step(ref, estimate);
@@ -151,10 +153,10 @@ PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const Prin
                   nozzle.z(), e_mm});
     if (log) {
       const kinematics::Q qh = estimate.q();
-      const kinematics::Eta& c = controller.commanded();
+      const kinematics::Eta& u = controller.commanded();
       log->row({robot.time(), static_cast<double>(a.line), qh[0], qh[1], qh[2], qh[3], qh[4],
-                qh[5], ref.q[0], ref.q[1], ref.q[2], ref.q[3], ref.q[4], ref.q[5], c[0], c[1],
-                c[2], c[3], c[4], static_cast<double>(cmd.beta[0]),
+                qh[5], ref.q[0], ref.q[1], ref.q[2], ref.q[3], ref.q[4], ref.q[5], u[0], u[1],
+                u[2], u[3], u[4], static_cast<double>(cmd.beta[0]),
                 static_cast<double>(cmd.beta[1]), static_cast<double>(cmd.beta[2]),
                 static_cast<double>(cmd.beta[3]), static_cast<double>(cmd.beta[4]), tel.battery});
     }
@@ -162,15 +164,26 @@ PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const Prin
     rep.final_error = (nozzle - b.position).norm();
   };
 
-  planner::Sample now, next;
-  bool have_now = false;
+  // Three samples at a time: now, one period on, and two (the controller leads by one).
+  std::array<planner::Sample, 3> w;
+  int have = 0;
+  const auto push_sample = [&](const planner::Sample& s) {
+    if (have < 3) {
+      w[static_cast<std::size_t>(have++)] = s;
+      if (have < 3) return;
+    } else {
+      w[0] = w[1];
+      w[1] = w[2];
+      w[2] = s;
+    }
+    period(w[0], w[1], w[2]);
+  };
+  planner::Sample next;
   const auto run_samples = [&] {
     planner::Segment seg;
     while (planner.pop(seg)) sampler.push(seg);
     while (sampler.next(next)) {
-      if (have_now) period(now, next);
-      now = next;
-      have_now = true;
+      push_sample(next);
       if (interrupted()) return;
     }
   };
@@ -187,6 +200,7 @@ PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const Prin
     planner.finish();
     sampler.finish();
     run_samples();
+    if (have == 3) push_sample(w[2]);  // the last period, standing at the end
   }
   rep.interrupted = interrupted();
   // Stopping: the boards ramp every motor down (their acceleration register), then stop.

@@ -50,6 +50,9 @@ class ArmNmpc {
   // The joint torques/forces [N·m, N, N] for this period; accumulates ∫e.
   Eigen::Vector3d torques(const ArmState& state, const ArmReference& reference);
   void reset() { integral_.setZero(); }
+  // Anti-windup: takes back the last call's integration for the joints in `mask` (their
+  // command was clamped).
+  void unwind(const Eigen::Array3d& mask) { integral_ -= (mask * last_.array()).matrix(); }
 
   double k1() const { return k1_; }
   double k2() const { return k2_; }
@@ -59,6 +62,7 @@ class ArmNmpc {
   ArmDynamics m_;
   double k1_, k2_, rate_, period_;
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero(), delta_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_ = Eigen::Vector3d::Zero();  // the last call's T·e
 };
 
 class ArmPi {
@@ -68,10 +72,11 @@ class ArmPi {
 
   Eigen::Vector3d rates(const ArmState& state, const ArmReference& reference);  // q'_cmd
   void reset() { integral_.setZero(); }
+  void unwind(const Eigen::Array3d& mask) { integral_ -= (mask * last_.array()).matrix(); }
 
  private:
   double kp_, ki_, period_;
-  Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d integral_ = Eigen::Vector3d::Zero(), last_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace mmprint::control

@@ -20,8 +20,9 @@
 //             manipulator on the platform, so in closed form z_q = z − hplat + ee, r_q the
 //             horizontal distance from the arm's base to x_d, θ_q + rot_q its bearing — the
 //             arm takes up the platform's errors as far as they are measured; its rates are
-//             the difference to the same one period on (the platform advanced by the plan's
-//             v, ω);
+//             the difference between the same one and two periods on (the platform advanced
+//             by the plan's v, ω): a lead of one period, since a byte takes effect the link's
+//             latency plus, on average, half the MD25's 25-ms ramp tick after it is sent;
 //             law 1 (PI, arm_control.hpp): the reference rates plus the PI's correction;
 //             law 0 (NMPC): the law's acceleration a = ÿ_d − K1·e − K2·ė − δ/B held over one
 //             period gives the rate to ask the MD25 for, q'_cmd = q'_d + T·(a − ÿ_d) (the
@@ -72,6 +73,7 @@ struct JointReference {
   kinematics::Eta eta_previous = kinematics::Eta::Zero();
   Eigen::Vector3d nozzle = Eigen::Vector3d::Zero();       // [m] planned x_d now
   Eigen::Vector3d nozzle_next = Eigen::Vector3d::Zero();  // and one period later
+  Eigen::Vector3d nozzle_ahead = Eigen::Vector3d::Zero(); // and two
 };
 
 class Controller {

@@ -103,7 +103,7 @@ struct SimMd25Config {
   double battery_voltage = 12.6;    // [V] open-circuit, a charged 12 V lead-acid battery
   double battery_resistance = 0.1;  // [Ω] internal, with the wiring; assumed
   double regulation_period = 0.01;  // [s] the speed regulator's loop; assumed
-  double regulation_gain = 2.0;     // [1/s] duty added per unit of relative speed error; assumed
+  double regulation_gain = 30.0;    // [1/s] duty added per unit of relative speed error; assumed
 };
 
 struct SimPlatformConfig {
@@ -151,9 +151,9 @@ struct PlatformLawConfig {
 struct ArmLawConfig {
   int law = 0;                   // [1] 0: Merabet & Gu's NMPC (eq. 28–32), 1: feed-forward + PI
   double prediction_time = 0.1;  // [s] τ of the NMPC: K1 = 10/(3τ²), K2 = 5/(2τ)
-  double observer_rate = 5.0;    // [1/s] of the uncertainty estimate (eq. 32): L = B0·rate
-  double kp = 5.0;               // [1/s] the PI baseline's proportional gain
-  double ki = 2.0;               // [1/s²] its integral gain
+  double observer_rate = 20.0;   // [1/s] of the uncertainty estimate (eq. 32): L = B0·rate
+  double kp = 10.0;              // [1/s] the PI baseline's proportional gain
+  double ki = 20.0;              // [1/s²] its integral gain
 };
 
 // Wheel odometry in the EKF (control/odometry_ekf.hpp).
