@@ -107,3 +107,12 @@ add_test(NAME check_dryrun_lines.selftest
 set_tests_properties(check_dryrun_lines.selftest PROPERTIES
                      ENVIRONMENT "MMPRINT_SHARED=${PROJECT_SOURCE_DIR}/../shared"
                      SKIP_RETURN_CODE 77)
+
+# A print on the simulated robot, judged by ../shared's checker against the G-code: the true
+# nozzle while extruding (odometry only, the default flaws), the part printed where it stands.
+add_test(NAME mmcheck_truth.cube20
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mmcheck_truth.sh $<TARGET_FILE:mmprint> ${MMCHECK}
+                 ${PROJECT_SOURCE_DIR}/examples/parts/cube20.gcode
+                 ${PROJECT_SOURCE_DIR}/examples/robots/print_here.yaml
+                 ${CMAKE_CURRENT_BINARY_DIR}/truth_cube20.csv)
+set_tests_properties(mmcheck_truth.cube20 PROPERTIES SKIP_RETURN_CODE 77)
