@@ -29,3 +29,8 @@ target_link_libraries(read_gcode PRIVATE mmprint::gcode fmt::fmt)
 # The dry run end to end on the 200 000-move part.
 add_executable(bench_dryrun bench_dryrun.cpp)
 target_link_libraries(bench_dryrun PRIVATE mmprint_bench_support mmprint::host benchmark::benchmark)
+
+# The closed loop's figures on the simulated robot (not a timing benchmark: it prints errors).
+add_executable(sim_figures sim_figures.cpp)
+target_link_libraries(sim_figures PRIVATE mmprint::host fmt::fmt)
+target_compile_definitions(sim_figures PRIVATE MMPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -187,13 +187,18 @@ PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const Prin
       if (interrupted()) return;
     }
   };
+  int layer = 0;
   while (const gcode::Item* item = reader.next()) {
-    if (item->type == gcode::Item::Type::move)
+    if (item->type == gcode::Item::Type::move) {
       planner.add(item->move);
-    else
+    } else {
+      if (item->action.kind == ActionKind::layer_change) ++layer;
       planner.add(item->action);
+    }
     run_samples();
-    if (progress) progress->update(reader.bytes_read());
+    if (progress)
+      progress->update_with(reader.bytes_read(),
+                            fmt::format("line {}, layer {}", format_count(rep.last_line), layer));
     if (interrupted()) break;
   }
   if (!interrupted()) {

@@ -37,9 +37,11 @@ void Progress::redraw(std::uint64_t done) {
     const int width = 30;
     const int filled = static_cast<int>(f * width);
     const double eta = f > 0 ? elapsed * (1 - f) / f : 0;
-    line = fmt::format("{} [{}{}] {:3.0f}%  {} of {}  ETA {}", label_, std::string(filled, '#'),
-                       std::string(width - filled, '.'), 100 * f, format_bytes(done),
-                       format_bytes(*total_), format_duration(eta));
+    line = fmt::format("{} [{}{}] {:3.0f}%  {}{}ETA {}", label_, std::string(filled, '#'),
+                       std::string(width - filled, '.'), 100 * f,
+                       detail_.empty() ? fmt::format("{} of {}", format_bytes(done), format_bytes(*total_))
+                                       : detail_,
+                       "  ", format_duration(eta));
   } else {
     line = fmt::format("{} {} read", label_, format_bytes(done));
   }

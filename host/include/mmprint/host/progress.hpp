@@ -19,11 +19,19 @@ class Progress {
     if (enabled_ && ++calls_ % 4096 == 0) redraw(done);
   }
   void clear();
+  // For work paced by a clock (a print in real time): checks the time on every call, and
+  // shows `detail` after the bar ("line 1 234, layer 12").
+  void update_with(std::uint64_t done, const std::string& detail) {
+    if (enabled_) {
+      detail_ = detail;
+      redraw(done);
+    }
+  }
 
  private:
   void redraw(std::uint64_t done);
 
-  std::string label_;
+  std::string label_, detail_;
   std::optional<std::uint64_t> total_;
   bool enabled_;
   bool shown_ = false;
