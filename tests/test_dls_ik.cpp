@@ -2,6 +2,7 @@
 // named singular poses, and no heap allocation inside the cycle.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -243,4 +244,53 @@ TEST(DlsIk, IntegrationFollowsTheExactArc) {
       ASSERT_EQ(given, next);
     }
   }
+}
+
+// Where no bound is active and far from a singularity, the step is the weighted least-change
+// solution  η = p + W⁻¹·Jᵀ·(J·W⁻¹·Jᵀ)⁻¹·(ẋ − J·p)  (p: the posture velocity, ẋ: the
+// closed-loop task velocity), computed here with dynamic-size matrices and a full solve.
+TEST(DlsIk, UnboundedStepIsTheWeightedLeastChange) {
+  Config c = default_config();
+  const RobotModel model(c.geometry);
+  const IkOptions o = IkOptions::from_config(c);
+  const DlsIk ik(model, o);
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int checked = 0;
+  for (int n = 0; n < 300; ++n) {
+    Q q = start_pose(o);
+    q[kXq] = 0.1 * u(rng);
+    q[kYq] = 0.1 * u(rng);
+    q[kThetaQ] = 3 * u(rng);
+    q[kRotQ] = 0.8 * u(rng);
+    q[kZq] = 0.05 + 0.03 * u(rng);
+    q[kRq] = 0.175 + 0.08 * u(rng);
+    IkInput in;
+    in.q = q;
+    in.eta_previous = Eta::Zero();
+    in.x_desired = model.task(q) + Zeta(2e-6 * u(rng), 2e-6 * u(rng), 2e-6 * u(rng), 0);
+    in.xdot_desired = Zeta(1e-4 * u(rng), 1e-4 * u(rng), 5e-5 * u(rng), 0);
+    IkResult r;
+    ik.step(in, r);
+    if (r.status != IkStatus::ok) continue;
+    // The reference, from scratch.
+    const Eigen::MatrixXd J = model.jacobian_qv(q).topRows<3>();
+    const Eigen::VectorXd winv = o.weights.cwiseInverse();
+    Eigen::VectorXd p = Eigen::VectorXd::Zero(5);
+    p[kRotDot] = -o.posture_gain * (q[kRotQ] - o.rot_preferred);
+    p[kRDot] = -o.posture_gain * (q[kRq] - o.r_preferred);
+    // The posture velocity within this period's bounds: from η_prev = 0, ±a·T (the guide's
+    // preferred v, ω are zero here).
+    const JointLimits& L = o.limits;
+    const double amax[5] = {L.acceleration.v, L.acceleration.omega, L.acceleration.rot_dot,
+                            L.acceleration.z_dot, L.acceleration.r_dot};
+    for (int i = 0; i < 5; ++i) p[i] = std::clamp(p[i], -amax[i] * o.period, amax[i] * o.period);
+    const Eigen::Vector3d e = (in.x_desired - model.task(q)).head<3>();
+    const Eigen::Vector3d xdot = in.xdot_desired.head<3>() + (o.kp_period / o.period) * e;
+    const Eigen::MatrixXd A = J * winv.asDiagonal() * J.transpose();
+    const Eigen::VectorXd ref = p + winv.asDiagonal() * J.transpose() * A.fullPivLu().solve(xdot - J * p);
+    for (int i = 0; i < 5; ++i) ASSERT_NEAR(r.eta[i], ref[i], 1e-12 + 1e-9 * std::abs(ref[i])) << n;
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
 }

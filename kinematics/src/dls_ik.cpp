@@ -200,6 +200,46 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
   // bound: η = posture + D·jwᵀ·A⁻¹·(ẋ − J·posture), the same as the first pass below with
   // scale 1 and λ = 0, with A⁻¹ (3×3 or 4×4) from its cofactors, one product instead of a
   // factorisation and two solves. Anything else goes through the full algorithm.
+  if constexpr (M == 3) {
+    // The position task of this robot: the vertical leadscrew alone moves z and moves nothing
+    // else (row 2 of J is its unit vector, column 3 has nothing else): the problem splits
+    // into a 2×2 one for x, y over (v, ω, rot_q', r_q') and z_q' = its own. The same
+    // solution as the general case below, in fewer operations; checked, not assumed.
+    if (!conflict && J(2, 0) == 0 && J(2, 1) == 0 && J(2, 2) == 0 && J(2, 4) == 0 &&
+        J(0, 3) == 0 && J(1, 3) == 0 && J(2, 3) != 0) {
+      const Eta w2 = w_inv_sqrt.cwiseProduct(w_inv_sqrt);  // W⁻¹
+      double a00 = 0, a01 = 0, a11 = 0, r0 = xdot[0], r1 = xdot[1];
+      for (const int i : {0, 1, 2, 4}) {
+        a00 += J(0, i) * J(0, i) * w2[i];
+        a01 += J(0, i) * J(1, i) * w2[i];
+        a11 += J(1, i) * J(1, i) * w2[i];
+        r0 -= J(0, i) * posture[i];
+        r1 -= J(1, i) * posture[i];
+      }
+      const double a22 = J(2, 3) * J(2, 3) * w2[3], r2 = xdot[2] - J(2, 3) * posture[3];
+      const double det2 = a00 * a11 - a01 * a01, tr = a00 + a11 + a22;
+      const double bound = tr > 0 ? det2 * a22 * (2 / tr) * (2 / tr) : 0.0;  // eigenvalue_bound<3>
+      if (bound >= o_.sigma_threshold * o_.sigma_threshold) {
+        const double y0 = (a11 * r0 - a01 * r1) / det2, y1 = (a00 * r1 - a01 * r0) / det2;
+        Eta eta;
+        for (const int i : {0, 1, 2, 4}) eta[i] = posture[i] + w2[i] * (J(0, i) * y0 + J(1, i) * y1);
+        eta[3] = posture[3] + w2[3] * J(2, 3) * (r2 / a22);
+        bool inside = eta.allFinite();
+        for (int i = 0; i < kN && inside; ++i)
+          inside = eta[i] >= lo[i] - 1e-12 && eta[i] <= hi[i] + 1e-12;
+        if (inside) {
+          out.eta = eta.cwiseMax(lo).cwiseMin(hi);
+          out.sigma_min = std::sqrt(bound);
+          out.damping = 0;
+          out.task_scale = 1;
+          out.saturated = 0;
+          out.status = IkStatus::ok;
+          return out.status;
+        }
+      }
+      return saturate<M>(J, xdot, lo, hi, posture, conflict, out);
+    }
+  }
   if (!conflict) {
     const JM jw = J * w_inv_sqrt.asDiagonal();
     const AM a = jw * jw.transpose();
