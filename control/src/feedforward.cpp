@@ -11,14 +11,30 @@ Q Feedforward::initial_q(const Config& c) {
   return q;
 }
 
-Feedforward::Feedforward(const Config& c)
+namespace {
+// The thesis' eq. 12: J⁺ with a constant damping k, nothing in the null space, every
+// quasi-velocity weighted alike. The thesis gives no value for k: 0.01, small against the
+// Jacobian's singular values away from r_q = 0 (0.05 … 1).
+IkOptions options_for(const Config& c, bool thesis) {
+  IkOptions o = IkOptions::from_config(c);
+  if (thesis) {
+    o.constant_damping = 0.01;
+    o.weights = Eta::Ones();
+    o.posture_gain = 0;
+  }
+  return o;
+}
+}  // namespace
+
+Feedforward::Feedforward(const Config& c, bool thesis_method)
     : model_(c.geometry),
-      options_(IkOptions::from_config(c)),
+      options_(options_for(c, thesis_method)),
       ik_(model_, options_),
       guide_(model_, options_, GuideOptions::from_config(c)),
       motors_(c),
       period_(1.0 / c.control.rate_hz),
-      q_(initial_q(c)) {
+      q_(initial_q(c)),
+      thesis_(thesis_method) {
   guide_.reset(q_);
 }
 
@@ -34,7 +50,7 @@ const FeedforwardStep& Feedforward::step(const Eigen::Vector3d& x_d,
   in.eta_previous = eta_;
   in.x_desired << x_d, 0;
   in.xdot_desired << (x_d_next - x_d) / period_, 0;
-  guide_.update(q_, in.x_desired, in);
+  if (!thesis_) guide_.update(q_, in.x_desired, in);  // the thesis has no preferred motion
   FeedforwardStep& o = out_;
   ik_.step(in, o.ik);
   o.q = q_;

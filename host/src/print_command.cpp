@@ -96,7 +96,7 @@ PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const Prin
                          Progress* progress) {
   PrintReport rep;
   const double T = 1.0 / config.control.rate_hz;
-  control::Feedforward plan(config);
+  control::Feedforward plan(config, run.thesis_method);
   planner::Planner planner(config);
   planner.set_start(plan.nozzle());
   planner::Sampler sampler(config.control.rate_hz);

@@ -200,6 +200,7 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
   // bound: η = posture + D·jwᵀ·A⁻¹·(ẋ − J·posture), the same as the first pass below with
   // scale 1 and λ = 0, with A⁻¹ (3×3 or 4×4) from its cofactors, one product instead of a
   // factorisation and two solves. Anything else goes through the full algorithm.
+  if (o_.constant_damping > 0) return saturate<M>(J, xdot, lo, hi, posture, conflict, out);
   if constexpr (M == 3) {
     // The position task of this robot: the vertical leadscrew alone moves z and moves nothing
     // else (row 2 of J is its unit vector, column 3 has nothing else): the problem splits
@@ -298,7 +299,9 @@ IkStatus DlsIk::saturate(const Eigen::Matrix<double, M, 5>& J,
     const double s2 = bound >= eps * eps ? bound : std::max(0.0, smallest_eigenvalue<M>(a));
     const double sv = std::sqrt(s2);
     const double lambda2 =
-        sv < eps ? (1 - (sv / eps) * (sv / eps)) * o_.damping_max * o_.damping_max : 0.0;
+        o_.constant_damping > 0
+            ? o_.constant_damping * o_.constant_damping
+            : (sv < eps ? (1 - (sv / eps) * (sv / eps)) * o_.damping_max * o_.damping_max : 0.0);
     if (record) {
       sigma = sv;
       damping = std::sqrt(lambda2);

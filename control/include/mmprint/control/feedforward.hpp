@@ -29,7 +29,10 @@ struct FeedforwardStep {
 class Feedforward {
  public:
   // Starts at the configuration's initial pose and arm posture.
-  explicit Feedforward(const Config& config);
+  explicit Feedforward(const Config& config) : Feedforward(config, false) {}
+  // thesis_method: the thesis' split as published — eq. 12 with a constant damping, no null
+  // space, no weights, no platform guide (for comparison with mmprint's).
+  Feedforward(const Config& config, bool thesis_method);
 
   // One period: the nozzle should be at x_d now and at x_d_next one period later.
   const FeedforwardStep& step(const Eigen::Vector3d& x_d, const Eigen::Vector3d& x_d_next);
@@ -53,6 +56,7 @@ class Feedforward {
   kinematics::Heading heading_;  // of θ_q = heading_theta_ (recomputed when the platform turns)
   double heading_theta_ = std::numeric_limits<double>::quiet_NaN();
   FeedforwardStep out_{};
+  bool thesis_ = false;
 };
 
 }  // namespace mmprint::control

@@ -39,6 +39,9 @@ struct IkOptions {
   double kp_period = 0.5;         // [1] K_P·T, in (0, 1)
   double sigma_threshold = 0.02;  // [1] ε: damping starts below this smallest singular value
   double damping_max = 0.02;      // [1] λ_max
+  // > 0: the thesis' constant damping k of eq. 12 at every step instead of the variable λ
+  // (used to reproduce the thesis' method, not by default)
+  double constant_damping = 0;
   // Cost weights of the quasi-velocities [v, ω, rot_q', z_q', r_q'] (larger = used less).
   Eta weights = (Eta() << 400.0, 400.0, 1.0, 1.0, 1.0).finished();
   double posture_gain = 0.5;   // [1/s] pull of rot_q, r_q towards the preferred posture
