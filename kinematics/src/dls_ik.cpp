@@ -200,6 +200,20 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
   // bound: η = posture + D·jwᵀ·A⁻¹·(ẋ − J·posture), the same as the first pass below with
   // scale 1 and λ = 0, with A⁻¹ (3×3 or 4×4) from its cofactors, one product instead of a
   // factorisation and two solves. Anything else goes through the full algorithm.
+  // A fast path's η is the answer when every variable lies within its bounds.
+  const auto accept = [&](const Eta& eta, double bound) {
+    bool inside = eta.allFinite();
+    for (int i = 0; i < kN && inside; ++i)
+      inside = eta[i] >= lo[i] - 1e-12 && eta[i] <= hi[i] + 1e-12;
+    if (!inside) return false;
+    out.eta = eta.cwiseMax(lo).cwiseMin(hi);
+    out.sigma_min = std::sqrt(bound);
+    out.damping = 0;
+    out.task_scale = 1;
+    out.saturated = 0;
+    out.status = IkStatus::ok;
+    return true;
+  };
   if (o_.constant_damping > 0) return saturate<M>(J, xdot, lo, hi, posture, conflict, out);
   if constexpr (M == 3) {
     // The position task of this robot: the vertical leadscrew alone moves z and moves nothing
@@ -225,18 +239,7 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
         Eta eta;
         for (const int i : {0, 1, 2, 4}) eta[i] = posture[i] + w2[i] * (J(0, i) * y0 + J(1, i) * y1);
         eta[3] = posture[3] + w2[3] * J(2, 3) * (r2 / a22);
-        bool inside = eta.allFinite();
-        for (int i = 0; i < kN && inside; ++i)
-          inside = eta[i] >= lo[i] - 1e-12 && eta[i] <= hi[i] + 1e-12;
-        if (inside) {
-          out.eta = eta.cwiseMax(lo).cwiseMin(hi);
-          out.sigma_min = std::sqrt(bound);
-          out.damping = 0;
-          out.task_scale = 1;
-          out.saturated = 0;
-          out.status = IkStatus::ok;
-          return out.status;
-        }
+        if (accept(eta, bound)) return out.status;
       }
       return saturate<M>(J, xdot, lo, hi, posture, conflict, out);
     }
@@ -249,18 +252,7 @@ IkStatus DlsIk::solve(const IkInput& in, IkResult& out) const noexcept {
     const double bound = solve_spd_if_bounded<M>(a, rhs, o_.sigma_threshold * o_.sigma_threshold, y);
     if (bound >= o_.sigma_threshold * o_.sigma_threshold) {
       const Eta eta = posture + w_inv_sqrt.cwiseProduct(jw.transpose() * y);
-      bool inside = eta.allFinite();
-      for (int i = 0; i < kN && inside; ++i)
-        inside = eta[i] >= lo[i] - 1e-12 && eta[i] <= hi[i] + 1e-12;
-      if (inside) {
-        out.eta = eta.cwiseMax(lo).cwiseMin(hi);
-        out.sigma_min = std::sqrt(bound);
-        out.damping = 0;
-        out.task_scale = 1;
-        out.saturated = 0;
-        out.status = IkStatus::ok;
-        return out.status;
-      }
+      if (accept(eta, bound)) return out.status;
     }
   }
 
