@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <sstream>
 
+#include "mmprint/host/joint_plan.hpp"
 #include "mmprint/host/print.hpp"
 #include "testing.hpp"
 
@@ -73,4 +74,18 @@ TEST(PrintSim, DefaultFlawsStayWithinAFewTenthsAndAreDeterministic) {
   while (std::getline(in, row)) ++rows;
   EXPECT_GT(rows, a.extruding_samples);
   std::filesystem::remove(path);
+}
+
+// The thesis' 65-s joint-space experiment on the simulated robot: the robot starts where the
+// plan does, and the true nozzle stays near the plan's (measured 0.57 mm rms: the platform
+// rolls 10 cm and turns 10° on odometry alone).
+TEST(PrintSim, ThesisExperimentOnTheSimulator) {
+  const Config c = default_config();
+  planner::JointTrajectory traj =
+      host::load_joint_plan(std::string(MMPRINT_SOURCE_DIR) + "/examples/thesis-trajectory.yaml", c);
+  host::PrintRun run;
+  const host::PrintReport r = host::print_joints_on_sim(traj, c, run);
+  EXPECT_EQ(r.extruding_samples, 6500u);  // every period of the 65 s
+  EXPECT_LT(r.rms, 1.0e-3);
+  EXPECT_LT(r.max, 4.0e-3);
 }

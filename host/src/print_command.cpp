@@ -19,6 +19,7 @@
 #include "mmprint/host/atomic_file.hpp"
 #include "mmprint/host/commands.hpp"
 #include "mmprint/host/diagnostics.hpp"
+#include "mmprint/host/joint_plan.hpp"
 #include "mmprint/host/print.hpp"
 #include "mmprint/host/progress.hpp"
 #include "mmprint/host/text.hpp"
@@ -90,100 +91,152 @@ class ErrorStats {
   double sum2_ = 0, max_ = 0;
 };
 
+// One planned control period: the nozzle and the joints the plan wants.
+struct PlanPoint {
+  double t = 0;
+  std::uint64_t line = 0;
+  Eigen::Vector3d nozzle = Eigen::Vector3d::Zero();  // [m] x_d
+  double e = 0;                                      // [m] of filament, cumulative
+  kinematics::Q q = kinematics::Q::Zero();           // q_d
+  kinematics::Eta eta = kinematics::Eta::Zero();     // η_d over the period
+};
+
+// The closed loop on the simulated robot, fed one planned period at a time. It runs a period
+// when it holds three (now, one on, two on: the controller leads by one).
+class SimLoop {
+ public:
+  SimLoop(const Config& config, const PrintRun& run, bool every_period)
+      : run_(run),
+        every_(every_period),
+        T_(1.0 / config.control.rate_hz),
+        device_(config),
+        estimate_(config),
+        controller_(config, run.thesis_method) {
+    device_.configure(drivers::BoardSettings{});
+    device_.read(tel_);
+    estimate_.reset(control::Feedforward::initial_q(config), tel_);
+    if (!run.truth_log.empty()) truth_.emplace(run.truth_log, "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e");
+    if (!run.log.empty())
+      log_.emplace(run.log,
+                   "t,line,x_q,y_q,theta_q,rot_q,z_q,r_q,x_qd,y_qd,theta_qd,rot_qd,z_qd,r_qd,v,"
+                   "omega,rot_dot,z_dot,r_dot,beta_left,beta_right,beta_rot,beta_z,beta_r,battery");
+    wall_start_ = std::chrono::steady_clock::now();
+  }
+
+  void push(const PlanPoint& p) {
+    if (have_ < 3) {
+      w_[static_cast<std::size_t>(have_++)] = p;
+      if (have_ < 3) return;
+    } else {
+      w_[0] = w_[1];
+      w_[1] = w_[2];
+      w_[2] = p;
+    }
+    period(w_[0], w_[1], w_[2]);
+  }
+
+  // The last period (standing at the end), the stop, the logs; the report.
+  PrintReport finish(bool interrupted) {
+    if (!interrupted && have_ == 3) push(w_[2]);
+    rep_.interrupted = interrupted;
+    // Stopping: the boards ramp every motor down (their acceleration register), then stop.
+    device_.stop();
+    device_.advance(0.5);
+    rep_.duration = device_.time();
+    rep_.rms = err_.rms();
+    rep_.p95 = err_.p95();
+    rep_.max = err_.max();
+    rep_.extruding_samples = err_.count();
+    rep_.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    if (truth_) truth_->commit();
+    if (log_) log_->commit();
+    return rep_;
+  }
+  std::uint64_t last_line() const { return rep_.last_line; }
+
+ private:
+  void period(const PlanPoint& a, const PlanPoint& b, const PlanPoint& c) {
+    control::JointReference ref;
+    ref.q = a.q;
+    ref.eta = a.eta;
+    ref.eta_previous = eta_previous_;
+    ref.nozzle = a.nozzle;
+    ref.nozzle_next = b.nozzle;
+    ref.nozzle_ahead = c.nozzle;
+    eta_previous_ = a.eta;
+    if (device_.read(tel_)) estimate_.update(tel_);
+    const drivers::MotorCommand cmd = controller_.step(ref, estimate_);
+    device_.write(cmd);
+    rep_.beta_clamped += static_cast<std::uint64_t>(controller_.clamped());
+    if (!run_.fast)  // paced: this period ends T after the last one, on the wall clock
+      std::this_thread::sleep_until(wall_start_ + std::chrono::duration<double>(static_cast<double>(tick_ + 1) * T_));
+    device_.advance(T_);
+    ++tick_;
+    const sim::Robot& robot = device_.robot();
+    const Eigen::Vector3d nozzle = robot.nozzle();
+    const sim::TrueQ& q = robot.q();
+    // The nozzle at the end of the period against the plan there; while extruding (or, for a
+    // plan without extrusion, always). The simulated extruder follows its command exactly.
+    if (every_ || a.e > e_before_ + 1e-12) err_.add((nozzle - b.nozzle).norm());
+    e_before_ = a.e;
+    if (truth_)
+      truth_->row({robot.time(), q[0], q[1], q[2], q[3], q[4], q[5], nozzle.x(), nozzle.y(),
+                   nozzle.z(), units::m_to_mm(b.e)});
+    if (log_) {
+      const kinematics::Q qh = estimate_.q();
+      const kinematics::Eta& u = controller_.commanded();
+      log_->row({robot.time(), static_cast<double>(a.line), qh[0], qh[1], qh[2], qh[3], qh[4],
+                 qh[5], ref.q[0], ref.q[1], ref.q[2], ref.q[3], ref.q[4], ref.q[5], u[0], u[1],
+                 u[2], u[3], u[4], static_cast<double>(cmd.beta[0]),
+                 static_cast<double>(cmd.beta[1]), static_cast<double>(cmd.beta[2]),
+                 static_cast<double>(cmd.beta[3]), static_cast<double>(cmd.beta[4]), tel_.battery});
+    }
+    rep_.last_line = a.line;
+    rep_.final_error = (nozzle - b.nozzle).norm();
+  }
+
+  const PrintRun& run_;
+  bool every_;
+  double T_;
+  sim::SimDevice device_;
+  control::StateEstimator estimate_;
+  control::Controller controller_;
+  drivers::Telemetry tel_;
+  std::optional<NumberCsv> truth_, log_;
+  ErrorStats err_;
+  PrintReport rep_;
+  kinematics::Eta eta_previous_ = kinematics::Eta::Zero();
+  std::array<PlanPoint, 3> w_;
+  int have_ = 0;
+  std::uint64_t tick_ = 0;
+  double e_before_ = 0;
+  std::chrono::steady_clock::time_point wall_start_;
+};
+
 }  // namespace
 
 PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const PrintRun& run,
                          Progress* progress) {
-  PrintReport rep;
-  const double T = 1.0 / config.control.rate_hz;
   control::Feedforward plan(config, run.thesis_method);
   planner::Planner planner(config);
   planner.set_start(plan.nozzle());
   planner::Sampler sampler(config.control.rate_hz);
   sampler.set_start(plan.nozzle());
-  sim::SimDevice device(config);
-  device.configure(drivers::BoardSettings{});
-  control::StateEstimator estimate(config);
-  control::Controller controller(config, run.thesis_method);
-  drivers::Telemetry tel;
-  device.read(tel);
-  estimate.reset(control::Feedforward::initial_q(config), tel);
-
-  std::optional<NumberCsv> truth, log;
-  if (!run.truth_log.empty())
-    truth.emplace(run.truth_log, "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e");
-  if (!run.log.empty())
-    log.emplace(run.log,
-                "t,line,x_q,y_q,theta_q,rot_q,z_q,r_q,x_qd,y_qd,theta_qd,rot_qd,z_qd,r_qd,v,omega,"
-                "rot_dot,z_dot,r_dot,beta_left,beta_right,beta_rot,beta_z,beta_r,battery");
-  ErrorStats err;
-  kinematics::Eta eta_previous = kinematics::Eta::Zero();
-  const auto wall_start = std::chrono::steady_clock::now();
-  std::uint64_t tick = 0;
-  double e_before = 0;
-
-  const auto period = [&](const planner::Sample& a, const planner::Sample& b,
-                          const planner::Sample& c) {
-    const control::FeedforwardStep& ff = plan.step(a.position, b.position);
-    control::JointReference ref;
-    ref.q = ff.q;
-    ref.eta = ff.eta;
-    ref.eta_previous = eta_previous;
-    ref.nozzle = a.position;
-    ref.nozzle_next = b.position;
-    ref.nozzle_ahead = c.position;
-    eta_previous = ff.eta;
-    if (device.read(tel)) estimate.update(tel);
-    const drivers::MotorCommand cmd = controller.step(ref, estimate);
-    device.write(cmd);
-    rep.beta_clamped += static_cast<std::uint64_t>(controller.clamped());
-    if (!run.fast) {  // paced: this period ends T after the last one, on the wall clock
-      std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(static_cast<double>(tick + 1) * T));
-    }
-    device.advance(T);
-    ++tick;
-    const sim::Robot& robot = device.robot();
-    const Eigen::Vector3d nozzle = robot.nozzle();
-    const sim::TrueQ& q = robot.q();
-    const double e_mm = units::m_to_mm(b.e);  // the extruder, at the end of the period
-    if (a.e > e_before + 1e-12) err.add((nozzle - b.position).norm());  // while extruding
-    e_before = a.e;
-    if (truth)
-      truth->row({robot.time(), q[0], q[1], q[2], q[3], q[4], q[5], nozzle.x(), nozzle.y(),
-                  nozzle.z(), e_mm});
-    if (log) {
-      const kinematics::Q qh = estimate.q();
-      const kinematics::Eta& u = controller.commanded();
-      log->row({robot.time(), static_cast<double>(a.line), qh[0], qh[1], qh[2], qh[3], qh[4],
-                qh[5], ref.q[0], ref.q[1], ref.q[2], ref.q[3], ref.q[4], ref.q[5], u[0], u[1],
-                u[2], u[3], u[4], static_cast<double>(cmd.beta[0]),
-                static_cast<double>(cmd.beta[1]), static_cast<double>(cmd.beta[2]),
-                static_cast<double>(cmd.beta[3]), static_cast<double>(cmd.beta[4]), tel.battery});
-    }
-    rep.last_line = a.line;
-    rep.final_error = (nozzle - b.position).norm();
+  SimLoop loop(config, run, false);
+  // The feed-forward needs each sample and the next: a period is planned one sample late.
+  planner::Sample a, b;
+  bool have_a = false;
+  const auto planned = [&](const planner::Sample& now, const planner::Sample& next) {
+    const control::FeedforwardStep& ff = plan.step(now.position, next.position);
+    loop.push({now.t, now.line, now.position, now.e, ff.q, ff.eta});
   };
-
-  // Three samples at a time: now, one period on, and two (the controller leads by one).
-  std::array<planner::Sample, 3> w;
-  int have = 0;
-  const auto push_sample = [&](const planner::Sample& s) {
-    if (have < 3) {
-      w[static_cast<std::size_t>(have++)] = s;
-      if (have < 3) return;
-    } else {
-      w[0] = w[1];
-      w[1] = w[2];
-      w[2] = s;
-    }
-    period(w[0], w[1], w[2]);
-  };
-  planner::Sample next;
   const auto run_samples = [&] {
     planner::Segment seg;
     while (planner.pop(seg)) sampler.push(seg);
-    while (sampler.next(next)) {
-      push_sample(next);
+    while (sampler.next(b)) {
+      if (have_a) planned(a, b);
+      a = b;
+      have_a = true;
       if (interrupted()) return;
     }
   };
@@ -198,28 +251,33 @@ PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const Prin
     run_samples();
     if (progress)
       progress->update_with(reader.bytes_read(),
-                            fmt::format("line {}, layer {}", format_count(rep.last_line), layer));
+                            fmt::format("line {}, layer {}", format_count(loop.last_line()), layer));
     if (interrupted()) break;
   }
   if (!interrupted()) {
     planner.finish();
     sampler.finish();
     run_samples();
-    if (have == 3) push_sample(w[2]);  // the last period, standing at the end
+    if (have_a) planned(a, a);  // standing at the end
   }
-  rep.interrupted = interrupted();
-  // Stopping: the boards ramp every motor down (their acceleration register), then stop.
-  device.stop();
-  device.advance(0.5);
-  rep.duration = device.time();
-  rep.rms = err.rms();
-  rep.p95 = err.p95();
-  rep.max = err.max();
-  rep.extruding_samples = err.count();
-  rep.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  if (truth) truth->commit();
-  if (log) log->commit();
-  return rep;
+  return loop.finish(interrupted());
+}
+
+PrintReport print_joints_on_sim(planner::JointTrajectory& traj, const Config& config,
+                                const PrintRun& run) {
+  const kinematics::RobotModel model(config.geometry);
+  planner::JointSample s;
+  if (!traj.next(s)) return {};
+  // The robot stands where the plan starts.
+  Config start = config;
+  start.platform.initial_pose = s.q.head<3>();
+  start.platform.initial_arm = s.q.tail<3>();
+  SimLoop loop(start, run, true);
+  do {
+    loop.push({s.t, s.line, model.nozzle(s.q), 0.0, s.q, s.eta});
+    if (interrupted()) break;
+  } while (traj.next(s));
+  return loop.finish(interrupted());
 }
 
 int run_print(const PrintOptions& o) {
@@ -236,36 +294,45 @@ int run_print(const PrintOptions& o) {
   DiagnosticLog log;
   gcode::Options options;
   options.on_diagnostic = [&log](const gcode::Diagnostic& d) { log.add(d); };
+  PrintRun run;
+  run.fast = o.fast;
+  run.truth_log = o.truth_log;
+  run.log = o.log;
+  run.thesis_method = o.method == "thesis";
   try {
-    gcode::Reader reader(gcode::open_source(o.file), o.file == "-" ? "<stdin>" : o.file, config,
-                         options);
-    Progress progress(o.fast ? "print (simulated, fast)" : "print (simulated)", reader.size(),
-                      !o.quiet && stderr_is_terminal());
-    PrintRun run;
-    run.fast = o.fast;
-    run.truth_log = o.truth_log;
-    run.log = o.log;
-    run.thesis_method = o.method == "thesis";
-    const PrintReport r = print_on_sim(reader, config, run, &progress);
-    progress.clear();
+    PrintReport r;
+    std::string name = o.file;
+    const bool joints = is_joint_plan_file(o.file);
+    if (joints) {  // a joint-space plan (the thesis' experiment): no G-code, no extrusion
+      planner::JointTrajectory traj = load_joint_plan(o.file, config);
+      r = print_joints_on_sim(traj, config, run);
+    } else {
+      gcode::Reader reader(gcode::open_source(o.file), o.file == "-" ? "<stdin>" : o.file,
+                           config, options);
+      name = reader.name();
+      Progress progress(o.fast ? "print (simulated, fast)" : "print (simulated)", reader.size(),
+                        !o.quiet && stderr_is_terminal());
+      r = print_on_sim(reader, config, run, &progress);
+      progress.clear();
+    }
     for (const std::string& w : log.warning_lines()) fmt::print(stderr, "{}\n", w);
-    fmt::print("{} on the simulated robot{}\n", reader.name(),
+    fmt::print("{} on the simulated robot{}\n", name,
                run.thesis_method ? " (the thesis' method)" : "");
     fmt::print("  {:<15} {} simulated in {:.1f} s ({:.0f}× real time)\n", "duration",
                format_duration(r.duration), r.wall, r.duration / std::max(r.wall, 1e-9));
     fmt::print("  {:<15} rms {:.3f} mm, p95 {:.3f} mm, max {:.3f} mm over {} periods (true "
                "nozzle against the plan)\n",
-               "while extruding", units::m_to_mm(r.rms), units::m_to_mm(r.p95),
-               units::m_to_mm(r.max), format_count(r.extruding_samples));
+               joints ? "nozzle" : "while extruding", units::m_to_mm(r.rms),
+               units::m_to_mm(r.p95), units::m_to_mm(r.max), format_count(r.extruding_samples));
     if (r.beta_clamped > 0)
       fmt::print("  {:<15} {} bytes clamped to 0..255\n", "beta", format_count(r.beta_clamped));
     if (r.interrupted) {
       fmt::print(stderr, "{}: interrupted: stopped after line {}; all motors stopped (β = 128)\n",
-                 reader.name(), r.last_line);
+                 name, r.last_line);
       return kExitInterrupted;
     }
-    fmt::print("  {:<15} line {}, {:.3f} mm from the planned end\n", "ended",
-               r.last_line, units::m_to_mm(r.final_error));
+    fmt::print("  {:<15} line {}, {:.3f} mm from the planned end\n", "ended", r.last_line,
+               units::m_to_mm(r.final_error));
   } catch (const Error& e) {
     fmt::print(stderr, "{}\n", e.what());
     return kExitInput;

@@ -7,6 +7,7 @@
 
 #include "mmprint/core/config.hpp"
 #include "mmprint/gcode/reader.hpp"
+#include "mmprint/planner/joint_trajectory.hpp"
 
 namespace mmprint::host {
 
@@ -45,5 +46,9 @@ struct PrintReport {
 // The whole print on the simulator (in process); the logs written when named.
 PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const PrintRun& run,
                          Progress* progress = nullptr);
+// A joint-space plan (examples/thesis-trajectory.yaml) on the simulator: the nozzle's error
+// counts over every period (there is no extrusion).
+PrintReport print_joints_on_sim(planner::JointTrajectory& trajectory, const Config& config,
+                                const PrintRun& run);
 
 }  // namespace mmprint::host
