@@ -76,13 +76,18 @@ int main(int argc, char** argv) {
       "print",
       "Print a G-code file: plan, split the motion between platform and arm, close the loop "
       "on the encoders and drive the five motors (--sim: on the built-in simulated robot)");
-  print_cmd->add_option("file", print.file, "G-code file ('-' reads standard input)")
+  print_cmd
+      ->add_option("file", print.file,
+                   "G-code file ('-' reads standard input), or a joint-space plan (.yaml, e.g. "
+                   "examples/thesis-trajectory.yaml)")
       ->required()
       ->type_name("FILE");
   print_cmd->add_option("--port", print.port, "Serial device of the bridge (e.g. /dev/ttyACM0)")
       ->type_name("DEV");
-  print_cmd->add_flag("--sim", print.sim, "Print on the built-in simulated robot (sim: keys of the configuration)");
-  print_cmd->add_flag("--fast", print.fast, "With --sim: as fast as the CPU allows, not in real time");
+  print_cmd->add_flag("--sim", print.sim,
+                      "Print on the built-in simulated robot (sim: keys of the configuration)");
+  print_cmd->add_flag("--fast", print.fast,
+                      "With --sim: as fast as the CPU allows, not in real time");
   print_cmd
       ->add_option("--truth-log", print.truth_log,
                    "With --sim: the simulated robot's true state per period: "
@@ -97,7 +102,8 @@ int main(int argc, char** argv) {
       ->type_name("F");
   print_cmd
       ->add_option("--method", print.method,
-                   "mmprint (default) or thesis: the thesis' controllers as published, for comparison")
+                   "mmprint (default) or thesis: the thesis' controllers as published, for "
+                   "comparison")
       ->check(CLI::IsMember({"mmprint", "thesis"}))
       ->type_name("NAME");
   print_cmd->add_flag("-q,--quiet", print.quiet, "No progress display");
