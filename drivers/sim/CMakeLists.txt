@@ -1,7 +1,8 @@
-# The simulated hardware: the MD25 boards and EMG30 motors (issue 5), later the whole robot.
+# The simulated hardware (issue 5): the EMG30 motors, the MD25 boards, the whole robot and the
+# device seam in front of it.
 mmprint_library(sim
   src/emg30.cpp
   src/md25.cpp
   src/robot.cpp
   src/sim_device.cpp
-  PUBLIC mmprint::core mmprint::drivers Eigen3::Eigen)
+  PUBLIC mmprint::core mmprint::kinematics mmprint::drivers Eigen3::Eigen)

@@ -8,48 +8,57 @@ namespace mmprint::sim {
 namespace {
 constexpr double kTwoPi = 6.283185307179586;
 constexpr double kG = 9.81;
-}  // namespace
 
-Robot::Robot(const Config& config)
-    : c_(config),
-      boards_{Md25(Emg30Params::from(config.motor, config.sim.motor), config.motor, config.sim.md25),
-              Md25(Emg30Params::from(config.motor, config.sim.motor), config.motor, config.sim.md25),
-              Md25(Emg30Params::from(config.motor, config.sim.motor), config.motor, config.sim.md25)},
-      rng_(static_cast<std::uint64_t>(config.sim.seed)) {
-  const SimConfig& s = c_.sim;
-  const bool ideal = s.ideal != 0;
-  const Emg30Params base = Emg30Params::from(c_.motor, s.motor);
-  const double r = c_.platform.wheel_radius, b = c_.platform.track_width;
-  for (int i = 0; i < 2; ++i)
-    wheel_radius_[i] = r * (1 + (ideal ? 0.0 : s.platform.wheel_radius_error[i]));
-  track_ = b * (1 + (ideal ? 0.0 : s.platform.track_width_error));
+// Joint units per motor radian: the revolute joint's, then each leadscrew's.
+std::array<double, 3> drive_ratios(const Config& c) {
+  return {1 / c.drive.worm_ratio, c.drive.lead_z / kTwoPi, c.drive.lead_r / kTwoPi};
+}
 
-  // The wheels: the platform's inertia and rolling resistance reflected into each motor.
+// The three boards, each motor with its load's inertia and friction reflected into it.
+std::array<Md25, Robot::kBoards> make_boards(const Config& c) {
+  const SimConfig& s = c.sim;
+  const Emg30Params base = Emg30Params::from(c.motor, s.motor);
+  const double r = c.platform.wheel_radius, b = c.platform.track_width;
+  // The wheels: the platform's inertia and rolling resistance.
   Emg30Params wheel = base;
   wheel.inertia += r * r * (s.platform.mass / 4 + s.platform.inertia / (b * b));
   wheel.coulomb += r * s.platform.rolling_resistance * s.platform.mass * kG / 2;
-  // The arm: the joints' transmissions.
-  const double k_rot = 1 / c_.drive.worm_ratio;
-  const double k_z = c_.drive.lead_z / kTwoPi, k_r = c_.drive.lead_r / kTwoPi;
-  const ArmDynamics& d = c_.dynamics;
-  const double reach = c_.platform.initial_arm[2] - d.r_com;
+  // The arm: through the joints' transmissions.
+  const auto [k_rot, k_z, k_r] = drive_ratios(c);
+  const ArmDynamics& d = c.dynamics;
+  const double reach = c.platform.initial_arm[2] - d.r_com;
   Emg30Params rot = base, z = base, rr = base;
   rot.inertia += k_rot * k_rot * (d.rot_inertia + d.r_inertia + d.r_mass * reach * reach);
   z.inertia += k_z * k_z * (d.z_mass + d.r_mass);
   rr.inertia += k_r * k_r * d.r_mass;
-  if (!ideal) {
+  if (s.ideal == 0) {
     rot.coulomb += k_rot * s.joints.friction[0];
     z.coulomb += k_z * s.joints.friction[1];
     rr.coulomb += k_r * s.joints.friction[2];
   }
-  gravity_torque_ = k_z * (d.z_mass + d.r_mass) * kG;
-  boards_ = {Md25(wheel, wheel, c_.motor, s.md25), Md25(rot, base, c_.motor, s.md25),
-             Md25(z, rr, c_.motor, s.md25)};
+  return {Md25(wheel, wheel, c.motor, s.md25), Md25(rot, base, c.motor, s.md25),
+          Md25(z, rr, c.motor, s.md25)};
+}
+
+}  // namespace
+
+Robot::Robot(const Config& config)
+    : c_(config),
+      model_(config.geometry),
+      boards_(make_boards(config)),
+      rng_(static_cast<std::uint64_t>(config.sim.seed)) {
+  const SimConfig& s = c_.sim;
+  const bool ideal = s.ideal != 0;
+  const double r = c_.platform.wheel_radius, b = c_.platform.track_width;
+  for (int i = 0; i < 2; ++i)
+    wheel_radius_[i] = r * (1 + (ideal ? 0.0 : s.platform.wheel_radius_error[i]));
+  track_ = b * (1 + (ideal ? 0.0 : s.platform.track_width_error));
+  const std::array<double, 3> ks = drive_ratios(c_);
+  gravity_torque_ = ks[1] * (c_.dynamics.z_mass + c_.dynamics.r_mass) * kG;
 
   q_ << c_.platform.initial_pose[0], c_.platform.initial_pose[1], c_.platform.initial_pose[2],
       c_.platform.initial_arm[0], c_.platform.initial_arm[1], c_.platform.initial_arm[2];
   // The drives start engaged on the upper side of their gaps: joint = k·φ + offset.
-  const double ks[3] = {k_rot, k_z, k_r};
   const int where[3][2] = {{1, 0}, {2, 0}, {2, 1}};
   for (int j = 0; j < 3; ++j) {
     Drive& dr = drives_[static_cast<std::size_t>(j)];
@@ -61,12 +70,7 @@ Robot::Robot(const Config& config)
   }
 }
 
-Eigen::Vector3d Robot::nozzle() const {
-  const Geometry& g = c_.geometry;
-  const double base = q_[2] - g.alpha, arm = q_[2] + q_[3];
-  return {q_[0] + g.dbase * std::sin(base) + q_[5] * std::sin(arm),
-          q_[1] - g.dbase * std::cos(base) - q_[5] * std::cos(arm), q_[4] + g.hplat - g.ee};
-}
+Eigen::Vector3d Robot::nozzle() const { return model_.nozzle(q_); }
 
 void Robot::advance(double dt) {
   while (dt > 1e-12) {

@@ -22,6 +22,7 @@
 #include <random>
 
 #include "mmprint/core/config.hpp"
+#include "mmprint/kinematics/robot_model.hpp"
 #include "mmprint/sim/md25.hpp"
 
 namespace mmprint::sim {
@@ -57,6 +58,7 @@ class Robot {
   void step(double h);
 
   Config c_;
+  kinematics::RobotModel model_;  // the true geometry is the nominal one
   std::array<Md25, kBoards> boards_;
   std::array<Drive, 3> drives_{};
   std::array<double, 2> slip_{0, 0};
