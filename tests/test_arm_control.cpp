@@ -121,7 +121,6 @@ TEST(ArmNmpc, TracksAndItsUncertaintyEstimateRemovesAConstantDisturbance) {
   EXPECT_LT(end, 1e-6);
   const auto [track_d, end_d] = run(0.0, push);  // no estimate: a steady error
   EXPECT_GT(end_d, 1e-3);
-  (void)track_d;
   const auto [track_e, end_e] = run(5.0, push);  // with it: gone
   EXPECT_LT(end_e, 1e-5);
   EXPECT_LT(track_e, track_d);

@@ -98,14 +98,15 @@ drivers::MotorCommand Controller::step(const JointReference& ref, const StateEst
     ar.qdd = (ref.eta.tail<3>() - ref.eta_previous.tail<3>()) / period_;
   } else {  // the joints that reach x_d from the estimated platform
     const Eigen::Vector3d pose = q.head<3>();
-    const double v = ref.eta[kinematics::kV] , w = ref.eta[kinematics::kOmega];
-    const double half = 0.5 * w * period_;
-    const Eigen::Vector3d ahead(pose[0] + v * period_ * std::cos(pose[2] + half),
-                                pose[1] + v * period_ * std::sin(pose[2] + half),
-                                pose[2] + w * period_);
-    const Eigen::Vector3d ahead2(ahead[0] + v * period_ * std::cos(ahead[2] + half),
-                                 ahead[1] + v * period_ * std::sin(ahead[2] + half),
-                                 ahead[2] + w * period_);
+    // The platform one period on at the plan's v, ω (along the mean heading: the chord's
+    // shortening, ω·T²/2 of a turn, is far below an encoder count).
+    const double v = ref.eta[kinematics::kV], w = ref.eta[kinematics::kOmega];
+    const auto one_on = [&](const Eigen::Vector3d& p) {
+      const double mean = p[2] + 0.5 * w * period_;
+      return Eigen::Vector3d(p[0] + v * period_ * std::cos(mean),
+                             p[1] + v * period_ * std::sin(mean), p[2] + w * period_);
+    };
+    const Eigen::Vector3d ahead = one_on(pose), ahead2 = one_on(ahead);
     ar.q = arm_for(ref.nozzle, pose, ref.q[kinematics::kRotQ]);
     const Eigen::Vector3d next = arm_for(ref.nozzle_next, ahead, ar.q[0]);
     const Eigen::Vector3d after = arm_for(ref.nozzle_ahead, ahead2, next[0]);
