@@ -31,8 +31,8 @@ Eigen::Vector3d ArmNmpc::torques(const ArmState& s, const ArmReference& r) {
   last_ = period_ * e;
   integral_ += last_;
   const ArmModel m = ArmModel::at(m_, s);
-  delta_ = rate_ * m.mass.cwiseProduct(ed + k2_ * e + k1_ * integral_);  // eq. 32
-  return m.mass.cwiseProduct(r.qdd - k1_ * e - k2_ * ed) + m.bias - delta_;  // eq. 31
+  const Eigen::Vector3d delta = rate_ * m.mass.cwiseProduct(ed + k2_ * e + k1_ * integral_);  // eq. 32
+  return m.mass.cwiseProduct(r.qdd - k1_ * e - k2_ * ed) + m.bias - delta;  // eq. 31
 }
 
 ArmPi ArmPi::from_config(const Config& c) {

@@ -27,7 +27,6 @@ void SimDevice::write(const drivers::MotorCommand& c) {
 void SimDevice::apply(const drivers::MotorCommand& c) {
   for (int i = 0; i < drivers::kMotors; ++i)
     robot_.board(kWhere[i][0]).write(kWhere[i][1], c.beta[static_cast<std::size_t>(i)]);
-  applied_ = c;
 }
 
 void SimDevice::stop() {

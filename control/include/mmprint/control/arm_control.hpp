@@ -56,12 +56,11 @@ class ArmNmpc {
 
   double k1() const { return k1_; }
   double k2() const { return k2_; }
-  const Eigen::Vector3d& uncertainty() const { return delta_; }  // δ_est of the last call
 
  private:
   ArmDynamics m_;
   double k1_, k2_, rate_, period_;
-  Eigen::Vector3d integral_ = Eigen::Vector3d::Zero(), delta_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_ = Eigen::Vector3d::Zero();  // the last call's T·e
 };
 

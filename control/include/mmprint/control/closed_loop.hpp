@@ -53,8 +53,6 @@ class StateEstimator {
 
   kinematics::Q q() const;                                 // platform from the EKF, arm from counts
   const Eigen::Vector3d& arm_rates() const { return arm_rates_; }
-  const OdometryEkf& ekf() const { return ekf_; }
-  OdometryEkf& ekf() { return ekf_; }
 
  private:
   double per_count_[drivers::kMotors];  // [m, m, rad, m, m] per count

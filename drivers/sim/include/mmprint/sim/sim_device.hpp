@@ -24,14 +24,12 @@ class SimDevice : public drivers::Device {
   void advance(double dt);  // [s] of simulated time
   double time() const { return robot_.time(); }
   const Robot& robot() const { return robot_; }
-  const drivers::MotorCommand& applied() const { return applied_; }  // what the boards have
 
  private:
   void apply(const drivers::MotorCommand& command);
   Robot robot_;
   double latency_;
   std::deque<std::pair<double, drivers::MotorCommand>> pending_;  // (due time, command)
-  drivers::MotorCommand applied_;
   double last_read_ = -1;
 };
 
