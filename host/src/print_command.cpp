@@ -249,7 +249,7 @@ PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const Prin
       planner.add(item->action);
     }
     run_samples();
-    if (progress)
+    if (progress && progress->enabled())
       progress->update_with(reader.bytes_read(),
                             fmt::format("line {}, layer {}", format_count(loop.last_line()), layer));
     if (interrupted()) break;

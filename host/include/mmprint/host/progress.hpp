@@ -19,6 +19,7 @@ class Progress {
     if (enabled_ && ++calls_ % 4096 == 0) redraw(done);
   }
   void clear();
+  bool enabled() const { return enabled_; }
   // For work paced by a clock (a print in real time): checks the time on every call, and
   // shows `detail` after the bar ("line 1 234, layer 12").
   void update_with(std::uint64_t done, const std::string& detail) {
