@@ -14,7 +14,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::vector<Move> arc_moves(const std::string& text, const Config& c = default_config()) {
+std::vector<Move> arc_moves(const std::string& text, const Config& c = mmprint::testing::machine_frame_config()) {
   std::vector<Move> out;
   for (const Move& m : run(text, c).moves())
     if (m.source == MoveSource::arc) out.push_back(m);
@@ -133,7 +133,7 @@ TEST(Arcs, RelativeAndInches) {
 }
 
 TEST(Arcs, ToleranceFromTheConfiguration) {
-  Config fine = default_config();
+  Config fine = mmprint::testing::machine_frame_config();
   fine.gcode.arc_tolerance = 0.001e-3;
   const std::string text = "G1 X50 Y0\nG3 X-50 Y0 I-50 J0\n";
   const auto coarse_arc = arc_moves(text);
@@ -153,7 +153,7 @@ TEST(Arcs, BadArcs) {
 }
 
 TEST(Arcs, TooManyChordsIsAnErrorNotAHang) {
-  Config tiny = default_config();
+  Config tiny = mmprint::testing::machine_frame_config();
   tiny.gcode.arc_tolerance = 1e-9;
   EXPECT_EQ(error_of("G1 X90000 Y0\nG2 X90000 Y0 I-90000 J0 P100\n", tiny),
             "2:1: this arc would need 6.73e+07 chords (radius 90000.0 mm, tolerance 1e-06 mm): "

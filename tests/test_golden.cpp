@@ -74,7 +74,7 @@ TEST(BadCorpus, EveryFileFailsWithItsMessage) {
     const std::size_t eol = text.find('\n');
     const std::string expect = text.substr(prefix.size(), eol - prefix.size());
     const bool strict = p.filename().string().rfind("strict_", 0) == 0;
-    const std::string got = mmprint::testing::error_of(text, default_config(), strict);
+    const std::string got = mmprint::testing::error_of(text, mmprint::testing::machine_frame_config(), strict);
     ASSERT_FALSE(got.empty()) << "no error";
     EXPECT_EQ(got.substr(0, expect.size()), expect) << "got: " << got;
   }

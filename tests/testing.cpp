@@ -38,6 +38,12 @@ std::size_t Run::warnings() const {
   return n;
 }
 
+Config machine_frame_config() {
+  Config c = default_config();
+  c.part.origin.setZero();
+  return c;
+}
+
 Run run(std::string_view text, const Config& config, bool strict) {
   Run r;
   gcode::Options o;

@@ -20,11 +20,16 @@ struct Run {
   std::size_t warnings() const;
 };
 
+// The default configuration with the part's origin at the world's: the interpreter's suites
+// read moves in the G-code's own machine frame.
+Config machine_frame_config();
+
 // Interprets G-code text completely; throws what the reader throws.
-Run run(std::string_view text, const Config& config = default_config(), bool strict = false);
+Run run(std::string_view text, const Config& config = machine_frame_config(),
+        bool strict = false);
 
 // The message of the InputError that `text` raises, as "LINE:COL: message"; "" if none.
-std::string error_of(std::string_view text, const Config& config = default_config(),
+std::string error_of(std::string_view text, const Config& config = machine_frame_config(),
                      bool strict = false);
 
 // A readable trace of the items, one per line (moves in mm, for golden files).

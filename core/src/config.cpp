@@ -320,7 +320,8 @@ const std::vector<Field>& schema() {
        MM_AT(c.control.odometry.wheel_noise)},
       // --- the part and its G-code ---
       {"part.origin", 3, false, -1e6, 1e6, false, "m",
-       "where the G-code origin lands in the world (DESIGN.md placement)", MM_AT(c.part.origin[0])},
+       "where the G-code origin lands in the world (DESIGN.md placement); default: the centre "
+       "of a 200-mm bed (100, 100 mm) under the nozzle's start with the default pose and arm", MM_AT(c.part.origin[0])},
       {"part.yaw", 1, false, -10.0, 10.0, false, "rad", "rotation of the part about world Z",
        MM_AT(c.part.yaw)},
       {"gcode.arc_tolerance", 1, false, 0.0, 1e-3, true, "m",

@@ -16,8 +16,11 @@
 namespace mmprint {
 
 // Where the G-code's origin lands in the world: p_world = origin + Rz(yaw)·p_gcode.
+// By default the robot prints where it stands: the centre of a 200-mm bed (100, 100 mm, where
+// slicers put a part) lands under the nozzle's start, (0, −0.275) m with the default pose and
+// arm, so the bed's origin is at (−0.1, −0.375) and Z = 0 on the floor.
 struct PartPlacement {
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // [m] world
+  Eigen::Vector3d origin{-0.1, -0.375, 0.0};  // [m] world
   double yaw = 0.0;                                  // [rad] about world Z
 };
 
