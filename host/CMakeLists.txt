@@ -13,6 +13,7 @@ mmprint_library(host
   src/joint_plan.cpp
   src/plot_canvas.cpp
   src/plot_command.cpp
+  src/plot_kit.cpp
   src/plot_launcher.cpp
   src/print_command.cpp
   src/progress.cpp

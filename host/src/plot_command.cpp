@@ -33,18 +33,13 @@
 #include "mmprint/host/progress.hpp"
 #include "mmprint/host/text.hpp"
 #include "plot_canvas.hpp"
+#include "plot_kit.hpp"
 
 namespace mmprint::host {
 
 namespace {
 
-using plot::Align;
-using plot::Canvas;
-using plot::Pen;
-using plot::Point;
-using plot::Rgb;
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using namespace plot;
 constexpr double kDeg = 180.0 / std::numbers::pi;  // [deg/rad], for labels only
 
 // ----------------------------------------------------------------------------- the CSV
@@ -74,131 +69,15 @@ constexpr std::array<std::string_view, kColumns> kColumnName = {
     "z_q", "r_q", "v", "omega", "rot_dot", "z_dot", "r_dot",   "e"};
 using Row = std::array<double, kColumns>;
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
-// A cell as the user should see it in a message: quoted, and cut if it is long.
-std::string quoted(std::string_view cell) {
-  if (cell.empty()) return "an empty cell";
-  if (cell.size() > 32) return fmt::format("'{}...'", cell.substr(0, 32));
-  return fmt::format("'{}'", cell);
-}
-
-// The trajectory CSV, row by row through the project's constant-memory line reader. Columns
-// are found by their header name, so extra columns and any order are fine.
-class TrajectoryReader {
+// The trajectory CSV, by the columns the picture needs.
+class TrajectoryReader : public CsvColumns {
  public:
-  explicit TrajectoryReader(const std::string& path) : path_(path), reader_(open(path), path) {
-    const std::optional<gcode::Line> header = reader_.next();
-    if (!header) throw InputError({path_, 0, 0}, "empty file: no header row");
-    std::string_view text = header->text;
-    if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // spreadsheets add a BOM
-    std::array<bool, kColumns> found{};
-    for (std::size_t pos = 0;;) {
-      const std::size_t comma = text.find(',', pos);
-      std::string_view name = trim(text.substr(pos, comma == text.npos ? text.npos : comma - pos));
-      if (name.size() >= 2 && name.front() == '"' && name.back() == '"')
-        name = name.substr(1, name.size() - 2);
-      int col = -1;
-      for (int c = 0; c < kColumns; ++c)
-        if (!found[c] && name == kColumnName[c]) col = c;
-      if (col >= 0) found[col] = true;
-      column_of_field_.push_back(col);
-      if (comma == text.npos) break;
-      pos = comma + 1;
-    }
-    std::string missing;
-    int count = 0;
-    for (int c = 0; c < kColumns; ++c) {
-      if (found[c]) continue;
-      missing += fmt::format("{}'{}'", count++ ? ", " : "", kColumnName[c]);
-    }
-    if (count > 0)
-      throw InputError({path_, header->number, 0},
-                       fmt::format("missing column{} {} in the header (is this a trajectory CSV "
-                                   "written by 'mmprint dry-run'?)",
-                                   count > 1 ? "s" : "", missing));
-  }
-
-  // The next data row into `row`; false at the end. Blank lines are skipped. Throws
-  // InputError naming the line, the column and the cell that is not a number.
-  bool next(Row& row) {
-    for (;;) {
-      const std::optional<gcode::Line> line = reader_.next();
-      if (!line) return false;
-      line_ = line->number;
-      const std::string_view text = line->text;
-      if (trim(text).empty()) continue;
-      std::size_t field = 0;
-      for (std::size_t pos = 0;; ++field) {
-        const std::size_t comma = text.find(',', pos);
-        const std::size_t end = comma == text.npos ? text.size() : comma;
-        if (field < column_of_field_.size() && column_of_field_[field] >= 0)
-          row[column_of_field_[field]] =
-              number(text.substr(pos, end - pos), line->number, pos, column_of_field_[field]);
-        if (comma == text.npos) break;
-        pos = comma + 1;
-      }
-      // A short row is usually a file cut off while it was written: say so, do not guess.
-      if (field + 1 != column_of_field_.size())
-        throw InputError({path_, line->number, 0}, fmt::format("{} fields where the header has {}",
-                                                               field + 1, column_of_field_.size()));
-      return true;
-    }
-  }
-
-  std::uint64_t line() const { return line_; }
-  std::uint64_t bytes_read() const { return reader_.bytes_read(); }
-  std::optional<std::uint64_t> size() const { return reader_.size(); }
-
- private:
-  static std::unique_ptr<gcode::ByteSource> open(const std::string& path) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec))
-      throw InputError({path, 0, 0}, "is a directory, not a CSV file");
-    return gcode::open_source(path);
-  }
-
-  double number(std::string_view cell, std::uint64_t line, std::size_t offset, int col) {
-    const std::size_t lead = std::min(cell.find_first_not_of(" \t"), cell.size());
-    cell = trim(cell);
-    std::string_view digits = cell;
-    if (digits.starts_with('+')) digits.remove_prefix(1);  // from_chars refuses a plus sign
-    double v = 0;
-    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
-    if (ec == std::errc() && end == digits.data() + digits.size() && std::isfinite(v) &&
-        !digits.empty())
-      return v;
-    const bool numeric = ec == std::errc::result_out_of_range ||
-                         (ec == std::errc() && end == digits.data() + digits.size());
-    throw InputError({path_, line, static_cast<std::uint32_t>(offset + lead + 1)},
-                     fmt::format("column '{}': {} is not a {}number", kColumnName[col],
-                                 quoted(cell), numeric && !digits.empty() ? "finite " : ""));
-  }
-
-  std::string path_;
-  gcode::LineReader reader_;
-  std::vector<int> column_of_field_;  // per header field: the Col it holds, or -1
-  std::uint64_t line_ = 0;
+  explicit TrajectoryReader(const std::string& path)
+      : CsvColumns(path, kColumnName, "a trajectory CSV written by 'mmprint dry-run'") {}
+  bool next(Row& row) { return CsvColumns::next(row); }
 };
 
 // ------------------------------------------------------------------- what is plotted
-
-struct Range {
-  double lo = kInf, hi = -kInf;
-  void add(double v) {
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
-  void add(const Range& r) {
-    lo = std::min(lo, r.lo);
-    hi = std::max(hi, r.hi);
-  }
-  bool empty() const { return lo > hi; }
-};
 
 // One time series and its limits: SI inside, `to_unit` converts for the labels.
 struct Series {
@@ -261,12 +140,6 @@ struct Scan {
 
 // ------------------------------------------------------------------------------ layout
 
-struct Box {
-  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  double w() const { return x1 - x0; }
-  double h() const { return y1 - y0; }
-};
-
 // Where everything goes, scaled from the 1600×1200 design so other sizes look alike.
 struct Layout {
   double s = 1;                              // scale of the design
@@ -312,70 +185,8 @@ Layout layout_for(int width, int height) {
 
 // -------------------------------------------------------------------------- drawing aids
 
-const Rgb kBlack{0, 0, 0}, kText{40, 40, 40}, kGrey{110, 110, 110}, kGrid{228, 228, 228},
-    kFrame{150, 150, 150}, kZero{185, 185, 185};
 const Rgb kPrint{31, 78, 156}, kTravel{242, 142, 43}, kPlatform{123, 50, 148},
     kSeriesColor{31, 119, 180}, kLimit{214, 39, 40}, kStart{44, 160, 44}, kEnd{214, 39, 40};
-
-// A step of 1, 2 or 5 times a power of ten giving about `count` intervals over `span`.
-double nice_step(double span, double count) {
-  const double raw = span / std::max(count, 1.0);
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  const double f = raw / p;
-  return (f < 1.5 ? 1 : f < 3.5 ? 2 : f < 7.5 ? 5 : 10) * p;
-}
-
-std::vector<double> ticks(double lo, double hi, double step) {
-  std::vector<double> out;
-  // Bounded: far from zero, k + 1 == k once lo / step passes 2^53.
-  for (double k = std::ceil(lo / step - 1e-9); k * step <= hi + 1e-9 * step && out.size() < 200;
-       ++k)
-    out.push_back(k * step);
-  return out;
-}
-
-// A tick label with just the decimals the step needs, and no "-0".
-std::string tick_label(double v, double step) {
-  const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
-  if (std::abs(v) < step * 1e-6) v = 0;
-  return fmt::format("{:.{}f}", v, decimals);
-}
-
-// A figure for the text: about four significant digits, no exponent for sane values.
-std::string figure(double v) {
-  const double a = std::abs(v);
-  if (a < 5e-13) return "0";
-  if (a >= 1e6 || a < 1e-3) return fmt::format("{:.3g}", v);
-  if (a >= 100) return fmt::format("{:.0f}", v);
-  if (a >= 10) return fmt::format("{:.1f}", v);
-  if (a >= 1) return fmt::format("{:.2f}", v);
-  return fmt::format("{:.3f}", v);
-}
-
-// "lo .. hi" with the decimals the span needs, the same for both ends.
-std::string range_text(double lo, double hi) {
-  const double span = hi - lo;
-  if (!(span > 1e-12 * std::max(1.0, std::abs(lo)))) return figure(lo);
-  const int decimals = std::clamp(2 - static_cast<int>(std::floor(std::log10(span))), 0, 6);
-  const auto one = [decimals](double v) {
-    std::string t = fmt::format("{:.{}f}", v, decimals);
-    if (t.starts_with('-') && t.find_first_not_of("-0.") == std::string::npos) t.erase(0, 1);
-    return t;
-  };
-  return fmt::format("{} .. {}", one(lo), one(hi));
-}
-
-// "1 row", "2 000 rows".
-std::string counted(std::uint64_t n, const char* noun) {
-  return fmt::format("{} {}{}", format_count(n), noun, n == 1 ? "" : "s");
-}
-
-// `s` cut with "..." so that it fits in `width` px.
-std::string fit(std::string s, double width, double size, bool bold = false) {
-  if (Canvas::text_width(s, size, bold) <= width) return s;
-  while (!s.empty() && Canvas::text_width(s + "...", size, bold) > width) s.pop_back();
-  return s + "...";
-}
 
 void arrow(Canvas& c, Point from, double angle, double length, Rgb color, double width) {
   // World angles are counter-clockwise with y up; the image's y points down.
@@ -748,48 +559,18 @@ void draw_view_axes(Canvas& c, const Layout& L, const WorldView& v, const std::s
 
 // ------------------------------------------------------------------------- time series
 
-// Per pixel column of a panel: the first, last, smallest and largest sample, and which of
-// the two extremes came first. Drawn in time order, these four points per column are the
-// picture every sample would draw.
-struct Bin {
-  double first = 0, last = 0, min = 0, max = 0;
-  std::uint64_t min_at = 0, max_at = 0;
-  bool used = false;
-};
-
+// The time series' envelopes, one per series.
 class Envelopes {
  public:
-  Envelopes(int columns, double t0, double t1)
-      : columns_(columns), t0_(t0), t1_(t1 > t0 ? t1 : t0 + 1), bins_(kSeries) {
-    for (auto& b : bins_) b.resize(columns_);
-  }
+  Envelopes(int columns, double t0, double t1) : bins_(kSeries, Envelope(columns, t0, t1)) {}
 
   void add(std::uint64_t index, const Row& row, const std::array<Series, kSeries>& series) {
-    const int col = column(row[kT]);
-    for (int s = 0; s < kSeries; ++s) {
-      Bin& b = bins_[s][col];
-      const double v = row[series[s].col];
-      if (!b.used) {
-        b = Bin{v, v, v, v, index, index, true};
-        continue;
-      }
-      b.last = v;
-      if (v < b.min) b.min = v, b.min_at = index;
-      if (v > b.max) b.max = v, b.max_at = index;
-    }
+    for (int s = 0; s < kSeries; ++s) bins_[s].add(index, row[kT], row[series[s].col]);
   }
-
-  int columns() const { return columns_; }
-  const std::vector<Bin>& bins(int series) const { return bins_[series]; }
+  const std::vector<Bin>& bins(int series) const { return bins_[series].bins(); }
 
  private:
-  int column(double t) const {
-    const double f = (t - t0_) / (t1_ - t0_);
-    return std::clamp(static_cast<int>(f * columns_), 0, columns_ - 1);
-  }
-  int columns_;
-  double t0_, t1_;
-  std::vector<std::vector<Bin>> bins_;
+  std::vector<Envelope> bins_;
 };
 
 struct TimeAxis {
@@ -863,27 +644,11 @@ void draw_panel(Canvas& c, const Layout& L, const Box& b, const Series& s, const
   c.line({b.x0, y_of(s.lo)}, {b.x1, y_of(s.lo)}, limit);
   c.line({b.x0, y_of(s.hi)}, {b.x1, y_of(s.hi)}, limit);
 
-  std::vector<Point> points;
-  points.reserve(bins.size() * 4);
-  const double column_w = b.w() / static_cast<double>(bins.size());
-  for (std::size_t i = 0; i < bins.size(); ++i) {
-    const Bin& bin = bins[i];
-    if (!bin.used) continue;
-    const double x = b.x0 + (static_cast<double>(i) + 0.5) * column_w;
-    points.push_back({x, y_of(bin.first)});
-    const bool min_first = bin.min_at <= bin.max_at;
-    points.push_back({x, y_of(min_first ? bin.min : bin.max)});
-    points.push_back({x, y_of(min_first ? bin.max : bin.min)});
-    points.push_back({x, y_of(bin.last)});
-  }
-  if (points.size() == 4) {  // a single sample: a dot, not a line of no length
-    c.circle(points[0], 2 * L.s, kSeriesColor, std::nullopt);
-  } else {
-    c.polyline(points, Pen{kSeriesColor, 1.3 * L.s});
-  }
+  draw_envelope(c, b, bins, y_of, Pen{kSeriesColor, 1.3 * L.s});
   // What goes beyond a limit, over the curve in the limit's colour.
   if (ex.samples > 0) {
     const Pen over{kLimit, 2.5 * L.s};
+    const double column_w = b.w() / static_cast<double>(bins.size());
     for (std::size_t i = 0; i < bins.size(); ++i) {
       const Bin& bin = bins[i];
       if (!bin.used) continue;

@@ -1,0 +1,140 @@
+// What the pictures of `mmprint plot` share: a CSV read by column names in constant memory,
+// ranges, axis ticks and labels, and the per-pixel-column envelope that draws a long time
+// series exactly as every sample would.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mmprint/gcode/line_reader.hpp"
+#include "plot_canvas.hpp"
+
+namespace mmprint::host::plot {
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A CSV's columns by their header names, row by row through the project's constant-memory line
+// reader: extra columns and any order are fine, a missing one is an error naming it.
+class CsvColumns {
+ public:
+  // `names`: the columns wanted, in the order next() fills them; `written_by` completes the
+  // message on missing columns ("is this ... ?").
+  CsvColumns(const std::string& path, std::span<const std::string_view> names,
+             std::string_view written_by);
+
+  // The next data row into `row` (one value per name); false at the end. Blank lines are
+  // skipped. Throws InputError naming the line, the column and a cell that is not a number,
+  // or a row with fewer fields than the header.
+  bool next(std::span<double> row);
+
+  std::uint64_t line() const { return line_; }
+  std::uint64_t bytes_read() const { return reader_.bytes_read(); }
+  std::optional<std::uint64_t> size() const { return reader_.size(); }
+  const std::string& path() const { return path_; }
+
+  // Whether the header of the CSV at `path` names `column`; false for a file that cannot be
+  // read (opening it again for real says why).
+  static bool has_column(const std::string& path, std::string_view column);
+
+ private:
+  double number(std::string_view cell, std::uint64_t line, std::size_t offset, int col) const;
+
+  std::string path_;
+  std::vector<std::string> names_;
+  gcode::LineReader reader_;
+  std::vector<int> column_of_field_;  // per header field: the wanted column it holds, or -1
+  std::uint64_t line_ = 0;
+};
+
+struct Range {
+  double lo = kInf, hi = -kInf;
+  void add(double v) {
+    lo = v < lo ? v : lo;
+    hi = v > hi ? v : hi;
+  }
+  void add(const Range& r) {
+    lo = r.lo < lo ? r.lo : lo;
+    hi = r.hi > hi ? r.hi : hi;
+  }
+  bool empty() const { return lo > hi; }
+};
+
+struct Box {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  double w() const { return x1 - x0; }
+  double h() const { return y1 - y0; }
+};
+
+// A step of 1, 2 or 5 times a power of ten giving about `count` intervals over `span`.
+double nice_step(double span, double count);
+// The multiples of `step` within [lo, hi] (at most 200).
+std::vector<double> ticks(double lo, double hi, double step);
+// A tick label with just the decimals the step needs, and no "-0".
+std::string tick_label(double v, double step);
+// A figure for the text: about four significant digits, no exponent for sane values.
+std::string figure(double v);
+// "lo .. hi" with the decimals the span needs, the same for both ends.
+std::string range_text(double lo, double hi);
+// "1 row", "2 000 rows".
+std::string counted(std::uint64_t n, const char* noun);
+// `s` cut with "..." so that it fits in `width` px.
+std::string fit(std::string s, double width, double size, bool bold = false);
+
+// Per pixel column of a panel: the first, last, smallest and largest sample, and which of
+// the two extremes came first. Drawn in time order, these four points per column are the
+// picture every sample would draw.
+struct Bin {
+  double first = 0, last = 0, min = 0, max = 0;
+  std::uint64_t min_at = 0, max_at = 0;
+  bool used = false;
+};
+
+// One series' bins over [t0, t1].
+class Envelope {
+ public:
+  Envelope(int columns, double t0, double t1)
+      : t0_(t0), t1_(t1 > t0 ? t1 : t0 + 1), bins_(static_cast<std::size_t>(columns)) {}
+
+  void add(std::uint64_t index, double t, double v);
+  const std::vector<Bin>& bins() const { return bins_; }
+
+ private:
+  double t0_, t1_;
+  std::vector<Bin> bins_;
+};
+
+// The envelope's polyline in `plot` (x from the column, y from `y_of` of a value): a dot for
+// a single sample.
+template <class YOf>
+void draw_envelope(Canvas& c, const Box& plot, const std::vector<Bin>& bins, YOf y_of,
+                   const Pen& pen) {
+  std::vector<Point> points;
+  points.reserve(bins.size() * 4);
+  const double column_w = plot.w() / static_cast<double>(bins.size());
+  for (std::size_t i = 0; i < bins.size(); ++i) {
+    const Bin& bin = bins[i];
+    if (!bin.used) continue;
+    const double x = plot.x0 + (static_cast<double>(i) + 0.5) * column_w;
+    points.push_back({x, y_of(bin.first)});
+    const bool min_first = bin.min_at <= bin.max_at;
+    points.push_back({x, y_of(min_first ? bin.min : bin.max)});
+    points.push_back({x, y_of(min_first ? bin.max : bin.min)});
+    points.push_back({x, y_of(bin.last)});
+  }
+  if (points.size() == 4) {
+    c.circle(points[0], 1.5 * pen.width, pen.color, std::nullopt);
+  } else if (!points.empty()) {
+    c.polyline(points, pen);
+  }
+}
+
+inline constexpr Rgb kBlack{0, 0, 0}, kText{40, 40, 40}, kGrey{110, 110, 110},
+    kGrid{228, 228, 228}, kFrame{150, 150, 150}, kZero{185, 185, 185};
+
+}  // namespace mmprint::host::plot
