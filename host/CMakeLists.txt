@@ -14,6 +14,7 @@ mmprint_library(host
   src/plot_canvas.cpp
   src/plot_command.cpp
   src/plot_kit.cpp
+  src/plot_run.cpp
   src/plot_launcher.cpp
   src/print_command.cpp
   src/progress.cpp

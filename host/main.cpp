@@ -126,10 +126,19 @@ int main(int argc, char** argv) {
   CLI::App* plot_cmd = app.add_subcommand(
       "plot",
       "Draw a trajectory CSV (from dry-run): the nozzle and platform paths seen from above, "
-      "the joint positions and the velocities over time against their limits");
-  plot_cmd->add_option("csv", plot.csv, "Trajectory CSV, as written by dry-run")
+      "the joint positions and the velocities over time against their limits. Or draw a "
+      "print's log (print --log) as the thesis' figures 7-14: each joint's error, x_q, y_q "
+      "and theta_q over time and their errors (with --truth, against the simulator's truth)");
+  plot_cmd
+      ->add_option("csv", plot.csv,
+                   "Trajectory CSV as written by dry-run, or a print's log (print --log)")
       ->required()
-      ->type_name("TRAJ.csv");
+      ->type_name("TRAJ.csv|LOG.csv");
+  plot_cmd
+      ->add_option("--truth", plot.truth,
+                   "With a print's log: the simulator's truth log of the same run (print "
+                   "--truth-log), to show the true robot and its errors")
+      ->type_name("T.csv");
   plot_cmd->add_option("-o,--output", plot.output, "Image to write: .png or .svg")
       ->required()
       ->type_name("OUT.png|OUT.svg");

@@ -1,5 +1,5 @@
-// mmprint-plot CSV OUTPUT CONFIG WIDTH HEIGHT: the drawing half of `mmprint plot`, run by
-// mmprint after it has parsed the command line (see src/plot_launcher.cpp). CONFIG may be "".
+// mmprint-plot CSV OUTPUT CONFIG WIDTH HEIGHT TRUTH: the drawing half of `mmprint plot`, run by
+// mmprint after it has parsed the command line (see src/plot_launcher.cpp). CONFIG and TRUTH may be "".
 #include <fmt/format.h>
 
 #include <cstdlib>
@@ -10,7 +10,7 @@
 
 int main(int argc, char** argv) {
   using namespace mmprint::host;
-  if (argc != 6) {
+  if (argc != 7) {
     fmt::print(stderr, "mmprint-plot is run by `mmprint plot`; see `mmprint plot --help`\n");
     return kExitUsage;
   }
@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   o.config = argv[3];
   o.width = std::atoi(argv[4]);
   o.height = std::atoi(argv[5]);
+  o.truth = argv[6];
   install_signal_handlers();
   try {
     return run_plot(o);

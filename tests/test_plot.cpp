@@ -75,9 +75,11 @@ struct Result {
   std::string out, err;
 };
 
-Result plot(const fs::path& csv, const fs::path& output, int width = 1000, int height = 750) {
+Result plot(const fs::path& csv, const fs::path& output, int width = 1000, int height = 750,
+            const fs::path& truth = {}) {
   PlotOptions o;
   o.csv = csv.string();
+  o.truth = truth.string();
   o.output = output.string();
   o.width = width;
   o.height = height;
@@ -149,7 +151,96 @@ bool tags_balanced(const std::string& svg) {
   return open.empty();
 }
 
+// A print's log and its truth log at 100 Hz with known errors: the platform drives along x
+// while its heading swings through ±π (the wrap must not count as an error); the measured
+// pose is 1 mm ahead of the true one in x, the true one 2 mm ahead of the plan, and the true
+// heading 0.01 rad past the plan; the true joints are off by 0.5 mm (z, r) and 0.02 rad.
+struct PrintLogs {
+  std::string log, truth;
+};
+PrintLogs print_logs(int rows) {
+  PrintLogs p;
+  p.log = "t,line,x_q,y_q,theta_q,rot_q,z_q,r_q,x_qd,y_qd,theta_qd,rot_qd,z_qd,r_qd,v,omega,"
+          "rot_dot,z_dot,r_dot,beta_left,beta_right,beta_rot,beta_z,beta_r,battery\n";
+  p.truth = "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e\n";
+  const auto wrap = [](double a) { return std::remainder(a, 2 * std::numbers::pi); };
+  for (int i = 0; i < rows; ++i) {
+    const double t = 0.01 * (i + 1);
+    const double x = 0.01 * t, y = 0.002 * std::sin(t), th = wrap(3.0 + 0.1 * t);
+    const double rot = 0.3 * std::sin(t), z = 0.05, r = 0.175 + 0.01 * std::cos(t);
+    const double tx = x + 0.002, tth = wrap(th + 0.01);
+    p.log += fmt::format(
+        "{:.2f},{},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},"
+        "{:.9f},0,0,0,0,0,128,128,128,129,128,12.6\n",
+        t, 1 + i / 100, tx + 0.001, y, tth, rot + 0.02, z + 0.0005, r - 0.0005, x, y, th, rot, z, r);
+    p.truth += fmt::format("{:.2f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},0,0,0,0\n", t, tx, y,
+                           tth, rot + 0.02, z + 0.0005, r - 0.0005);
+  }
+  return p;
+}
+
 }  // namespace
+
+TEST(Plot, PrintLogFigureShowsTheKnownErrors) {
+  const PrintLogs logs = print_logs(3000);
+  const fs::path log = write_csv("run_log.csv", logs.log);
+  const fs::path truth = write_csv("run_truth.csv", logs.truth);
+  const fs::path png = temp("run.png");
+  const Result r = plot(log, png, 1600, 1200, truth);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("3 000 periods"), std::string::npos) << r.out;
+  // The errors as constructed (0.01 rad = 0.573 deg; the heading's wrap is no error).
+  for (const char* line : {"z_q      true - desired      rms  0.500, max |e|  0.500 mm",
+                           "r_q      true - desired      rms  0.500, max |e|  0.500 mm",
+                           "rot_q    true - desired      rms   1.15, max |e|   1.15 deg",
+                           "x_q      true - desired      rms   2.00, max |e|   2.00 mm",
+                           "x_q      measured - true     rms   1.00, max |e|   1.00 mm",
+                           "y_q      true - desired      rms      0, max |e|      0 mm",
+                           "theta_q  true - desired      rms  0.573, max |e|  0.573 deg",
+                           "theta_q  measured - true     rms      0, max |e|      0 deg"})
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
+  const std::string bytes = read_file(png.string());
+  const cv::Mat image =
+      cv::imdecode(std::vector<uchar>(bytes.begin(), bytes.end()), cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty());
+  EXPECT_EQ(image.cols, 1600);
+  EXPECT_GT(count_hue(image, 0, image.cols, Hue::orange), 2000) << "the true curves";
+  EXPECT_GT(count_hue(image, 0, image.cols, Hue::blue), 2000) << "the measured curves";
+
+  // Without the truth, the errors are measured against desired, as on a real robot.
+  const Result alone = plot(log, temp("run_alone.svg"));
+  ASSERT_EQ(alone.code, 0) << alone.err;
+  EXPECT_NE(alone.out.find("x_q      measured - desired  rms   3.00, max |e|   3.00 mm"),
+            std::string::npos)
+      << alone.out;
+  EXPECT_EQ(alone.out.find("measured - true"), std::string::npos) << alone.out;
+}
+
+TEST(Plot, PrintLogsOfDifferentRunsAreRefused) {
+  const PrintLogs logs = print_logs(50);
+  const fs::path log = write_csv("mis_log.csv", logs.log);
+  // A truth log whose 6th row is another period.
+  std::string other = logs.truth;
+  const std::size_t at = other.find("\n0.06,");
+  ASSERT_NE(at, std::string::npos);
+  other.replace(at, 6, "\n0.07,");
+  const fs::path png = temp("mis.png");
+  Result r = plot(log, png, 1000, 750, write_csv("mis_truth.csv", other));
+  EXPECT_EQ(r.code, mmprint::host::kExitInput);
+  EXPECT_NE(r.err.find("mis_truth.csv:7: error: t = 0.07 s where"), std::string::npos) << r.err;
+  EXPECT_TRUE(traces_of(png).empty());
+  // One cut short.
+  const std::string cut = logs.truth.substr(0, logs.truth.find("\n0.31,") + 1);
+  r = plot(log, png, 1000, 750, write_csv("short_truth.csv", cut));
+  EXPECT_EQ(r.code, mmprint::host::kExitInput);
+  EXPECT_NE(r.err.find("short_truth.csv:31: error: ends here, while"), std::string::npos) << r.err;
+  EXPECT_TRUE(traces_of(png).empty());
+  // A truth log beside a dry-run's CSV.
+  r = plot(write_csv("traj.csv", synthetic_csv(10)), png, 1000, 750,
+           write_csv("any_truth.csv", logs.truth));
+  EXPECT_EQ(r.code, mmprint::host::kExitUsage);
+  EXPECT_NE(r.err.find("--truth goes with a print's log"), std::string::npos) << r.err;
+}
 
 TEST(Plot, PngHasTheSizeAskedAndTheCurvesWhereTheyBelong) {
   const fs::path csv = write_csv("circle.csv", synthetic_csv(2000));

@@ -34,6 +34,7 @@
 #include "mmprint/host/text.hpp"
 #include "plot_canvas.hpp"
 #include "plot_kit.hpp"
+#include "plot_run.hpp"
 
 namespace mmprint::host {
 
@@ -756,10 +757,6 @@ void draw_summary(Canvas& c, const Layout& L, const Box& b, const Scan& scan,
 
 // ----------------------------------------------------------------------------- passes
 
-constexpr std::uint64_t kPollRows = 1 << 14;  // rows between looks at the interrupt flag
-
-struct Interrupted {};
-
 Scan scan_csv(const std::string& path, const std::array<Series, kSeries>& series) {
   TrajectoryReader csv(path);
   Progress progress("plot: reading", csv.size(), stderr_is_terminal());
@@ -918,11 +915,24 @@ int run_plot(const PlotOptions& o) {
   const std::optional<Config> config = command_config(o.config);
   if (!config) return kExitUsage;
   const std::array<Series, kSeries> series = series_of(*config);
+  const bool print_log = is_print_log(o.csv);
+  if (!o.truth.empty() && !print_log) {
+    fmt::print(stderr,
+               "{}: error: --truth goes with a print's log (mmprint print --log), and this is "
+               "not one (it has no column 'x_qd')\n",
+               o.csv);
+    return kExitUsage;
+  }
 
   try {
     // Opened first, so that an output that cannot be written fails before a long read; only
     // renamed into place once the image is complete, so a failure leaves nothing behind.
     AtomicFile out(o.output);
+    if (print_log) {
+      std::unique_ptr<Canvas> canvas = plot::make_canvas(*format, o.width, o.height, out);
+      draw_print_figure({o.csv, o.truth, o.output}, *canvas);
+      return kExitOk;
+    }
     const Scan scan = scan_csv(o.csv, series);
     std::unique_ptr<Canvas> canvas = plot::make_canvas(*format, o.width, o.height, out);
     draw(*canvas, o.csv, scan, series,

@@ -19,6 +19,10 @@ namespace mmprint::host::plot {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Rows between looks at the interrupt flag; what a pass throws when it sees it set.
+inline constexpr std::uint64_t kPollRows = 1 << 14;
+struct Interrupted {};
+
 // A CSV's columns by their header names, row by row through the project's constant-memory line
 // reader: extra columns and any order are fine, a missing one is an error naming it.
 class CsvColumns {

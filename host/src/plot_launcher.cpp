@@ -41,7 +41,7 @@ int launch_plot(const PlotOptions& o) {
   const std::filesystem::path exe = (ec ? std::filesystem::path(".") : self.parent_path()) /
                                     "mmprint-plot";
   std::vector<std::string> args = {exe.string(), o.csv, o.output, o.config,
-                                   std::to_string(o.width), std::to_string(o.height)};
+                                   std::to_string(o.width), std::to_string(o.height), o.truth};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -1,7 +1,8 @@
 // `mmprint plot`: one picture of a trajectory CSV (as `mmprint dry-run` writes it) to look at
 // before trusting the robot with a print: the top view of the nozzle and platform paths, the
 // arm's joint positions and the five quasi-velocities over time, against the configured
-// limits.
+// limits. Given a print's log (`mmprint print --log`), and optionally the simulator's truth
+// log, it draws how the robot followed its plan instead: the thesis' figures 7–14.
 #pragma once
 
 #include <string>
@@ -13,6 +14,7 @@ struct PlotOptions {
   std::string csv;                  // trajectory CSV (a file: it is read twice)
   std::string output;               // OUT.png or OUT.svg; the extension chooses the format
   std::string config;               // --config (empty: built-in defaults), for the limits
+  std::string truth;                // --truth: the truth log beside a print's log, or empty
   int width = 1600, height = 1200;  // [px]
 };
 
