@@ -225,3 +225,19 @@ TEST(Cli, PlotRunsItsOwnExecutable) {
   EXPECT_NE(r.err.find("missing column"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(temp("bad.png")));
 }
+
+TEST(Cli, ThesisExperimentOnTheSimulatorAndItsFigures) {
+  // Section 4 of the issue end to end: the 65-s joint-space trajectory on the simulated robot,
+  // its logs, and the figures 7-14 drawn from them through mmprint-plot.
+  const fs::path log = temp("exp_log.csv"), truth = temp("exp_truth.csv"),
+                 png = temp("exp.png");
+  Result r = sh("print -q " + std::string(MMPRINT_SOURCE_DIR) +
+                "/examples/thesis-trajectory.yaml --sim --fast --log " + log.string() +
+                " --truth-log " + truth.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = sh("plot " + log.string() + " --truth " + truth.string() + " -o " + png.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("6 500 periods over 1 min 05 s"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("theta_q  measured - true"), std::string::npos) << r.out;
+  EXPECT_EQ(read_file(png.string()).substr(1, 3), "PNG");
+}
