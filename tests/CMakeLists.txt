@@ -52,6 +52,15 @@ mmprint_test(test_arm_control test_arm_control.cpp)
 target_link_libraries(test_arm_control PRIVATE mmprint::control)
 mmprint_test(test_print_sim test_print_sim.cpp)
 target_link_libraries(test_print_sim PRIVATE mmprint::control)
+mmprint_test(test_protocol test_protocol.cpp)
+target_link_libraries(test_protocol PRIVATE mmprint::protocol)
+# The protocol's sources must build for the bridge's AVRs too: avr-g++ (Debian's gcc-avr 5.4)
+# for the Uno's ATmega328P and the Mega's ATmega2560, every warning an error. Without avr-g++
+# the test fails and says what to install: a skipped check would hide a missing package.
+find_program(MMPRINT_AVR_GXX avr-g++)
+add_test(NAME protocol_builds_for_avr
+         COMMAND ${PROJECT_SOURCE_DIR}/drivers/protocol/avr_build_check.sh "${MMPRINT_AVR_GXX}"
+                 ${PROJECT_SOURCE_DIR}/drivers/protocol ${CMAKE_CURRENT_BINARY_DIR}/avr)
 mmprint_test(test_cli test_cli.cpp)
 target_compile_definitions(test_cli PRIVATE MMPRINT_BINARY="$<TARGET_FILE:mmprint>")
 add_dependencies(test_cli mmprint)
