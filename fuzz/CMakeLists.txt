@@ -14,3 +14,8 @@ target_link_options(fuzz_joint_plan PRIVATE -fsanitize=fuzzer)
 add_executable(fuzz_plot fuzz_plot.cpp)
 target_link_libraries(fuzz_plot PRIVATE mmprint::host mmprint::core)
 target_link_options(fuzz_plot PRIVATE -fsanitize=fuzzer)
+
+# The wire protocol's frame and message decoders (drivers/protocol).
+add_executable(fuzz_frame fuzz_frame.cpp)
+target_link_libraries(fuzz_frame PRIVATE mmprint::protocol)
+target_link_options(fuzz_frame PRIVATE -fsanitize=fuzzer)

@@ -48,7 +48,7 @@ echo "== fuzzing (${fuzz_seconds} s per target)"
 if cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DMMPRINT_BUILD_FUZZ=ON -DMMPRINT_BUILD_TESTS=OFF -DMMPRINT_BUILD_BENCH=OFF >/dev/null &&
    cmake --build build-fuzz; then
-  for target in gcode config joint_plan plot; do
+  for target in gcode config joint_plan plot frame; do
     work=$(mktemp -d)
     mkdir "$work/corpus"
     if [ "$target" = gcode ]; then  # the golden cases and the bad corpus are the seeds
