@@ -16,6 +16,7 @@ packages=(
   liborocos-kdl-dev                  # the peer of bench/bench_kinematics
   clang-14 libfuzzer-14-dev libclang-rt-14-dev  # fuzzing (libFuzzer) and sanitizers
   python3 python3-yaml               # the contract checker of ../shared/checks
+  gcc-avr avr-libc binutils-avr      # the bridge firmware, and the protocol codec it shares
 )
 
 missing=()
