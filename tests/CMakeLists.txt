@@ -54,6 +54,8 @@ mmprint_test(test_print_sim test_print_sim.cpp)
 target_link_libraries(test_print_sim PRIVATE mmprint::control)
 mmprint_test(test_protocol test_protocol.cpp)
 target_link_libraries(test_protocol PRIVATE mmprint::protocol)
+mmprint_test(test_session test_session.cpp)
+target_link_libraries(test_session PRIVATE mmprint::protocol)
 # The protocol's sources must build for the bridge's AVRs too: avr-g++ (Debian's gcc-avr 5.4)
 # for the Uno's ATmega328P and the Mega's ATmega2560, every warning an error. Without avr-g++
 # the test fails and says what to install: a skipped check would hide a missing package.

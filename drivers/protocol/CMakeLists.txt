@@ -3,5 +3,6 @@
 # same sources (firmware/).
 mmprint_library(protocol
   src/frame_codec.cpp
-  src/messages.cpp)
+  src/messages.cpp
+  src/session.cpp)
 
