@@ -10,76 +10,13 @@
 
 #include "mmprint/protocol/frame_codec.hpp"
 #include "mmprint/protocol/session.hpp"
+#include "serial_line.hpp"
 
 using namespace mmprint::protocol;
+using mmprint::testing::Faults;
+using mmprint::testing::Line;
 
 namespace {
-
-struct Faults {
-  double byte_loss = 0;      // probability a byte is lost
-  double bit_error = 0;      // probability a bit is flipped
-  int burst_every_ms = 0;    // a burst of `burst_bytes` lost bytes this often (0: never)
-  int burst_bytes = 50;
-  int stall_every_ms = 0;    // the line carries nothing for `stall_ms` this often (0: never)
-  int stall_ms = 200;
-};
-
-// One direction of a serial line: 11.52 bytes per ms (115200 baud, 8N1) and a latency.
-class Line {
- public:
-  Line(const Faults& f, unsigned seed, int latency_ms) : f_(f), rng_(seed), latency_(latency_ms) {}
-
-  void send(const std::vector<std::uint8_t>& bytes, int now) {
-    for (const std::uint8_t b : bytes) {
-      // Serialised behind what is already on the line.
-      wire_time_ = std::max(wire_time_, static_cast<double>(now)) + 1.0 / 11.52;
-      queue_.push_back({wire_time_ + latency_, b});
-    }
-  }
-  bool busy(int now) const { return wire_time_ > now + 1; }  // a full millisecond queued
-
-  // The bytes that arrive by `now`, after the faults.
-  std::vector<std::uint8_t> arrive(int now) {
-    std::vector<std::uint8_t> out;
-    const bool stalled = f_.stall_every_ms > 0 && now % f_.stall_every_ms < f_.stall_ms &&
-                         now > f_.stall_ms;
-    if (stalled) return out;  // held on the line (a USB hiccup): delivered after the stall
-    while (!queue_.empty() && queue_.front().at <= now) {
-      std::uint8_t b = queue_.front().byte;
-      queue_.pop_front();
-      // A burst: noise on the line for 50 byte times (4.3 ms) at the start of each period;
-      // whatever is on the line then is lost.
-      if (f_.burst_every_ms > 0 && now > f_.burst_every_ms &&
-          (now % f_.burst_every_ms) * 11.52 < f_.burst_bytes) {
-        ++lost_;
-        continue;
-      }
-      if (uniform_(rng_) < f_.byte_loss) {
-        ++lost_;
-        continue;
-      }
-      for (int bit = 0; bit < 8; ++bit)
-        if (uniform_(rng_) < f_.bit_error) b = static_cast<std::uint8_t>(b ^ (1u << bit)), ++flipped_;
-      out.push_back(b);
-    }
-    return out;
-  }
-  long lost() const { return lost_; }
-  long flipped() const { return flipped_; }
-
- private:
-  struct Byte {
-    double at;
-    std::uint8_t byte;
-  };
-  Faults f_;
-  std::mt19937 rng_;
-  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
-  int latency_;
-  double wire_time_ = 0;
-  std::deque<Byte> queue_;
-  long lost_ = 0, flipped_ = 0;
-};
 
 // One side: its session, its decoder, and the messages it was given by the other side.
 struct Side {
@@ -269,15 +206,15 @@ TEST(Session, TimeoutBacksOffAndResendsTheSameFrame) {
   ASSERT_TRUE(s.next_frame(300, f));
   EXPECT_EQ(s.rto(), 400);
   EXPECT_EQ(s.counters().resent, 2u);
-  // Its acknowledgement gives no round-trip sample (Karn: which copy did it answer?), so the
-  // backed-off RTO stays until a frame sent once is acknowledged.
+  // Its acknowledgement gives no round-trip sample (Karn: which copy did it answer?), but it
+  // is progress: the backoff ends (RFC 9002 6.2.1), the RTO is the initial one again.
   Frame ack;
   ack.kind = FrameKind::ack;
   ack.ack = 1;
   EXPECT_EQ(s.receive(ack, 310), Session::Event::none);
   EXPECT_EQ(s.in_flight(), 0);
   EXPECT_EQ(s.srtt(), 0);
-  EXPECT_EQ(s.rto(), 400);
+  EXPECT_EQ(s.rto(), 100);
   ASSERT_TRUE(s.send(p, 1));
   ASSERT_TRUE(s.next_frame(320, f));
   ack.ack = 2;

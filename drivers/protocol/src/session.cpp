@@ -67,7 +67,14 @@ void Session::acknowledge(uint8_t ack, uint32_t now_ms, Event& event) {
   // The newest frame this ack covers gives the round trip, unless it was sent twice.
   const Slot& newest = slot(static_cast<uint8_t>(ack - 1));
   if (!newest.resent && !newest.due) sample_rtt(now_ms - newest.sent_at);
-  tx_base_ = ack;  // (the backoff ends with the next sample, not here: Karn)
+  tx_base_ = ack;
+  // Progress ends the backoff (as QUIC does, RFC 9002 section 6.2.1): on a lossy line nearly
+  // every frame is sent twice, Karn's rule leaves no sample to bring the RTO down, and a
+  // backoff held until one would choke the link at the RTO's ceiling.
+  if (have_rtt_)
+    rto_ = clamp16((srtt8_ >> 3) + rttvar4_, config_.rto_min, config_.rto_max);
+  else
+    rto_ = clamp16(config_.rto_initial, config_.rto_min, config_.rto_max);
 }
 
 Session::Event Session::receive(const Frame& f, uint32_t now_ms) {

@@ -10,9 +10,10 @@
 //   one (go-back-N: frames behind a loss were dropped too). A frame already taken (its ack
 //   was lost) is not taken twice: it is acknowledged again.
 // - A frame not acknowledged within the retransmission timeout (RTO) is sent again, and the
-//   RTO doubles until an acknowledgement comes (exponential backoff). The RTO follows the
-//   measured round trip as RFC 6298 sets it: SRTT and RTTVAR from each sample of a frame sent
-//   once (Karn: a resent frame's round trip is ambiguous), RTO = SRTT + 4·RTTVAR, clamped.
+//   RTO doubles until an acknowledgement of new data comes (exponential backoff, ended by
+//   progress as in QUIC, RFC 9002 6.2.1). The RTO follows the measured round trip as RFC 6298
+//   sets it: SRTT and RTTVAR from each sample of a frame sent once (Karn: a resent frame's
+//   round trip is ambiguous), RTO = SRTT + 4·RTTVAR, clamped.
 // - A `reset` frame starts a session over, both ways: the side that sends it has restarted,
 //   the side that receives it restarts (sequence numbers 0, nothing in flight).
 #pragma once
