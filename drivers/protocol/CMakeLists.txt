@@ -4,5 +4,6 @@
 mmprint_library(protocol
   src/frame_codec.cpp
   src/messages.cpp
-  src/session.cpp)
+  src/session.cpp
+  src/bridge_core.cpp)
 

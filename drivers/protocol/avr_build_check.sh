@@ -9,7 +9,7 @@ if [ -z "$gxx" ] || [ "$gxx" = "MMPRINT_AVR_GXX-NOTFOUND" ] || ! command -v "$gx
 fi
 mkdir -p "$out"
 for mcu in atmega328p atmega2560; do
-  for f in frame_codec messages session; do
+  for f in frame_codec messages session bridge_core; do
     "$gxx" -std=c++14 -mmcu=$mcu -Os -Wall -Wextra -Werror -fno-exceptions -fno-rtti \
       -I"$src/include" -c "$src/src/$f.cpp" -o "$out/$f.$mcu.o"
   done
