@@ -56,6 +56,8 @@ mmprint_test(test_protocol test_protocol.cpp)
 target_link_libraries(test_protocol PRIVATE mmprint::protocol)
 mmprint_test(test_session test_session.cpp)
 target_link_libraries(test_session PRIVATE mmprint::protocol)
+mmprint_test(test_bridge_link test_bridge_link.cpp)
+target_link_libraries(test_bridge_link PRIVATE mmprint::drivers mmprint::protocol)
 # The protocol's sources must build for the bridge's AVRs too: avr-g++ (Debian's gcc-avr 5.4)
 # for the Uno's ATmega328P and the Mega's ATmega2560, every warning an error. Without avr-g++
 # the test fails and says what to install: a skipped check would hide a missing package.

@@ -1,0 +1,264 @@
+#include "mmprint/drivers/bridge_link.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace mmprint::drivers {
+
+namespace p = mmprint::protocol;
+
+namespace {
+
+std::string error_text(const p::Error& e) {
+  const char* about = "a message";
+  switch (static_cast<p::MessageId>(e.about)) {
+    case p::MessageId::set_beta: about = "set_beta"; break;
+    case p::MessageId::configure: about = "configure"; break;
+    case p::MessageId::hello: about = "hello"; break;
+    default: break;
+  }
+  switch (e.code) {
+    case p::ErrorCode::unknown_message:
+      return fmt::format("the bridge does not know message 0x{:02X}", e.about);
+    case p::ErrorCode::bad_message:
+      return fmt::format("the bridge refused {} (0x{:02X}): wrong size or value", about, e.about);
+    case p::ErrorCode::bus_error:
+      return fmt::format("MD25 board {} did not answer on the I2C bus ({})", e.detail, about);
+    case p::ErrorCode::stopped:
+      return "the bridge's emergency stop is latched: commands refused until it is configured";
+    case p::ErrorCode::version:
+      return fmt::format("the bridge speaks protocol version {}, this host {}", e.detail,
+                         p::kProtocolVersion);
+  }
+  return "the bridge reported an error";
+}
+
+}  // namespace
+
+BridgeLink::BridgeLink(const BridgeLinkOptions& options)
+    : o_(options), session_(options.session) {
+  start_session(0);
+}
+
+void BridgeLink::start_session(std::uint32_t now_ms) {
+  session_.restart();
+  reset_due_ = true;
+  connected_ = false;
+  health_.connected = false;
+  hello_at_ = now_ms;
+  last16_ = {};
+  last_applied16_ = 0;
+  have_counts_ = false;
+  // Only `hello` goes until the bridge has answered: nothing may be applied in a session the
+  // bridge might not have started.
+  std::uint8_t b[p::kMaxPayload];
+  session_.send(b, static_cast<std::uint8_t>(p::encode(p::Hello{}, b)));
+}
+
+void BridgeLink::reconnect(std::uint32_t now_ms) {
+  std::lock_guard lock(mutex_);
+  // The port came back; the bridge may have run on. The session goes on where it was (its
+  // retransmissions fill the gap); if the bridge restarted meanwhile, it says so.
+  decoder_.reset();
+  hello_at_ = now_ms;
+}
+
+void BridgeLink::queue(const std::uint8_t* payload, std::size_t n, Priority priority) {
+  Message m{};
+  std::copy_n(payload, n, m.bytes.begin());
+  m.length = static_cast<std::uint8_t>(n);
+  m.command = payload[0] == static_cast<std::uint8_t>(p::MessageId::set_beta);
+  if (priority == Priority::urgent)
+    queue_.push_front(m);
+  else
+    queue_.push_back(m);
+}
+
+void BridgeLink::configure(const BoardSettings& s) {
+  std::lock_guard lock(mutex_);
+  settings_ = s;
+  p::Configure c;
+  c.mode = 0;
+  c.acceleration = s.acceleration;
+  c.regulation = s.regulation;
+  c.md25_timeout = s.timeout;
+  c.watchdog_ms = o_.watchdog_ms;
+  std::uint8_t b[p::kMaxPayload];
+  queue(b, p::encode(c, b), Priority::normal);
+  queue(b, p::encode(p::ResetEncoders{}, b), Priority::normal);
+}
+
+void BridgeLink::write(const MotorCommand& command) {
+  std::lock_guard lock(mutex_);
+  if (queue_.size() >= o_.queue) {
+    // The line has not taken a command for the whole queue's time: it is gone. The caller
+    // sees it in health() and stops; this command is not sent (and counted so).
+    health_.overflow = true;
+    ++health_.commands_dropped;
+    return;
+  }
+  p::SetBeta m;
+  std::copy(command.beta.begin(), command.beta.end(), m.beta);
+  std::uint8_t b[p::kMaxPayload];
+  queue(b, p::encode(m, b), Priority::normal);
+}
+
+void BridgeLink::stop() {
+  std::lock_guard lock(mutex_);
+  const auto n = std::count_if(queue_.begin(), queue_.end(), [](const Message& m) { return m.command; });
+  health_.commands_dropped += static_cast<std::uint64_t>(n);
+  std::erase_if(queue_, [](const Message& m) { return m.command; });
+  std::uint8_t b[p::kMaxPayload];
+  queue(b, p::encode(p::SetBeta{}, b), Priority::urgent);  // all 128
+}
+
+void BridgeLink::emergency_stop() {
+  std::lock_guard lock(mutex_);
+  const auto n = std::count_if(queue_.begin(), queue_.end(), [](const Message& m) { return m.command; });
+  health_.commands_dropped += static_cast<std::uint64_t>(n);
+  std::erase_if(queue_, [](const Message& m) { return m.command; });
+  std::uint8_t b[p::kMaxPayload];
+  queue(b, p::encode(p::EmergencyStop{}, b), Priority::urgent);
+}
+
+bool BridgeLink::read(Telemetry& t) {
+  std::lock_guard lock(mutex_);
+  if (!fresh_) return false;
+  t = telemetry_;
+  fresh_ = false;
+  return true;
+}
+
+bool BridgeLink::connected() const {
+  std::lock_guard lock(mutex_);
+  return connected_;
+}
+
+LinkHealth BridgeLink::health() const {
+  std::lock_guard lock(mutex_);
+  LinkHealth h = health_;
+  h.queued = queue_.size();
+  h.session = session_.counters();
+  h.frames = decoder_.counters();
+  return h;
+}
+
+void BridgeLink::on_bytes(const std::uint8_t* data, std::size_t n, std::uint32_t now_ms) {
+  std::lock_guard lock(mutex_);
+  for (std::size_t i = 0; i < n; ++i)
+    if (decoder_.push(data[i])) handle(decoder_.frame(), now_ms);
+}
+
+void BridgeLink::handle(const p::Frame& f, std::uint32_t now_ms) {
+  switch (session_.receive(f, now_ms)) {
+    case p::Session::Event::reset:
+    case p::Session::Event::out_of_step:
+      // The bridge restarted (power, brown-out, its watchdog) and stopped every motor: what
+      // was in flight is void. A new session; the settings go again.
+      if (connected_) {
+        ++health_.bridge_restarts;
+        health_.last_error = "the bridge restarted; it stopped every motor";
+      }
+      start_session(now_ms);
+      if (settings_) {
+        const BoardSettings s = *settings_;
+        p::Configure c;
+        c.acceleration = s.acceleration;
+        c.regulation = s.regulation;
+        c.md25_timeout = s.timeout;
+        c.watchdog_ms = o_.watchdog_ms;
+        std::uint8_t b[p::kMaxPayload];
+        queue(b, p::encode(p::ResetEncoders{}, b), Priority::urgent);
+        queue(b, p::encode(c, b), Priority::urgent);
+      }
+      return;
+    case p::Session::Event::data: {
+      const std::uint8_t id = p::message_id(f.payload, f.length);
+      if (id == static_cast<std::uint8_t>(p::MessageId::identify)) {
+        p::Identify m;
+        if (p::decode(f.payload, f.length, m)) {
+          health_.bridge = m;
+          connected_ = m.protocol_version == p::kProtocolVersion;
+          health_.connected = connected_;
+          status_at_ = now_ms - o_.status_interval_ms;  // a status right away
+        }
+      } else if (id == static_cast<std::uint8_t>(p::MessageId::status)) {
+        p::Status m;
+        if (p::decode(f.payload, f.length, m)) {
+          health_.status = m;
+          telemetry_.battery = m.battery_dv[0] / 10.0;
+          for (int i = 0; i < kMotors; ++i)
+            telemetry_.currents[static_cast<std::size_t>(i)] = m.current_da[i] / 10.0;
+        }
+      } else if (id == static_cast<std::uint8_t>(p::MessageId::error)) {
+        p::Error m;
+        if (p::decode(f.payload, f.length, m)) health_.last_error = error_text(m);
+      }
+      return;
+    }
+    case p::Session::Event::datagram: {
+      p::Encoders m;
+      if (!p::decode(f.payload, f.length, m) || !connected_) return;
+      // Unwrapped: each 16-bit difference is the motion since the last reading.
+      for (int i = 0; i < kMotors; ++i) {
+        const auto d = static_cast<std::int16_t>(static_cast<std::uint16_t>(m.counts[i]) -
+                                                 static_cast<std::uint16_t>(last16_[static_cast<std::size_t>(i)]));
+        telemetry_.encoders[static_cast<std::size_t>(i)] += d;
+        last16_[static_cast<std::size_t>(i)] = m.counts[i];
+      }
+      health_.commands_applied += static_cast<std::uint16_t>(m.applied - last_applied16_);
+      last_applied16_ = m.applied;
+      if (have_counts_) device_ms_ += static_cast<std::uint16_t>(m.time_ms - last_time16_);
+      last_time16_ = m.time_ms;
+      have_counts_ = true;
+      telemetry_.time = static_cast<double>(device_ms_) * 1e-3;
+      fresh_ = true;
+      return;
+    }
+    default:
+      return;
+  }
+}
+
+std::size_t BridgeLink::put(const p::Frame& f, std::uint8_t* out, std::size_t room) {
+  if (room < p::kMaxFrame) return 0;
+  return p::encode_frame(f, out);
+}
+
+std::size_t BridgeLink::output(std::uint8_t* out, std::size_t room, std::uint32_t now_ms) {
+  std::lock_guard lock(mutex_);
+  std::size_t n = 0;
+  if (!connected_ && now_ms - hello_at_ >= o_.hello_interval_ms) start_session(now_ms);
+  if (reset_due_ && room - n >= p::kMaxFrame) {
+    // A 0x00 first ends whatever partial frame the bridge holds, then the reset.
+    out[n++] = 0x00;
+    n += put(session_.reset_frame(), out + n, room - n);
+    reset_due_ = false;
+  }
+  if (connected_) {
+    if (now_ms - status_at_ >= o_.status_interval_ms) {
+      status_at_ = now_ms;
+      std::uint8_t b[p::kMaxPayload];
+      queue(b, p::encode(p::GetStatus{}, b), Priority::normal);
+    }
+    if (queue_.empty() && session_.in_flight() == 0 && now_ms - sent_at_ >= o_.heartbeat_ms) {
+      std::uint8_t b[p::kMaxPayload];
+      queue(b, p::encode(p::Heartbeat{}, b), Priority::normal);
+    }
+    while (!queue_.empty() && session_.free_slots() > 0) {
+      const Message& m = queue_.front();
+      session_.send(m.bytes.data(), m.length);
+      if (m.command) ++health_.commands_sent;
+      queue_.pop_front();
+    }
+  }
+  p::Frame f;
+  while (room - n >= p::kMaxFrame && session_.next_frame(now_ms, f)) {
+    n += put(f, out + n, room - n);
+    if (f.kind == p::FrameKind::data) sent_at_ = now_ms;
+  }
+  return n;
+}
+
+}  // namespace mmprint::drivers
