@@ -29,4 +29,7 @@ ConfigError::ConfigError(SourceLocation where, std::string key, std::string mess
       key_(std::move(key)),
       message_(std::move(message)) {}
 
+DeviceError::DeviceError(std::string device, std::string message)
+    : Error(device + ": error: " + message), device_(std::move(device)) {}
+
 }  // namespace mmprint

@@ -48,4 +48,15 @@ class ConfigError : public Error {
   std::string message_;
 };
 
+// A device that cannot be used (a serial port that will not open, a bridge that does not
+// answer): what() reads "DEVICE: error: MESSAGE".
+class DeviceError : public Error {
+ public:
+  DeviceError(std::string device, std::string message);
+  const std::string& device() const { return device_; }
+
+ private:
+  std::string device_;
+};
+
 }  // namespace mmprint
