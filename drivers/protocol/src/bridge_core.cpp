@@ -86,7 +86,9 @@ void BridgeCore::apply(const SetBeta& m, uint32_t now_ms) {
   if (!bus_.write(2, 0, screws, 2)) ok = false, failed = 2;
   ++stats_.commands;
   ++applied_;
-  for (uint8_t i = 0; i < kBridgeMotors; ++i) moving_ = moving_ || (m.beta[i] != 128 && m.beta[i] != 0);
+  const uint8_t stop = mode_ == 1 ? 0 : 128;
+  moving_ = false;
+  for (uint8_t i = 0; i < kBridgeMotors; ++i) moving_ = moving_ || m.beta[i] != stop;
   Encoders e;
   e.time_ms = static_cast<uint16_t>(now_ms & 0xFFFF);
   e.applied = applied_;
@@ -160,6 +162,7 @@ void BridgeCore::handle(const Frame& f, uint32_t now_ms) {
             !bus_.write(b, kRegCommand, &regulation, 1) || !bus_.write(b, kRegCommand, &timeout, 1))
           ++stats_.bus_errors;
       }
+      mode_ = m.mode;
       stop_all();  // in the new mode's own stop value
       watchdog_ms_ = m.watchdog_ms;
       estop_ = false;

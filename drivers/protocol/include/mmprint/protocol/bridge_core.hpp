@@ -92,6 +92,7 @@ class BridgeCore {
   bool watchdog_event_ = false;    // … while they ran, not yet reported in `status`
   bool moving_ = false;            // a speed other than stop was applied since the last stop
   bool estop_ = false;
+  uint8_t mode_ = 0;  // the boards' mode, as configured (0: 128 stops, 1: 0 stops)
   uint16_t reset_flags_ = 0;
   uint8_t boards_found_ = 0;
   bool announce_ = false;
