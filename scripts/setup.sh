@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   cmake ninja-build g++ pkg-config   # toolchain
-  libeigen3-dev libfmt-dev libyaml-cpp-dev libcli11-dev  # libraries (DESIGN.md)
+  libeigen3-dev libfmt-dev libyaml-cpp-dev libcli11-dev libboost-dev  # libraries (DESIGN.md; Boost for Asio)
   libopencv-dev libpng-dev           # drawing (OpenCV core, imgproc) and PNG for `mmprint plot`
   libgtest-dev libbenchmark-dev      # tests and benchmarks
   liborocos-kdl-dev                  # the peer of bench/bench_kinematics

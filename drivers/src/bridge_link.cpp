@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 
 namespace mmprint::drivers {
 
@@ -135,10 +137,23 @@ bool BridgeLink::connected() const {
   return connected_;
 }
 
+bool BridgeLink::drain(double timeout_s) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    {
+      std::lock_guard lock(mutex_);
+      if (queue_.empty() && session_.in_flight() == 0) return true;
+    }
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
 LinkHealth BridgeLink::health() const {
   std::lock_guard lock(mutex_);
   LinkHealth h = health_;
   h.queued = queue_.size();
+  h.in_flight = session_.in_flight();
   h.session = session_.counters();
   h.frames = decoder_.counters();
   return h;

@@ -48,6 +48,7 @@ struct LinkHealth {
   std::uint64_t commands_applied = 0;  // … the bridge says it applied (its `applied`, unwrapped)
   std::uint64_t commands_dropped = 0;  // discarded by stop() before they went out
   std::size_t queued = 0;              // waiting for room in the window
+  std::size_t in_flight = 0;           // sent, not yet acknowledged
   bool overflow = false;               // the queue filled up: the line cannot keep up
   std::uint32_t bridge_restarts = 0;   // resets the bridge announced, or out-of-step acks
   std::string last_error;              // the bridge's latest `error`, in words ("" if none)
@@ -77,6 +78,9 @@ class BridgeLink : public Device {
 
   LinkHealth health() const;
   bool connected() const;
+  // Waits until every queued message has been sent and acknowledged (the transport keeps
+  // running meanwhile); false if that takes longer than `timeout_s`.
+  bool drain(double timeout_s);
 
  private:
   enum class Priority { normal, urgent };
