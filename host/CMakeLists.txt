@@ -11,6 +11,7 @@ mmprint_library(host
   src/dry_run_command.cpp
   src/job_stats.cpp
   src/joint_plan.cpp
+  src/link_commands.cpp
   src/plot_canvas.cpp
   src/plot_command.cpp
   src/plot_kit.cpp
@@ -21,7 +22,7 @@ mmprint_library(host
   src/signals.cpp
   src/text.cpp
   src/trajectory_csv.cpp
-  PUBLIC mmprint::core mmprint::gcode mmprint::planner
+  PUBLIC mmprint::core mmprint::gcode mmprint::planner mmprint::drivers
   PRIVATE mmprint::control mmprint::sim fmt::fmt yaml-cpp)
 target_link_libraries(mmprint_host PRIVATE opencv_core opencv_imgproc PNG::PNG)
 target_include_directories(mmprint_host SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -6,6 +6,7 @@
 #include <exception>
 
 #include "mmprint/host/commands.hpp"
+#include "mmprint/host/link.hpp"
 #include "mmprint/host/plot.hpp"
 #include "mmprint/host/print.hpp"
 
@@ -16,7 +17,8 @@
 namespace {
 
 constexpr const char* kExitCodes =
-    "\nExit status: 0 ok, 1 usage or configuration error, 2 bad input file, 130 interrupted.";
+    "\nExit status: 0 ok, 1 usage or configuration error, 2 bad input file, 3 the robot's "
+    "link failed, 130 interrupted.";
 
 }  // namespace
 
@@ -109,6 +111,46 @@ int main(int argc, char** argv) {
   print_cmd->add_flag("-q,--quiet", print.quiet, "No progress display");
   print_cmd->footer(kExitCodes);
 
+  SimOptions sim;
+  CLI::App* sim_cmd = app.add_subcommand(
+      "sim",
+      "Run the simulated robot behind a pseudo-terminal, as the bridge with its three MD25 "
+      "boards would answer on a serial port, in real time until stopped (Ctrl-C)");
+  sim_cmd
+      ->add_option("--pty-link", sim.pty_link,
+                   "Where to link the pseudo-terminal (then: mmprint print FILE --port PATH)")
+      ->required()
+      ->type_name("PATH");
+  sim_cmd->add_option("--config", sim.config, "Robot configuration (YAML) over the defaults")
+      ->type_name("F");
+  sim_cmd
+      ->add_option("--truth-log", sim.truth_log,
+                   "The simulated robot's true state at the control rate: "
+                   "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e (e: 0, the bridge has no extruder yet)")
+      ->type_name("T.csv");
+  sim_cmd->add_option("--seconds", sim.seconds, "Stop after this much time [s] (default: run until stopped)")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("S");
+  sim_cmd->add_flag("-q,--quiet", sim.quiet, "No status line");
+  sim_cmd->footer(kExitCodes);
+
+  ReplayOptions replay;
+  CLI::App* replay_cmd = app.add_subcommand(
+      "replay",
+      "Stream a dry-run's motor bytes to a bridge at their times (open loop: no feedback), "
+      "then stop every motor");
+  replay_cmd->add_option("csv", replay.csv, "Trajectory CSV, as written by dry-run")
+      ->required()
+      ->type_name("TRAJ.csv");
+  replay_cmd->add_option("--port", replay.port, "Serial device of the bridge (or a --pty-link)")
+      ->required()
+      ->type_name("DEV");
+  replay_cmd->add_option("--baud", replay.baud, "Baud rate (default 115200)")->type_name("N");
+  replay_cmd->add_option("--config", replay.config, "Robot configuration (YAML) over the defaults")
+      ->type_name("F");
+  replay_cmd->add_flag("-q,--quiet", replay.quiet, "No progress display");
+  replay_cmd->footer(kExitCodes);
+
   CLI::App* config_cmd = app.add_subcommand("config", "Show or validate the robot configuration");
   config_cmd->require_subcommand(1);
   std::string show_file, check_file;
@@ -172,6 +214,8 @@ int main(int argc, char** argv) {
     if (show_cmd->parsed()) return run_config_show(show_file);
     if (config_check_cmd->parsed()) return run_config_check(check_file);
     if (plot_cmd->parsed()) return launch_plot(plot);
+    if (sim_cmd->parsed()) return run_sim(sim);
+    if (replay_cmd->parsed()) return run_replay(replay);
   } catch (const std::exception& e) {
     fmt::print(stderr, "mmprint: internal error: {}\n", e.what());
     return kExitInternal;

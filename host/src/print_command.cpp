@@ -26,42 +26,11 @@
 #include "mmprint/host/trajectory_csv.hpp"
 #include "mmprint/planner/trajectory.hpp"
 #include "mmprint/sim/sim_device.hpp"
+#include "number_csv.hpp"
 
 namespace mmprint::host {
 
 namespace {
-
-// A CSV of numbers, buffered, into an AtomicFile (nothing appears unless it completes).
-class NumberCsv {
- public:
-  NumberCsv(const std::string& path, const char* header) : file_(path) {
-    buffer_ = header;
-    buffer_ += '\n';
-  }
-  void row(std::initializer_list<double> values, int decimals = 7) {
-    char cell[40];
-    bool first = true;
-    for (const double v : values) {
-      if (!first) buffer_ += ',';
-      first = false;
-      buffer_.append(cell, write_fixed(cell, v, decimals));
-    }
-    buffer_ += '\n';
-    if (buffer_.size() > (1u << 20)) flush();
-  }
-  void commit() {
-    flush();
-    file_.commit();
-  }
-
- private:
-  void flush() {
-    file_.write(buffer_);
-    buffer_.clear();
-  }
-  AtomicFile file_;
-  std::string buffer_;
-};
 
 // The nozzle error's distribution in constant memory: exact RMS and maximum, the 95th
 // percentile from 1-µm bins up to 20 mm (beyond: the last bin).

@@ -13,6 +13,7 @@ enum ExitCode : int {
   kExitOk = 0,
   kExitUsage = 1,  // bad command line, or a bad --config file
   kExitInput = 2,  // the G-code (or the file being checked) is bad
+  kExitDevice = 3,  // the robot's link failed: the port, the bridge, the line
   kExitInterrupted = 130,
   kExitInternal = 70,  // a bug: please report it
 };

@@ -1,0 +1,35 @@
+// The commands on the bridge link (issue 6): the simulated bridge on a pseudo-terminal, and a
+// dry-run's bytes streamed to a bridge.
+#pragma once
+
+#include <string>
+
+#include "mmprint/drivers/bridge_link.hpp"
+
+namespace mmprint::host {
+
+struct SimOptions {
+  std::string pty_link;   // --pty-link PATH: where the pseudo-terminal's slave is linked
+  std::string config;
+  std::string truth_log;  // --truth-log T.csv: the true state at the control rate
+  double seconds = 0;     // --seconds: stop after this much simulated time (0: when stopped)
+  bool quiet = false;
+};
+// Serves the protocol on the pseudo-terminal in real time until SIGINT/SIGTERM (or --seconds).
+int run_sim(const SimOptions& options);
+
+struct ReplayOptions {
+  std::string csv;   // a dry-run's trajectory CSV
+  std::string port;  // --port DEV
+  std::string config;
+  unsigned baud = 115200;
+  unsigned watchdog_ms = 200;
+  bool quiet = false;
+};
+// Streams the CSV's five bytes per row to the bridge at the rows' times (open loop).
+int run_replay(const ReplayOptions& options);
+
+// Waits until the bridge has answered (or throws DeviceError naming `port` and why not).
+void connect_or_throw(drivers::BridgeLink& link, const std::string& port, double timeout_s = 3.0);
+
+}  // namespace mmprint::host

@@ -1,0 +1,240 @@
+// mmprint sim --pty-link PATH: the simulated bridge and robot on a pseudo-terminal, in real
+// time, until stopped. mmprint replay CSV --port DEV: a dry-run's bytes streamed to a bridge.
+#include <errno.h>
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "mmprint/core/error.hpp"
+#include "mmprint/drivers/bridge_link.hpp"
+#include "mmprint/drivers/serial_link.hpp"
+#include "mmprint/host/commands.hpp"
+#include "mmprint/host/link.hpp"
+#include "mmprint/host/progress.hpp"
+#include "mmprint/host/text.hpp"
+#include "mmprint/sim/bridge_sim.hpp"
+#include "number_csv.hpp"
+#include "plot_kit.hpp"
+
+namespace mmprint::host {
+
+namespace {
+
+// A pseudo-terminal whose slave side is reachable at `link` (a symbolic link), removed again
+// when done. The slave stays open here too, so that the host may close and reopen it.
+class Pty {
+ public:
+  explicit Pty(const std::string& link) : link_(link) {
+    master_ = ::posix_openpt(O_RDWR | O_NOCTTY);
+    if (master_ < 0 || ::grantpt(master_) != 0 || ::unlockpt(master_) != 0)
+      throw DeviceError(link, fmt::format("cannot make a pseudo-terminal: {}", std::strerror(errno)));
+    const char* name = ::ptsname(master_);
+    if (!name) throw DeviceError(link, "cannot name the pseudo-terminal");
+    slave_name_ = name;
+    slave_ = ::open(name, O_RDWR | O_NOCTTY);
+    if (slave_ < 0) throw DeviceError(link, fmt::format("cannot open {}: {}", slave_name_, std::strerror(errno)));
+    termios t{};
+    ::tcgetattr(slave_, &t);
+    ::cfmakeraw(&t);
+    ::cfsetispeed(&t, B115200);
+    ::cfsetospeed(&t, B115200);
+    ::tcsetattr(slave_, TCSANOW, &t);
+    ::fcntl(master_, F_SETFL, ::fcntl(master_, F_GETFL) | O_NONBLOCK);
+    struct stat st {};
+    if (::lstat(link.c_str(), &st) == 0) {
+      if (!S_ISLNK(st.st_mode))
+        throw DeviceError(link, "exists and is not a symbolic link: not replaced");
+      ::unlink(link.c_str());
+    }
+    if (::symlink(name, link.c_str()) != 0)
+      throw DeviceError(link, fmt::format("cannot make the link to {}: {}", slave_name_, std::strerror(errno)));
+    linked_ = true;
+  }
+  ~Pty() {
+    if (linked_) ::unlink(link_.c_str());
+    if (slave_ >= 0) ::close(slave_);
+    if (master_ >= 0) ::close(master_);
+  }
+  Pty(const Pty&) = delete;
+  Pty& operator=(const Pty&) = delete;
+
+  // What the host wrote (nothing if nothing came).
+  std::size_t read(std::uint8_t* out, std::size_t room) {
+    const ssize_t n = ::read(master_, out, room);
+    return n > 0 ? static_cast<std::size_t>(n) : 0;
+  }
+  // Writes what it can now; the rest stays queued (a host that does not read fills the pty).
+  void write(const std::vector<std::uint8_t>& bytes) {
+    pending_.insert(pending_.end(), bytes.begin(), bytes.end());
+    while (!pending_.empty()) {
+      const ssize_t n = ::write(master_, pending_.data(), pending_.size());
+      if (n <= 0) break;
+      pending_.erase(pending_.begin(), pending_.begin() + n);
+    }
+    if (pending_.size() > 4096) pending_.erase(pending_.begin(), pending_.end() - 4096);
+  }
+  const std::string& slave_name() const { return slave_name_; }
+
+ private:
+  std::string link_, slave_name_;
+  int master_ = -1, slave_ = -1;
+  bool linked_ = false;
+  std::vector<std::uint8_t> pending_;
+};
+
+}  // namespace
+
+int run_sim(const SimOptions& o) {
+  std::optional<Config> loaded = command_config(o.config);
+  if (!loaded) return kExitUsage;
+  const Config& config = *loaded;
+  try {
+    Pty pty(o.pty_link);
+    sim::BridgeSim bridge(config);
+    std::optional<NumberCsv> truth;
+    if (!o.truth_log.empty()) truth.emplace(o.truth_log, "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e");
+    const int period_ms = std::max(1, static_cast<int>(std::lround(1000.0 / config.control.rate_hz)));
+    fmt::print("mmprint sim: the simulated bridge on {} (-> {}), 115200 baud 8N1; Ctrl-C stops\n",
+               o.pty_link, pty.slave_name());
+    std::fflush(stdout);
+    Progress progress("sim", std::nullopt, !o.quiet && stderr_is_terminal());
+    using clock = std::chrono::steady_clock;
+    auto next = clock::now();
+    std::uint64_t overruns = 0;
+    std::uint8_t in[512];
+    while (!interrupted() && (o.seconds <= 0 || bridge.time() < o.seconds)) {
+      for (std::size_t n; (n = pty.read(in, sizeof in)) > 0;) bridge.receive(in, n);
+      pty.write(bridge.advance(1));
+      if (truth && bridge.now_ms() % static_cast<std::uint32_t>(period_ms) == 0) {
+        const sim::Robot& r = bridge.robot();
+        const sim::TrueQ& q = r.q();
+        const Eigen::Vector3d p = r.nozzle();
+        // The bridge has no extruder yet (the print head's messages are to come): e stays 0.
+        truth->row({r.time(), q[0], q[1], q[2], q[3], q[4], q[5], p.x(), p.y(), p.z(), 0.0});
+      }
+      if (progress.enabled() && bridge.now_ms() % 200 == 0)
+        progress.update_with(0, fmt::format("t {:.1f} s, {} commands, {} watchdog stops",
+                                            bridge.time(), format_count(bridge.core().stats().commands),
+                                            bridge.core().stats().watchdog_stops));
+      next += std::chrono::milliseconds(1);
+      const auto now = clock::now();
+      if (now > next + std::chrono::milliseconds(50)) {  // the machine fell behind: catch up
+        ++overruns;
+        next = now;
+      }
+      std::this_thread::sleep_until(next);
+    }
+    progress.clear();
+    if (truth) truth->commit();
+    const protocol::BridgeStats& s = bridge.core().stats();
+    const protocol::FrameDecoder::Counters& f = bridge.core().decoder().counters();
+    fmt::print("mmprint sim: stopped after {:.1f} s: {} commands applied, {} watchdog stops, {} "
+               "frames ({} bad){}\n",
+               bridge.time(), format_count(s.commands), s.watchdog_stops, format_count(f.frames),
+               f.bad_crc + f.malformed + f.overlong,
+               overruns ? fmt::format(", fell behind real time {} times", overruns) : std::string());
+  } catch (const Error& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return kExitDevice;
+  }
+  return kExitOk;
+}
+
+int run_replay(const ReplayOptions& o) {
+  std::optional<Config> loaded = command_config(o.config);
+  if (!loaded) return kExitUsage;
+  try {
+    static constexpr std::array<std::string_view, 7> kColumns = {
+        "t", "line", "beta_left", "beta_right", "beta_rot", "beta_z", "beta_r"};
+    plot::CsvColumns csv(o.csv, kColumns, "a trajectory CSV written by 'mmprint dry-run'");
+    drivers::BridgeLinkOptions lo;
+    lo.watchdog_ms = static_cast<std::uint16_t>(o.watchdog_ms);
+    drivers::BridgeLink link(lo);
+    drivers::SerialLink port({o.port, o.baud}, link, [](const std::string& m) {
+      fmt::print(stderr, "{}\n", m);
+    });
+    link.configure({});
+    connect_or_throw(link, o.port);
+    Progress progress("replay", csv.size(), !o.quiet && stderr_is_terminal());
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now();
+    std::array<double, 7> row{};
+    std::uint64_t rows = 0, line = 0;
+    double t0 = 0;
+    while (csv.next(row)) {
+      if (rows == 0) t0 = row[0];
+      std::this_thread::sleep_until(start + std::chrono::duration<double>(row[0] - t0));
+      drivers::MotorCommand c;
+      for (int i = 0; i < 5; ++i) {
+        const double b = row[2 + static_cast<std::size_t>(i)];
+        if (!(b >= 0 && b <= 255 && b == std::floor(b)))
+          throw InputError({o.csv, csv.line(), 0}, fmt::format("{} = {}: not a byte", kColumns[2 + static_cast<std::size_t>(i)], b));
+        c.beta[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(b);
+      }
+      link.write(c);
+      line = static_cast<std::uint64_t>(row[1]);
+      ++rows;
+      const drivers::LinkHealth h = link.health();
+      if (h.overflow || h.bridge_restarts > 0)
+        throw DeviceError(o.port, fmt::format("{} after line {}; all motors stopped",
+                                              h.overflow ? "the bridge stopped taking commands"
+                                                         : "the bridge restarted",
+                                              line));
+      progress.update_with(csv.bytes_read(), fmt::format("line {}", format_count(line)));
+      if (interrupted()) break;
+    }
+    if (interrupted()) {
+      link.stop();  // at once: what is queued is dropped
+    } else {
+      link.write(drivers::MotorCommand{});  // the end: every motor to 128, after the rest
+    }
+    const bool drained = link.drain(1.0);
+    progress.clear();
+    const drivers::LinkHealth h = link.health();
+    if (!drained)
+      throw DeviceError(o.port, fmt::format("the bridge did not acknowledge the last {} commands",
+                                            h.queued + h.in_flight));
+    fmt::print("{}: {} rows streamed to {} over {}; the bridge applied {}, {} frames resent\n", o.csv,
+               format_count(rows), o.port,
+               format_duration(std::chrono::duration<double>(clock::now() - start).count()),
+               format_count(h.commands_applied), format_count(h.session.resent));
+    if (interrupted()) {
+      fmt::print(stderr, "{}: interrupted after line {}; all motors stopped (β = 128)\n", o.csv, line);
+      return kExitInterrupted;
+    }
+  } catch (const InputError& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return kExitInput;
+  } catch (const Error& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return kExitDevice;
+  }
+  return kExitOk;
+}
+
+void connect_or_throw(drivers::BridgeLink& link, const std::string& port, double timeout_s) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!link.connected()) {
+    if (std::chrono::steady_clock::now() > until || interrupted()) {
+      const drivers::LinkHealth h = link.health();
+      if (!h.last_error.empty()) throw DeviceError(port, h.last_error);
+      throw DeviceError(port, fmt::format("no answer from a bridge within {:.0f} s ({} good "
+                                          "frames, {} bad came back): is the mmprint bridge "
+                                          "firmware on it, at 115200 baud?",
+                                          timeout_s, h.frames.frames,
+                                          h.frames.bad_crc + h.frames.malformed + h.frames.overlong));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+}  // namespace mmprint::host
