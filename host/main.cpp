@@ -84,7 +84,10 @@ int main(int argc, char** argv) {
                    "examples/thesis-trajectory.yaml)")
       ->required()
       ->type_name("FILE");
-  print_cmd->add_option("--port", print.port, "Serial device of the bridge (e.g. /dev/ttyACM0)")
+  print_cmd
+      ->add_option("--port", print.port,
+                   "Serial device of the bridge (e.g. /dev/ttyACM0), or the link `mmprint sim "
+                   "--pty-link` made")
       ->type_name("DEV");
   print_cmd->add_flag("--sim", print.sim,
                       "Print on the built-in simulated robot (sim: keys of the configuration)");

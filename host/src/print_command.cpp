@@ -15,11 +15,14 @@
 #include "mmprint/control/feedforward.hpp"
 #include "mmprint/core/error.hpp"
 #include "mmprint/core/units.hpp"
+#include "mmprint/drivers/bridge_link.hpp"
+#include "mmprint/drivers/serial_link.hpp"
 #include "mmprint/gcode/reader.hpp"
 #include "mmprint/host/atomic_file.hpp"
 #include "mmprint/host/commands.hpp"
 #include "mmprint/host/diagnostics.hpp"
 #include "mmprint/host/joint_plan.hpp"
+#include "mmprint/host/link.hpp"
 #include "mmprint/host/print.hpp"
 #include "mmprint/host/progress.hpp"
 #include "mmprint/host/text.hpp"
@@ -70,19 +73,112 @@ struct PlanPoint {
   kinematics::Eta eta = kinematics::Eta::Zero();     // η_d over the period
 };
 
+// What the closed loop drives: the in-process simulator, or a bridge behind the serial link.
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  virtual drivers::Device& device() = 0;
+  // Ends a control period of T [s]: the simulator advances by T (paced to the wall clock
+  // unless fast); a real robot's period ends on the wall clock.
+  virtual void end_period(double T) = 0;
+  virtual double time() const = 0;  // [s] since the start
+  // The true robot, if this is the simulator.
+  virtual const sim::Robot* truth() const { return nullptr; }
+  // After stop(): until every motor has stopped.
+  virtual void settle() = 0;
+  // Why the robot cannot go on ("" while it can).
+  virtual std::string failure() const { return {}; }
+};
+
+class SimPlant : public Plant {
+ public:
+  SimPlant(const Config& config, bool fast) : device_(config), fast_(fast) {}
+  drivers::Device& device() override { return device_; }
+  void end_period(double T) override {
+    if (!fast_)  // paced: this period ends T after the last one, on the wall clock
+      std::this_thread::sleep_until(start_ + std::chrono::duration<double>(device_.time() + T));
+    device_.advance(T);
+  }
+  double time() const override { return device_.time(); }
+  const sim::Robot* truth() const override { return &device_.robot(); }
+  void settle() override { device_.advance(0.5); }  // the boards ramp down, then stop
+
+ private:
+  sim::SimDevice device_;
+  bool fast_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+class PortPlant : public Plant {
+ public:
+  PortPlant(const std::string& port, const Config& config) : port_(port), link_(options(config)) {
+    serial_.emplace(drivers::SerialOptions{port, 115200, 250}, link_,
+                    [this](const std::string& m) { note(m); });
+    connect_or_throw(link_, port);
+    const drivers::LinkHealth h = link_.health();
+    if (h.bridge)
+      fmt::print(stderr, "{}: bridge firmware {}.{}.{}, boards {}\n", port, h.bridge->firmware[0],
+                 h.bridge->firmware[1], h.bridge->firmware[2],
+                 h.bridge->boards_found == 7 ? std::string("all three found")
+                                             : fmt::format("found: mask {:03b} (missing ones are named in the status)", h.bridge->boards_found));
+  }
+  drivers::Device& device() override { return link_; }
+  // The bridge answers a command with its encoders: one stop first, for the loop's start.
+  void first_reading(drivers::Telemetry& t) {
+    link_.write(drivers::MotorCommand{});
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    while (!link_.read(t)) {
+      if (std::chrono::steady_clock::now() > until)
+        throw DeviceError(port_, "the bridge sent no encoder reading");
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    start_ = std::chrono::steady_clock::now();
+  }
+  void end_period(double T) override {
+    ticks_ += 1;
+    std::this_thread::sleep_until(start_ + std::chrono::duration<double>(ticks_ * T));
+    period_ = T;
+  }
+  double time() const override { return ticks_ * period_; }
+  void settle() override { link_.drain(1.0); }
+  std::string failure() const override {
+    const drivers::LinkHealth h = link_.health();
+    if (h.bridge_restarts > 0) return "the bridge restarted (power? a reset?) and stopped every motor";
+    if (h.overflow)
+      return fmt::format("the link stopped taking commands ({} waiting; the line is gone{})",
+                         h.queued, serial_->open() ? "" : ", the port closed");
+    return {};
+  }
+  drivers::LinkHealth health() const { return link_.health(); }
+
+ private:
+  static drivers::BridgeLinkOptions options(const Config&) { return {}; }
+  void note(const std::string& m) { fmt::print(stderr, "{}\n", m); }
+  std::string port_;
+  drivers::BridgeLink link_;
+  std::optional<drivers::SerialLink> serial_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  double ticks_ = 0, period_ = 0.01;
+};
+
 // The closed loop on the simulated robot, fed one planned period at a time. It runs a period
 // when it holds three (now, one on, two on: the controller leads by one).
-class SimLoop {
+class ClosedLoop {
  public:
-  SimLoop(const Config& config, const PrintRun& run, bool every_period)
+  ClosedLoop(const Config& config, const PrintRun& run, bool every_period, Plant& plant)
       : run_(run),
         every_(every_period),
         T_(1.0 / config.control.rate_hz),
-        device_(config),
+        plant_(plant),
+        device_(plant.device()),
         estimate_(config),
-        controller_(config, run.thesis_method) {
+        controller_(config, run.thesis_method),
+        model_(config.geometry) {
     device_.configure(drivers::BoardSettings{});
-    device_.read(tel_);
+    if (auto* port = dynamic_cast<PortPlant*>(&plant_))
+      port->first_reading(tel_);
+    else
+      device_.read(tel_);
     estimate_.reset(control::Feedforward::initial_q(config), tel_);
     if (!run.truth_log.empty()) truth_.emplace(run.truth_log, "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e");
     if (!run.log.empty())
@@ -110,8 +206,8 @@ class SimLoop {
     rep_.interrupted = interrupted;
     // Stopping: the boards ramp every motor down (their acceleration register), then stop.
     device_.stop();
-    device_.advance(0.5);
-    rep_.duration = device_.time();
+    plant_.settle();
+    rep_.duration = plant_.time();
     rep_.rms = err_.rms();
     rep_.p95 = err_.p95();
     rep_.max = err_.max();
@@ -122,6 +218,8 @@ class SimLoop {
     return rep_;
   }
   std::uint64_t last_line() const { return rep_.last_line; }
+  // Why the print must stop ("" while it can go on).
+  std::string failure() const { return plant_.failure(); }
 
  private:
   void period(const PlanPoint& a, const PlanPoint& b, const PlanPoint& c) {
@@ -137,24 +235,24 @@ class SimLoop {
     const drivers::MotorCommand cmd = controller_.step(ref, estimate_);
     device_.write(cmd);
     rep_.beta_clamped += static_cast<std::uint64_t>(controller_.clamped());
-    if (!run_.fast)  // paced: this period ends T after the last one, on the wall clock
-      std::this_thread::sleep_until(wall_start_ + std::chrono::duration<double>(static_cast<double>(tick_ + 1) * T_));
-    device_.advance(T_);
+    plant_.end_period(T_);
     ++tick_;
-    const sim::Robot& robot = device_.robot();
-    const Eigen::Vector3d nozzle = robot.nozzle();
-    const sim::TrueQ& q = robot.q();
     // The nozzle at the end of the period against the plan there; while extruding (or, for a
-    // plan without extrusion, always). The simulated extruder follows its command exactly.
+    // plan without extrusion, always): the true one on the simulator (whose extruder follows
+    // its command exactly), the measured one (FK of the estimate) on a real robot.
+    const sim::Robot* robot = plant_.truth();
+    const Eigen::Vector3d nozzle = robot ? robot->nozzle() : model_.nozzle(estimate_.q());
     if (every_ || a.e > e_before_ + 1e-12) err_.add((nozzle - b.nozzle).norm());
     e_before_ = a.e;
-    if (truth_)
-      truth_->row({robot.time(), q[0], q[1], q[2], q[3], q[4], q[5], nozzle.x(), nozzle.y(),
+    if (truth_ && robot) {
+      const sim::TrueQ& q = robot->q();
+      truth_->row({robot->time(), q[0], q[1], q[2], q[3], q[4], q[5], nozzle.x(), nozzle.y(),
                    nozzle.z(), units::m_to_mm(b.e)});
+    }
     if (log_) {
       const kinematics::Q qh = estimate_.q();
       const kinematics::Eta& u = controller_.commanded();
-      log_->row({robot.time(), static_cast<double>(a.line), qh[0], qh[1], qh[2], qh[3], qh[4],
+      log_->row({plant_.time(), static_cast<double>(a.line), qh[0], qh[1], qh[2], qh[3], qh[4],
                  qh[5], ref.q[0], ref.q[1], ref.q[2], ref.q[3], ref.q[4], ref.q[5], u[0], u[1],
                  u[2], u[3], u[4], static_cast<double>(cmd.beta[0]),
                  static_cast<double>(cmd.beta[1]), static_cast<double>(cmd.beta[2]),
@@ -167,9 +265,11 @@ class SimLoop {
   const PrintRun& run_;
   bool every_;
   double T_;
-  sim::SimDevice device_;
+  Plant& plant_;
+  drivers::Device& device_;
   control::StateEstimator estimate_;
   control::Controller controller_;
+  kinematics::RobotModel model_;
   drivers::Telemetry tel_;
   std::optional<NumberCsv> truth_, log_;
   ErrorStats err_;
@@ -182,16 +282,19 @@ class SimLoop {
   std::chrono::steady_clock::time_point wall_start_;
 };
 
-}  // namespace
-
-PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const PrintRun& run,
-                         Progress* progress) {
+PrintReport print_gcode(gcode::Reader& reader, const Config& config, const PrintRun& run,
+                        Plant& plant, Progress* progress) {
   control::Feedforward plan(config, run.thesis_method);
   planner::Planner planner(config);
   planner.set_start(plan.nozzle());
   planner::Sampler sampler(config.control.rate_hz);
   sampler.set_start(plan.nozzle());
-  SimLoop loop(config, run, false);
+  ClosedLoop loop(config, run, false, plant);
+  std::string failure;
+  const auto stopping = [&] {
+    if (failure.empty()) failure = loop.failure();
+    return interrupted() || !failure.empty();
+  };
   // The feed-forward needs each sample and the next: a period is planned one sample late.
   planner::Sample a, b;
   bool have_a = false;
@@ -206,7 +309,7 @@ PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const Prin
       if (have_a) planned(a, b);
       a = b;
       have_a = true;
-      if (interrupted()) return;
+      if (stopping()) return;
     }
   };
   int layer = 0;
@@ -221,15 +324,40 @@ PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const Prin
     if (progress && progress->enabled())
       progress->update_with(reader.bytes_read(),
                             fmt::format("line {}, layer {}", format_count(loop.last_line()), layer));
-    if (interrupted()) break;
+    if (stopping()) break;
   }
-  if (!interrupted()) {
+  if (!stopping()) {
     planner.finish();
     sampler.finish();
     run_samples();
     if (have_a) planned(a, a);  // standing at the end
   }
-  return loop.finish(interrupted());
+  PrintReport r = loop.finish(stopping());
+  r.failure = failure;
+  return r;
+}
+
+PrintReport print_joints(planner::JointTrajectory& traj, planner::JointSample s, const Config& config,
+                         const PrintRun& run, Plant& plant) {
+  const kinematics::RobotModel model(config.geometry);
+  ClosedLoop loop(config, run, true, plant);
+  std::string failure;
+  do {
+    loop.push({s.t, s.line, model.nozzle(s.q), 0.0, s.q, s.eta});
+    if (failure.empty()) failure = loop.failure();
+    if (interrupted() || !failure.empty()) break;
+  } while (traj.next(s));
+  PrintReport r = loop.finish(interrupted() || !failure.empty());
+  r.failure = failure;
+  return r;
+}
+
+}  // namespace
+
+PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const PrintRun& run,
+                         Progress* progress) {
+  SimPlant plant(config, run.fast);
+  return print_gcode(reader, config, run, plant, progress);
 }
 
 PrintReport print_joints_on_sim(planner::JointTrajectory& traj, const Config& config,
@@ -241,25 +369,26 @@ PrintReport print_joints_on_sim(planner::JointTrajectory& traj, const Config& co
   Config start = config;
   start.platform.initial_pose = s.q.head<3>();
   start.platform.initial_arm = s.q.tail<3>();
-  SimLoop loop(start, run, true);
-  do {
-    loop.push({s.t, s.line, model.nozzle(s.q), 0.0, s.q, s.eta});
-    if (interrupted()) break;
-  } while (traj.next(s));
-  return loop.finish(interrupted());
+  SimPlant plant(start, run.fast);
+  return print_joints(traj, s, start, run, plant);
 }
 
 int run_print(const PrintOptions& o) {
   std::optional<Config> loaded = command_config(o.config);
   if (!loaded) return kExitUsage;
   const Config& config = *loaded;
-  if (!o.sim) {
-    fmt::print(stderr,
-               "mmprint print: error: {}: a real bridge needs the serial link, which is not "
-               "there yet; use --sim to print on the built-in simulator\n",
-               o.port.empty() ? "no --port" : "--port " + o.port);
+  const auto usage = [](const std::string& m) {
+    fmt::print(stderr, "mmprint print: error: {}\n", m);
     return kExitUsage;
-  }
+  };
+  if (o.sim == !o.port.empty())
+    return usage(o.sim ? "--sim and --port: the built-in simulator or a bridge, not both"
+                       : "where to print: --port DEV (a bridge, or the link `mmprint sim "
+                         "--pty-link` made), or --sim (the built-in simulator)");
+  if (!o.sim && (o.fast || !o.truth_log.empty()))
+    return usage(fmt::format("{} goes with --sim (a real robot runs in real time, and its truth "
+                             "is the simulator's: mmprint sim --truth-log)",
+                             o.fast ? "--fast" : "--truth-log"));
   DiagnosticLog log;
   gcode::Options options;
   options.on_diagnostic = [&log](const gcode::Diagnostic& d) { log.add(d); };
@@ -268,44 +397,73 @@ int run_print(const PrintOptions& o) {
   run.truth_log = o.truth_log;
   run.log = o.log;
   run.thesis_method = o.method == "thesis";
+  std::string name = o.file;
+  PrintReport r;
+  const bool joints = is_joint_plan_file(o.file);
   try {
-    PrintReport r;
-    std::string name = o.file;
-    const bool joints = is_joint_plan_file(o.file);
+    // The file first (a bad one fails before the robot is touched), then the robot.
+    std::optional<planner::JointTrajectory> traj;
+    std::optional<gcode::Reader> reader;
     if (joints) {  // a joint-space plan (the thesis' experiment): no G-code, no extrusion
-      planner::JointTrajectory traj = load_joint_plan(o.file, config);
-      r = print_joints_on_sim(traj, config, run);
+      traj.emplace(load_joint_plan(o.file, config));
     } else {
-      gcode::Reader reader(gcode::open_source(o.file), o.file == "-" ? "<stdin>" : o.file,
-                           config, options);
-      name = reader.name();
-      Progress progress(o.fast ? "print (simulated, fast)" : "print (simulated)", reader.size(),
-                        !o.quiet && stderr_is_terminal());
-      r = print_on_sim(reader, config, run, &progress);
+      reader.emplace(gcode::open_source(o.file), o.file == "-" ? "<stdin>" : o.file, config,
+                     options);
+      name = reader->name();
+    }
+    std::unique_ptr<Plant> port;
+    try {
+      if (!o.sim) port = std::make_unique<PortPlant>(o.port, config);
+    } catch (const DeviceError& e) {
+      fmt::print(stderr, "{}\n", e.what());
+      return kExitDevice;
+    }
+    if (joints) {
+      if (port) {
+        planner::JointSample s;
+        if (traj->next(s)) r = print_joints(*traj, s, config, run, *port);
+      } else {
+        r = print_joints_on_sim(*traj, config, run);
+      }
+    } else {
+      Progress progress(o.sim ? (o.fast ? "print (simulated, fast)" : "print (simulated)")
+                              : "print",
+                        reader->size(), !o.quiet && stderr_is_terminal());
+      r = port ? print_gcode(*reader, config, run, *port, &progress)
+               : print_on_sim(*reader, config, run, &progress);
       progress.clear();
     }
-    for (const std::string& w : log.warning_lines()) fmt::print(stderr, "{}\n", w);
-    fmt::print("{} on the simulated robot{}\n", name,
-               run.thesis_method ? " (the thesis' method)" : "");
-    fmt::print("  {:<15} {} simulated in {:.1f} s ({:.0f}× real time)\n", "duration",
-               format_duration(r.duration), r.wall, r.duration / std::max(r.wall, 1e-9));
-    fmt::print("  {:<15} rms {:.3f} mm, p95 {:.3f} mm, max {:.3f} mm over {} periods (true "
-               "nozzle against the plan)\n",
-               joints ? "nozzle" : "while extruding", units::m_to_mm(r.rms),
-               units::m_to_mm(r.p95), units::m_to_mm(r.max), format_count(r.extruding_samples));
-    if (r.beta_clamped > 0)
-      fmt::print("  {:<15} {} bytes clamped to 0..255\n", "beta", format_count(r.beta_clamped));
-    if (r.interrupted) {
-      fmt::print(stderr, "{}: interrupted: stopped after line {}; all motors stopped (β = 128)\n",
-                 name, r.last_line);
-      return kExitInterrupted;
-    }
-    fmt::print("  {:<15} line {}, {:.3f} mm from the planned end\n", "ended", r.last_line,
-               units::m_to_mm(r.final_error));
   } catch (const Error& e) {
     fmt::print(stderr, "{}\n", e.what());
     return kExitInput;
   }
+  for (const std::string& w : log.warning_lines()) fmt::print(stderr, "{}\n", w);
+  fmt::print("{} on {}{}\n", name, o.sim ? "the simulated robot" : "the bridge at " + o.port,
+             run.thesis_method ? " (the thesis' method)" : "");
+  if (o.sim)
+    fmt::print("  {:<15} {} simulated in {:.1f} s ({:.0f}× real time)\n", "duration",
+               format_duration(r.duration), r.wall, r.duration / std::max(r.wall, 1e-9));
+  else
+    fmt::print("  {:<15} {}\n", "duration", format_duration(r.duration));
+  fmt::print("  {:<15} rms {:.3f} mm, p95 {:.3f} mm, max {:.3f} mm over {} periods ({} "
+             "nozzle against the plan)\n",
+             joints ? "nozzle" : "while extruding", units::m_to_mm(r.rms), units::m_to_mm(r.p95),
+             units::m_to_mm(r.max), format_count(r.extruding_samples),
+             o.sim ? "true" : "measured");
+  if (r.beta_clamped > 0)
+    fmt::print("  {:<15} {} bytes clamped to 0..255\n", "beta", format_count(r.beta_clamped));
+  if (!r.failure.empty()) {
+    fmt::print(stderr, "{}: {}: stopped after line {}; all motors stopped (β = 128)\n", name,
+               r.failure, r.last_line);
+    return kExitDevice;
+  }
+  if (r.interrupted) {
+    fmt::print(stderr, "{}: interrupted: stopped after line {}; all motors stopped (β = 128)\n",
+               name, r.last_line);
+    return kExitInterrupted;
+  }
+  fmt::print("  {:<15} line {}, {:.3f} mm from the planned end\n", "ended", r.last_line,
+             units::m_to_mm(r.final_error));
   return kExitOk;
 }
 

@@ -40,7 +40,8 @@ struct PrintReport {
   std::uint64_t last_line = 0;
   double final_error = 0;  // [m]
   std::uint64_t beta_clamped = 0;
-  bool interrupted = false;
+  bool interrupted = false;  // stopped early: Ctrl-C, or `failure`
+  std::string failure;       // why the robot could not go on ("" if it could)
 };
 
 // The whole print on the simulator (in process); the logs written when named.
