@@ -43,7 +43,11 @@ struct SerialLink::Io {
   std::string open_port() {
     boost::system::error_code ec;
     port.open(options.path, ec);
-    if (ec) return fmt::format("cannot open the port: {}", ec.message());
+    if (ec)
+      return fmt::format("cannot open the port: {}{}", ec.message(),
+                         ec == boost::system::errc::inappropriate_io_control_operation
+                             ? " (is it a serial port?)"
+                             : "");
     using sp = asio::serial_port_base;
     port.set_option(sp::baud_rate(options.baud), ec);
     if (!ec) port.set_option(sp::character_size(8), ec);
