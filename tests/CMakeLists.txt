@@ -129,3 +129,10 @@ add_test(NAME mmcheck_truth.cube20
                  ${PROJECT_SOURCE_DIR}/examples/robots/print_here.yaml
                  ${CMAKE_CURRENT_BINARY_DIR}/truth_cube20.csv)
 set_tests_properties(mmcheck_truth.cube20 PROPERTIES SKIP_RETURN_CODE 77)
+
+# The serial stack end to end on a pseudo-terminal: sim --pty-link, print --port, replay, and
+# the host killed mid-print (the bridge's watchdog stops the motors).
+add_test(NAME link_pty
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_pty.sh $<TARGET_FILE:mmprint>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/parts/link_moves.yaml ${CMAKE_CURRENT_BINARY_DIR}/link_pty)
+set_tests_properties(link_pty PROPERTIES TIMEOUT 120)

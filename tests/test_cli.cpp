@@ -1,5 +1,7 @@
 // The mmprint binary as a user meets it: exit codes, messages, --help, atomic outputs.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <stdlib.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -51,7 +53,7 @@ const std::string kCube = std::string(MMPRINT_SOURCE_DIR) + "/examples/parts/cub
 TEST(Cli, HelpOnEveryCommand) {
   for (const char* c :
        {"--help", "check --help", "config --help", "config show --help", "config check --help",
-        "dry-run --help", "plot --help"}) {
+        "dry-run --help", "plot --help", "print --help", "sim --help", "replay --help"}) {
     const Result r = sh(c);
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c << ": " << r.out;
@@ -65,6 +67,47 @@ TEST(Cli, UsageErrorsExitOne) {
   EXPECT_EQ(sh("frobnicate").code, 1);
   EXPECT_EQ(sh("check").code, 1);
   EXPECT_EQ(sh("check a.gcode --no-such-flag").code, 1);
+}
+
+TEST(Cli, PrintSaysWhereAndRefusesWhatDoesNotGoTogether) {
+  const std::string part = std::string(MMPRINT_SOURCE_DIR) + "/examples/parts/cube20.gcode";
+  Result r = sh("print " + part);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--port DEV"), std::string::npos) << r.err;
+  r = sh("print " + part + " --sim --port /dev/null");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("not both"), std::string::npos) << r.err;
+  r = sh("print " + part + " --port /dev/null --fast");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--fast goes with --sim"), std::string::npos) << r.err;
+  // A port that is not there: exit 3, the port named.
+  r = sh("print -q " + part + " --port /nonexistent/ttyACM9");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("/nonexistent/ttyACM9: error: cannot open the port"), std::string::npos)
+      << r.err;
+  // Not a serial port at all.
+  r = sh("print -q " + part + " --port /dev/null");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("/dev/null: error: cannot open the port"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is it a serial port?"), std::string::npos) << r.err;
+  // A terminal with nothing behind it: no answer, exit 3.
+  const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(::grantpt(master), 0);
+  ASSERT_EQ(::unlockpt(master), 0);
+  const std::string silent = ::ptsname(master);
+  r = sh("print -q " + part + " --port " + silent);
+  ::close(master);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find(silent + ": error: no answer from a bridge within 3 s"), std::string::npos)
+      << r.err;
+  // A sim link over an existing regular file is refused.
+  const fs::path f = temp("not_a_link");
+  std::ofstream(f) << "x";
+  r = sh("sim --pty-link " + f.string() + " --seconds 1");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("exists and is not a symbolic link"), std::string::npos) << r.err;
+  EXPECT_EQ(read_file(f.string()), "x");
 }
 
 TEST(Cli, CheckABundledPart) {

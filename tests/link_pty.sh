@@ -1,0 +1,66 @@
+#!/bin/bash
+# link_pty.sh MMPRINT PLAN WORKDIR: the whole serial stack end to end on a pseudo-
+# terminal — `mmprint sim --pty-link` serving the simulated bridge (the firmware's logic on the
+# simulated MD25s), `mmprint print --port` closing the loop through it, `mmprint replay`
+# streaming a dry-run, and the host killed with SIGKILL mid-print: the bridge's watchdog must
+# stop every motor.
+set -euo pipefail
+mmprint=$1 part=$2 work=$3
+rm -rf "$work"; mkdir -p "$work"
+pty=$work/robot.pty
+fail() { echo "FAIL: $*" >&2; cat "$work"/*.out >&2 || true; exit 1; }
+start_sim() {
+  "$mmprint" sim --pty-link "$pty" --truth-log "$work/$1.truth.csv" --seconds 60 -q > "$work/$1.sim.out" 2>&1 &
+  sim_pid=$!
+  for _ in $(seq 100); do [ -e "$pty" ] && return; sleep 0.02; done
+  fail "the simulator made no $pty"
+}
+stop_sim() {
+  kill -TERM "$sim_pid"; wait "$sim_pid" || fail "the simulator exited with $?"
+  [ ! -e "$pty" ] || fail "the simulator left $pty behind"
+}
+
+# 1. print --port: the closed loop over the link.
+start_sim print
+"$mmprint" print -q "$part" --port "$pty" --log "$work/log.csv" > "$work/print.out" 2>&1 || fail "print exited with $?"
+grep -q "on the bridge at $pty" "$work/print.out" || fail "print did not say where it printed"
+grep -q "ended " "$work/print.out" || fail "print did not finish"
+stop_sim
+grep -q " 0 watchdog stops" "$work/print.sim.out" || fail "the watchdog fired during a healthy print"
+rows=$(($(wc -l < "$work/log.csv") - 1))
+applied=$(grep -Eo '[0-9 ]+ commands applied' "$work/print.sim.out" | tr -dc 0-9)
+# One command per control period, plus the stop at the start and the one at the end.
+[ "$applied" -ge "$rows" ] && [ "$applied" -le $((rows + 3)) ] || fail "$rows periods but $applied commands applied"
+echo "print --port: $rows periods, $applied commands applied, no watchdog stop"
+
+# 2. replay: a dry-run's bytes, every row once, then a stop.
+"$mmprint" dry-run -q "$part" -o "$work/traj.csv" > /dev/null
+start_sim replay
+"$mmprint" replay -q "$work/traj.csv" --port "$pty" > "$work/replay.out" 2>&1 || fail "replay exited with $?"
+stop_sim
+n=$(($(wc -l < "$work/traj.csv") - 1))
+applied=$(grep -Eo '[0-9 ]+ commands applied' "$work/replay.sim.out" | tr -dc 0-9)
+[ "$applied" -eq $((n + 1)) ] || fail "replay: $n rows + 1 stop, but $applied applied"
+echo "replay: $n rows and the stop applied, each once"
+
+# 3. SIGKILL mid-print: the bridge stops every motor by itself.
+start_sim kill
+"$mmprint" print -q "$part" --port "$pty" > "$work/kill.out" 2>&1 &
+host=$!
+sleep 3  # the connection, then about two seconds of motion
+kill -KILL "$host"; wait "$host" 2>/dev/null || true
+sleep 1
+stop_sim
+grep -q " 1 watchdog stops" "$work/kill.sim.out" || fail "no watchdog stop after the host was killed"
+# The true joints stand still at the end (the stop took).
+/usr/bin/python3 - "$work/kill.truth.csv" <<'PY' || fail "the robot still moves after the host died"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+last = rows[-20:]
+for k in ("rot_q", "z_q", "r_q", "x_q", "y_q"):
+    span = max(float(r[k]) for r in last) - min(float(r[k]) for r in last)
+    if span > 1e-4:
+        print(f"{k} moved {span:.6f} over the last 0.2 s"); sys.exit(1)
+PY
+echo "SIGKILL: the bridge's watchdog stopped every motor"
+rm -rf "$work"
