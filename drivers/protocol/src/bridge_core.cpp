@@ -28,7 +28,8 @@ void BridgeCore::probe() {
   boards_found_ = 0;
   for (uint8_t b = 0; b < kBoards; ++b) {
     uint8_t revision = 0;
-    if (bus_.read(b, 13, &revision, 1)) boards_found_ = static_cast<uint8_t>(boards_found_ | (1u << b));
+    if (bus_.read(b, 13, &revision, 1))
+      boards_found_ = static_cast<uint8_t>(boards_found_ | (1u << b));
   }
 }
 
@@ -175,10 +176,12 @@ void BridgeCore::handle(const Frame& f, uint32_t now_ms) {
       for (uint8_t b = 0; b < kBoards; ++b)
         if (!bus_.read(b, kRegBattery, &s.battery_dv[b], 1)) ++stats_.bus_errors;
       for (uint8_t i = 0; i < kBridgeMotors; ++i)
-        if (!bus_.read(kWhere[i].board, kWhere[i].current, &s.current_da[i], 1)) ++stats_.bus_errors;
+        if (!bus_.read(kWhere[i].board, kWhere[i].current, &s.current_da[i], 1))
+          ++stats_.bus_errors;
       uint16_t flags = 0;
       for (uint8_t b = 0; b < kBoards; ++b)
-        if (!(boards_found_ & (1u << b))) flags = static_cast<uint16_t>(flags | (kBoardMissing0 << b));
+        if (!(boards_found_ & (1u << b)))
+          flags = static_cast<uint16_t>(flags | (kBoardMissing0 << b));
       if (watchdog_event_) flags |= kWatchdogStop;
       watchdog_event_ = false;
       if (estop_) flags |= kEmergencyStop;
@@ -220,14 +223,18 @@ void BridgeCore::receive(uint8_t byte, uint32_t now_ms) {
       handle(f, now_ms);
       break;
     case Session::Event::reset:
-      // The host starts a session: a clean slate, motors stopped until it commands them.
+      // The host starts a session: a clean slate, motors stopped until it commands them. It
+      // needs no announcement of ours any more (one sent after its reset would read as a
+      // restart of the bridge).
+      announce_ = false;
       applied_ = 0;
       reply_count_ = 0;
       telemetry_length_ = 0;
       stop_all();
       break;
     case Session::Event::out_of_step:
-      announce_ = true;  // the host talks to a session we do not have: tell it to start over
+      // An ack from before our last reset, still on its way: dropped. (If the host truly ran a
+      // session we do not know, its data frames are out of step too; our nak tells it.)
       break;
     default:
       break;

@@ -163,18 +163,26 @@ bool decode(const uint8_t* p, size_t n, Error& m) {
 }
 
 // The messages with nothing but their id.
-size_t encode(const ResetEncoders&, uint8_t* out) { return Writer(out, MessageId::reset_encoders).n; }
+size_t encode(const ResetEncoders&, uint8_t* out) {
+  return Writer(out, MessageId::reset_encoders).n;
+}
 size_t encode(const GetStatus&, uint8_t* out) { return Writer(out, MessageId::get_status).n; }
-size_t encode(const EmergencyStop&, uint8_t* out) { return Writer(out, MessageId::emergency_stop).n; }
+size_t encode(const EmergencyStop&, uint8_t* out) {
+  return Writer(out, MessageId::emergency_stop).n;
+}
 size_t encode(const Heartbeat&, uint8_t* out) { return Writer(out, MessageId::heartbeat).n; }
 bool decode(const uint8_t* p, size_t n, ResetEncoders&) {
   return Reader(p, n, MessageId::reset_encoders, 1).ok;
 }
-bool decode(const uint8_t* p, size_t n, GetStatus&) { return Reader(p, n, MessageId::get_status, 1).ok; }
+bool decode(const uint8_t* p, size_t n, GetStatus&) {
+  return Reader(p, n, MessageId::get_status, 1).ok;
+}
 bool decode(const uint8_t* p, size_t n, EmergencyStop&) {
   return Reader(p, n, MessageId::emergency_stop, 1).ok;
 }
-bool decode(const uint8_t* p, size_t n, Heartbeat&) { return Reader(p, n, MessageId::heartbeat, 1).ok; }
+bool decode(const uint8_t* p, size_t n, Heartbeat&) {
+  return Reader(p, n, MessageId::heartbeat, 1).ok;
+}
 
 }  // namespace protocol
 }  // namespace mmprint

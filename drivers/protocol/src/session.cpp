@@ -11,7 +11,9 @@ inline uint16_t clamp16(uint32_t v, uint16_t lo, uint16_t hi) {
 
 Session::Session(const SessionConfig& config)
     : config_(config),
-      window_(config.window < 1 ? 1 : config.window > kMaxWindow ? kMaxWindow : config.window),
+      window_(config.window < 1            ? 1
+              : config.window > kMaxWindow ? kMaxWindow
+                                           : config.window),
       slots_(),
       rto_(config.rto_initial) {
   restart();
@@ -48,8 +50,8 @@ void Session::sample_rtt(uint32_t r) {
   } else {
     const uint32_t srtt = srtt8_ >> 3;
     const uint32_t err = r > srtt ? r - srtt : srtt - r;
-    rttvar4_ = rttvar4_ - (rttvar4_ >> 2) + err;     // RTTVAR += (|err| − RTTVAR)/4
-    srtt8_ = srtt8_ - (srtt8_ >> 3) + r;             // SRTT += (R − SRTT)/8
+    rttvar4_ = rttvar4_ - (rttvar4_ >> 2) + err;  // RTTVAR += (|err| − RTTVAR)/4
+    srtt8_ = srtt8_ - (srtt8_ >> 3) + r;          // SRTT += (R − SRTT)/8
   }
   rto_ = clamp16((srtt8_ >> 3) + rttvar4_, config_.rto_min, config_.rto_max);  // SRTT + 4·RTTVAR
 }
@@ -87,7 +89,12 @@ Session::Event Session::receive(const Frame& f, uint32_t now_ms) {
     return Event::reset;
   }
   acknowledge(f.ack, now_ms, event);
-  if (event == Event::out_of_step) return event;
+  // An ack out of step in a bare ack or nak is all the frame says: the peer lost step. In a
+  // data frame or datagram it is most likely an ack from before a reset still on its way; the
+  // frame's message is good and is taken (a peer that truly runs another session shows it by
+  // its sequence numbers, and our nak tells it).
+  if (event == Event::out_of_step && f.kind != FrameKind::data && f.kind != FrameKind::datagram)
+    return event;
   switch (f.kind) {
     case FrameKind::nak:
       // Everything from the missing one on goes again, now.

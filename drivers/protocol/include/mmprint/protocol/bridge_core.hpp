@@ -87,7 +87,7 @@ class BridgeCore {
   Session session_;
   FrameDecoder decoder_;
   uint16_t watchdog_ms_;
-  uint32_t last_good_ = 0;  // [ms] the last good frame
+  uint32_t last_good_ = 0;         // [ms] the last good frame
   bool watchdog_tripped_ = false;  // the watchdog has stopped the motors; no frame since
   bool watchdog_event_ = false;    // … while they ran, not yet reported in `status`
   bool moving_ = false;            // a speed other than stop was applied since the last stop

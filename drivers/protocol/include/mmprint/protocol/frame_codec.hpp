@@ -31,10 +31,10 @@ enum class FrameKind : uint8_t {
   reset = 5,     // the sender starts its sequence numbers over (after a connect or a reset)
 };
 
-constexpr uint8_t kMaxPayload = 32;                   // [bytes]
-constexpr uint8_t kFrameHeader = 3;                   // ctrl, seq, ack
-constexpr uint8_t kFrameRaw = kFrameHeader + 2;       // … and the CRC: a frame with no payload
-constexpr uint8_t kFrameOverhead = kFrameRaw + 2;     // … and COBS' byte and the 0x00
+constexpr uint8_t kMaxPayload = 32;                // [bytes]
+constexpr uint8_t kFrameHeader = 3;                // ctrl, seq, ack
+constexpr uint8_t kFrameRaw = kFrameHeader + 2;    // … and the CRC: a frame with no payload
+constexpr uint8_t kFrameOverhead = kFrameRaw + 2;  // … and COBS' byte and the 0x00
 constexpr uint8_t kMaxFrame = kFrameOverhead + kMaxPayload;  // [bytes] on the wire, at most
 
 struct Frame {

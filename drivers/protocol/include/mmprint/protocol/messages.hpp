@@ -61,17 +61,17 @@ struct EmergencyStop {};
 struct Heartbeat {};
 
 struct Configure {
-  uint8_t mode = 0;           // MD25 register 15: 0 or 1 (each motor its own byte)
-  uint8_t acceleration = 10;  // MD25 register 14: 1 … 10
-  bool regulation = true;     // MD25 speed regulation (commands 0x30/0x31)
-  bool md25_timeout = true;   // MD25's own 2-s stop (commands 0x32/0x33)
-  uint16_t watchdog_ms = 200; // [ms] the bridge stops every motor after this long without a
-                              // good frame: 20 … 5000
+  uint8_t mode = 0;            // MD25 register 15: 0 or 1 (each motor its own byte)
+  uint8_t acceleration = 10;   // MD25 register 14: 1 … 10
+  bool regulation = true;      // MD25 speed regulation (commands 0x30/0x31)
+  bool md25_timeout = true;    // MD25's own 2-s stop (commands 0x32/0x33)
+  uint16_t watchdog_ms = 200;  // [ms] the bridge stops every motor after this long without a
+                               // good frame: 20 … 5000
 };
 
 struct Encoders {
-  uint16_t time_ms = 0;   // [ms] the bridge's clock (mod 65 536) when it read the counters
-  uint16_t applied = 0;   // `set_beta` messages applied since the session began (mod 65 536)
+  uint16_t time_ms = 0;  // [ms] the bridge's clock (mod 65 536) when it read the counters
+  uint16_t applied = 0;  // `set_beta` messages applied since the session began (mod 65 536)
   int16_t counts[kBridgeMotors] = {0, 0, 0, 0, 0};  // each counter's low 16 bits
 };
 
@@ -85,11 +85,11 @@ enum StatusFlag : uint16_t {
 };
 
 struct Status {
-  uint8_t battery_dv[kBoards] = {0, 0, 0};                // [0.1 V] each board's register 10
-  uint8_t current_da[kBridgeMotors] = {0, 0, 0, 0, 0};    // [0.1 A] registers 11, 12
-  uint16_t flags = 0;                                     // StatusFlag bits
-  uint16_t bad_frames = 0;                                // frames dropped (CRC, malformed)
-  uint32_t commands = 0;                                  // data frames applied, this session
+  uint8_t battery_dv[kBoards] = {0, 0, 0};              // [0.1 V] each board's register 10
+  uint8_t current_da[kBridgeMotors] = {0, 0, 0, 0, 0};  // [0.1 A] registers 11, 12
+  uint16_t flags = 0;                                   // StatusFlag bits
+  uint16_t bad_frames = 0;                              // frames dropped (CRC, malformed)
+  uint32_t commands = 0;                                // data frames applied, this session
 };
 
 enum class ErrorCode : uint8_t {

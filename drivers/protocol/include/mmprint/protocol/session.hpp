@@ -26,22 +26,22 @@ namespace mmprint {
 namespace protocol {
 
 struct SessionConfig {
-  uint8_t window = 4;           // data frames in flight (1 … Session::kMaxWindow)
-  uint16_t rto_initial = 100;   // [ms] before the first round trip is measured
-  uint16_t rto_min = 15;        // [ms] a floor: a few character times plus the peer's cycle
-  uint16_t rto_max = 1000;      // [ms] the backoff's ceiling
+  uint8_t window = 4;          // data frames in flight (1 … Session::kMaxWindow)
+  uint16_t rto_initial = 100;  // [ms] before the first round trip is measured
+  uint16_t rto_min = 15;       // [ms] a floor: a few character times plus the peer's cycle
+  uint16_t rto_max = 1000;     // [ms] the backoff's ceiling
 };
 
 struct SessionCounters {
-  uint32_t sent = 0;           // data frames sent the first time
-  uint32_t resent = 0;         // … sent again (timeout or nak)
-  uint32_t timeouts = 0;       // RTO expiries
-  uint32_t delivered = 0;      // data frames taken, in order
-  uint32_t duplicates = 0;     // data frames received again (not taken)
-  uint32_t out_of_order = 0;   // data frames ahead of a gap (dropped)
+  uint32_t sent = 0;          // data frames sent the first time
+  uint32_t resent = 0;        // … sent again (timeout or nak)
+  uint32_t timeouts = 0;      // RTO expiries
+  uint32_t delivered = 0;     // data frames taken, in order
+  uint32_t duplicates = 0;    // data frames received again (not taken)
+  uint32_t out_of_order = 0;  // data frames ahead of a gap (dropped)
   uint32_t naks_sent = 0;
   uint32_t naks_received = 0;
-  uint32_t stale_acks = 0;     // acks outside the window: the peer lost step (restarted?)
+  uint32_t stale_acks = 0;        // acks outside the window: the peer lost step (restarted?)
   uint32_t dropped_by_reset = 0;  // data frames in flight when the peer reset the session
 };
 
@@ -68,7 +68,7 @@ class Session {
     data,         // a data frame taken in order: its payload is the message
     datagram,     // a datagram: its payload is the message
     reset,        // the peer started a session over; so did we (restart())
-    out_of_step,  // the peer acknowledges what we never sent: it restarted
+    out_of_step,  // a bare ack or nak of what we never sent: the peer restarted
   };
   // Takes a good frame from the decoder.
   Event receive(const Frame& frame, uint32_t now_ms);
@@ -82,9 +82,9 @@ class Session {
   Frame reset_frame();
 
   // --- state
-  uint16_t rto() const { return rto_; }                       // [ms] the current timeout
+  uint16_t rto() const { return rto_; }                                 // [ms] the current timeout
   uint16_t srtt() const { return static_cast<uint16_t>(srtt8_ >> 3); }  // [ms] 0 before a sample
-  uint8_t expected() const { return rx_next_; }               // next sequence number taken
+  uint8_t expected() const { return rx_next_; }  // next sequence number taken
   const SessionCounters& counters() const { return counters_; }
 
  private:
@@ -106,11 +106,11 @@ class Session {
   uint8_t tx_base_ = 0, tx_next_ = 0;  // oldest unacknowledged, next to assign
   uint8_t rx_next_ = 0;                // next sequence number taken
   bool ack_owed_ = false, nak_owed_ = false;
-  uint8_t nak_for_ = 0;                // the gap the last nak asked for
-  uint32_t nak_at_ = 0;                // [ms] when
+  uint8_t nak_for_ = 0;  // the gap the last nak asked for
+  uint32_t nak_at_ = 0;  // [ms] when
   bool nak_sent_ = false;
-  uint16_t rto_;                       // [ms]
-  uint32_t srtt8_ = 0, rttvar4_ = 0;   // [ms/8], [ms/4] (fixed point, as in TCP stacks)
+  uint16_t rto_;                      // [ms]
+  uint32_t srtt8_ = 0, rttvar4_ = 0;  // [ms/8], [ms/4] (fixed point, as in TCP stacks)
   bool have_rtt_ = false;
   SessionCounters counters_;
 };
