@@ -2,10 +2,13 @@
 // robot's three MD25 boards at their registers, byte stream in, byte stream out — what
 // `mmprint sim --pty-link` serves on a pseudo-terminal and what the tests talk to directly.
 // Time is the simulation's: every advance() moves the robot and the bridge's millisecond
-// clock together.
+// clock together. Bytes from the host reach the bridge `sim.link.latency` later (USB's
+// frames, the bridge's loop), rounded to the millisecond.
 #pragma once
 
 #include <cstdint>
+#include <deque>
+#include <utility>
 #include <vector>
 
 #include "mmprint/core/config.hpp"
@@ -30,12 +33,15 @@ class BridgeSim {
   double time() const { return robot_.time(); }  // [s]
   const protocol::BridgeCore& core() const { return core_; }
   std::uint32_t now_ms() const { return now_ms_; }
+  // Data frames received so far (counted on arrival, before the latency delays them).
+  std::uint64_t data_frames_in() const { return data_frames_in_; }
 
  private:
   class Bus : public protocol::Md25Bus {
    public:
     explicit Bus(Robot& r) : robot_(r) {}
-    bool write(std::uint8_t board, std::uint8_t reg, const std::uint8_t* d, std::uint8_t n) override;
+    bool write(std::uint8_t board, std::uint8_t reg, const std::uint8_t* d,
+               std::uint8_t n) override;
     bool read(std::uint8_t board, std::uint8_t reg, std::uint8_t* d, std::uint8_t n) override;
 
    private:
@@ -45,6 +51,10 @@ class BridgeSim {
   Bus bus_;
   protocol::BridgeCore core_;
   std::uint32_t now_ms_ = 0;
+  std::uint32_t latency_ms_;
+  protocol::FrameDecoder arrivals_;  // only to count what arrives
+  std::uint64_t data_frames_in_ = 0;
+  std::deque<std::pair<std::uint32_t, std::uint8_t>> inbound_;  // (due ms, byte)
 };
 
 }  // namespace mmprint::sim
