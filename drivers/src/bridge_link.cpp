@@ -15,10 +15,17 @@ namespace {
 std::string error_text(const p::Error& e) {
   const char* about = "a message";
   switch (static_cast<p::MessageId>(e.about)) {
-    case p::MessageId::set_beta: about = "set_beta"; break;
-    case p::MessageId::configure: about = "configure"; break;
-    case p::MessageId::hello: about = "hello"; break;
-    default: break;
+    case p::MessageId::set_beta:
+      about = "set_beta";
+      break;
+    case p::MessageId::configure:
+      about = "configure";
+      break;
+    case p::MessageId::hello:
+      about = "hello";
+      break;
+    default:
+      break;
   }
   switch (e.code) {
     case p::ErrorCode::unknown_message:
@@ -38,8 +45,7 @@ std::string error_text(const p::Error& e) {
 
 }  // namespace
 
-BridgeLink::BridgeLink(const BridgeLinkOptions& options)
-    : o_(options), session_(options.session) {
+BridgeLink::BridgeLink(const BridgeLinkOptions& options) : o_(options), session_(options.session) {
   start_session(0);
 }
 
@@ -78,50 +84,64 @@ void BridgeLink::queue(const std::uint8_t* payload, std::size_t n, Priority prio
 }
 
 void BridgeLink::configure(const BoardSettings& s) {
-  std::lock_guard lock(mutex_);
-  settings_ = s;
-  p::Configure c;
-  c.mode = 0;
-  c.acceleration = s.acceleration;
-  c.regulation = s.regulation;
-  c.md25_timeout = s.timeout;
-  c.watchdog_ms = o_.watchdog_ms;
-  std::uint8_t b[p::kMaxPayload];
-  queue(b, p::encode(c, b), Priority::normal);
-  queue(b, p::encode(p::ResetEncoders{}, b), Priority::normal);
+  {
+    std::lock_guard lock(mutex_);
+    settings_ = s;
+    p::Configure c;
+    c.mode = 0;
+    c.acceleration = s.acceleration;
+    c.regulation = s.regulation;
+    c.md25_timeout = s.timeout;
+    c.watchdog_ms = o_.watchdog_ms;
+    std::uint8_t b[p::kMaxPayload];
+    queue(b, p::encode(c, b), Priority::normal);
+    queue(b, p::encode(p::ResetEncoders{}, b), Priority::normal);
+  }
+  if (wake_) wake_();
 }
 
 void BridgeLink::write(const MotorCommand& command) {
-  std::lock_guard lock(mutex_);
-  if (queue_.size() >= o_.queue) {
-    // The line has not taken a command for the whole queue's time: it is gone. The caller
-    // sees it in health() and stops; this command is not sent (and counted so).
-    health_.overflow = true;
-    ++health_.commands_dropped;
-    return;
+  {
+    std::lock_guard lock(mutex_);
+    if (queue_.size() >= o_.queue) {
+      // The line has not taken a command for the whole queue's time: it is gone. The caller
+      // sees it in health() and stops; this command is not sent (and counted so).
+      health_.overflow = true;
+      ++health_.commands_dropped;
+      return;
+    }
+    p::SetBeta m;
+    std::copy(command.beta.begin(), command.beta.end(), m.beta);
+    std::uint8_t b[p::kMaxPayload];
+    queue(b, p::encode(m, b), Priority::normal);
   }
-  p::SetBeta m;
-  std::copy(command.beta.begin(), command.beta.end(), m.beta);
-  std::uint8_t b[p::kMaxPayload];
-  queue(b, p::encode(m, b), Priority::normal);
+  if (wake_) wake_();
 }
 
 void BridgeLink::stop() {
-  std::lock_guard lock(mutex_);
-  const auto n = std::count_if(queue_.begin(), queue_.end(), [](const Message& m) { return m.command; });
-  health_.commands_dropped += static_cast<std::uint64_t>(n);
-  std::erase_if(queue_, [](const Message& m) { return m.command; });
-  std::uint8_t b[p::kMaxPayload];
-  queue(b, p::encode(p::SetBeta{}, b), Priority::urgent);  // all 128
+  {
+    std::lock_guard lock(mutex_);
+    const auto n =
+        std::count_if(queue_.begin(), queue_.end(), [](const Message& m) { return m.command; });
+    health_.commands_dropped += static_cast<std::uint64_t>(n);
+    std::erase_if(queue_, [](const Message& m) { return m.command; });
+    std::uint8_t b[p::kMaxPayload];
+    queue(b, p::encode(p::SetBeta{}, b), Priority::urgent);  // all 128
+  }
+  if (wake_) wake_();
 }
 
 void BridgeLink::emergency_stop() {
-  std::lock_guard lock(mutex_);
-  const auto n = std::count_if(queue_.begin(), queue_.end(), [](const Message& m) { return m.command; });
-  health_.commands_dropped += static_cast<std::uint64_t>(n);
-  std::erase_if(queue_, [](const Message& m) { return m.command; });
-  std::uint8_t b[p::kMaxPayload];
-  queue(b, p::encode(p::EmergencyStop{}, b), Priority::urgent);
+  {
+    std::lock_guard lock(mutex_);
+    const auto n =
+        std::count_if(queue_.begin(), queue_.end(), [](const Message& m) { return m.command; });
+    health_.commands_dropped += static_cast<std::uint64_t>(n);
+    std::erase_if(queue_, [](const Message& m) { return m.command; });
+    std::uint8_t b[p::kMaxPayload];
+    queue(b, p::encode(p::EmergencyStop{}, b), Priority::urgent);
+  }
+  if (wake_) wake_();
 }
 
 bool BridgeLink::read(Telemetry& t) {
@@ -130,6 +150,11 @@ bool BridgeLink::read(Telemetry& t) {
   t = telemetry_;
   fresh_ = false;
   return true;
+}
+
+bool BridgeLink::fresh() const {
+  std::lock_guard lock(mutex_);
+  return fresh_;
 }
 
 bool BridgeLink::connected() const {
@@ -169,12 +194,21 @@ void BridgeLink::handle(const p::Frame& f, std::uint32_t now_ms) {
   switch (session_.receive(f, now_ms)) {
     case p::Session::Event::reset:
     case p::Session::Event::out_of_step:
+      if (!connected_) {
+        // While connecting: the bridge announcing its start, or acks of a session before
+        // ours. Not a restart to report. After a reset the session starts over both ways, so
+        // `hello` goes again — without a reset of ours, which would start the race anew.
+        if (session_.in_flight() == 0) {
+          std::uint8_t b[p::kMaxPayload];
+          session_.send(b, static_cast<std::uint8_t>(p::encode(p::Hello{}, b)));
+          hello_at_ = now_ms;
+        }
+        return;
+      }
       // The bridge restarted (power, brown-out, its watchdog) and stopped every motor: what
       // was in flight is void. A new session; the settings go again.
-      if (connected_) {
-        ++health_.bridge_restarts;
-        health_.last_error = "the bridge restarted; it stopped every motor";
-      }
+      ++health_.bridge_restarts;
+      health_.last_error = "the bridge restarted; it stopped every motor";
       start_session(now_ms);
       if (settings_) {
         const BoardSettings s = *settings_;
@@ -217,8 +251,9 @@ void BridgeLink::handle(const p::Frame& f, std::uint32_t now_ms) {
       if (!p::decode(f.payload, f.length, m) || !connected_) return;
       // Unwrapped: each 16-bit difference is the motion since the last reading.
       for (int i = 0; i < kMotors; ++i) {
-        const auto d = static_cast<std::int16_t>(static_cast<std::uint16_t>(m.counts[i]) -
-                                                 static_cast<std::uint16_t>(last16_[static_cast<std::size_t>(i)]));
+        const auto d = static_cast<std::int16_t>(
+            static_cast<std::uint16_t>(m.counts[i]) -
+            static_cast<std::uint16_t>(last16_[static_cast<std::size_t>(i)]));
         telemetry_.encoders[static_cast<std::size_t>(i)] += d;
         last16_[static_cast<std::size_t>(i)] = m.counts[i];
       }

@@ -70,7 +70,8 @@ struct SerialLink::Io {
       owner.open_ = false;
       writing = false;
       tx_used = 0;
-      if (on_error) on_error(fmt::format("{}: {}: {}; reopening", options.path, what, ec.message()));
+      if (on_error)
+        on_error(fmt::format("{}: {}: {}; reopening", options.path, what, ec.message()));
     }
     reopen.expires_after(std::chrono::milliseconds(options.reopen_ms));
     reopen.async_wait([this](const boost::system::error_code& e) {
@@ -87,16 +88,16 @@ struct SerialLink::Io {
   }
 
   void read() {
-    port.async_read_some(asio::buffer(rx), [this](const boost::system::error_code& ec,
-                                                  std::size_t n) {
-      if (ec) {
-        if (ec != asio::error::operation_aborted) fail("read failed", ec);
-        return;
-      }
-      owner.in_ += n;
-      link.on_bytes(rx.data(), n, steady_ms());
-      read();
-    });
+    port.async_read_some(asio::buffer(rx),
+                         [this](const boost::system::error_code& ec, std::size_t n) {
+                           if (ec) {
+                             if (ec != asio::error::operation_aborted) fail("read failed", ec);
+                             return;
+                           }
+                           owner.in_ += n;
+                           link.on_bytes(rx.data(), n, steady_ms());
+                           read();
+                         });
   }
 
   // Every millisecond: what the link has to send, one write at a time.
@@ -132,12 +133,20 @@ SerialLink::SerialLink(const SerialOptions& options, BridgeLink& link, ErrorCall
   const std::string error = io_->open_port();
   if (!error.empty()) throw DeviceError(options.path, error);
   link.reconnect(steady_ms());
+  // What the control loop queues goes out at once, not at the next millisecond's tick.
+  link.set_wake([this] { asio::post(io_->context, [this] { io_->pump(); }); });
   io_->read();
   io_->schedule();
-  thread_ = std::thread([this] { io_->context.run(); });
+  if (options.own_thread) thread_ = std::thread([this] { io_->context.run(); });
+}
+
+void SerialLink::poll() {
+  if (thread_.joinable()) return;  // the own thread does it
+  io_->context.poll();
 }
 
 SerialLink::~SerialLink() {
+  io_->link.set_wake({});
   asio::post(io_->context, [this] {
     io_->stopping = true;
     boost::system::error_code ignored;
@@ -145,7 +154,11 @@ SerialLink::~SerialLink() {
     io_->reopen.cancel();
     io_->port.close(ignored);
   });
-  if (thread_.joinable()) thread_.join();
+  if (thread_.joinable()) {
+    thread_.join();
+  } else {
+    io_->context.run();  // the close, and the handlers it cancels
+  }
 }
 
 }  // namespace mmprint::drivers

@@ -31,20 +31,20 @@
 namespace mmprint::drivers {
 
 struct BridgeLinkOptions {
-  std::uint16_t watchdog_ms = 200;       // [ms] the bridge stops the motors after this silence
-  std::size_t queue = 64;                // commands waiting for the window (640 ms at 100 Hz)
-  std::uint32_t hello_interval_ms = 250; // [ms] between attempts while the bridge is silent
+  std::uint16_t watchdog_ms = 200;          // [ms] the bridge stops the motors after this silence
+  std::size_t queue = 64;                   // commands waiting for the window (640 ms at 100 Hz)
+  std::uint32_t hello_interval_ms = 250;    // [ms] between attempts while the bridge is silent
   std::uint32_t status_interval_ms = 1000;  // [ms] between `get_status` polls
-  std::uint32_t heartbeat_ms = 50;       // [ms] of silence from the host before a heartbeat
+  std::uint32_t heartbeat_ms = 50;          // [ms] of silence from the host before a heartbeat
   protocol::SessionConfig session;
 };
 
 // What the link knows of itself, for the host's messages.
 struct LinkHealth {
-  bool connected = false;          // `identify` received in this session
+  bool connected = false;  // `identify` received in this session
   std::optional<protocol::Identify> bridge;
   std::optional<protocol::Status> status;  // the latest
-  std::uint64_t commands_sent = 0;     // set_beta handed to the session
+  std::uint64_t commands_sent = 0;         // set_beta handed to the session
   std::uint64_t commands_applied = 0;  // … the bridge says it applied (its `applied`, unwrapped)
   std::uint64_t commands_dropped = 0;  // discarded by stop() before they went out
   std::size_t queued = 0;              // waiting for room in the window
@@ -78,6 +78,10 @@ class BridgeLink : public Device {
 
   LinkHealth health() const;
   bool connected() const;
+  bool fresh() const;  // a reading read() has not handed on yet
+  // Called (outside the lock) when the control loop queued something: the transport may send
+  // it now instead of at its next tick.
+  void set_wake(std::function<void()> wake) { wake_ = std::move(wake); }
   // Waits until every queued message has been sent and acknowledged (the transport keeps
   // running meanwhile); false if that takes longer than `timeout_s`.
   bool drain(double timeout_s);
@@ -96,6 +100,7 @@ class BridgeLink : public Device {
   };
 
   mutable std::mutex mutex_;
+  std::function<void()> wake_;
   BridgeLinkOptions o_;
   protocol::Session session_;
   protocol::FrameDecoder decoder_;

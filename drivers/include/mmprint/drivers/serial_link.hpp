@@ -20,9 +20,12 @@
 namespace mmprint::drivers {
 
 struct SerialOptions {
-  std::string path;              // /dev/ttyACM0, or the link `mmprint sim --pty-link` made
-  unsigned baud = 115200;        // [bit/s]
-  std::uint32_t reopen_ms = 250; // [ms] between attempts after an error
+  std::string path;               // /dev/ttyACM0, or the link `mmprint sim --pty-link` made
+  unsigned baud = 115200;         // [bit/s]
+  std::uint32_t reopen_ms = 250;  // [ms] between attempts after an error
+  // The I/O runs on its own thread (true), or in the caller's calls of poll() (false: a
+  // simulator stepping in lockstep with the control loop, without a thread hop per period).
+  bool own_thread = true;
 };
 
 class SerialLink {
@@ -36,7 +39,9 @@ class SerialLink {
   SerialLink(const SerialLink&) = delete;
   SerialLink& operator=(const SerialLink&) = delete;
 
-  bool open() const { return open_.load(); }   // the port is open now
+  bool open() const { return open_.load(); }  // the port is open now
+  // Without an own thread: runs the I/O that is ready now, then returns.
+  void poll();
   std::uint64_t bytes_in() const { return in_.load(); }
   std::uint64_t bytes_out() const { return out_.load(); }
   std::uint32_t reopened() const { return reopened_.load(); }
