@@ -20,6 +20,14 @@ stop_sim() {
   [ ! -e "$pty" ] || fail "the simulator left $pty behind"
 }
 
+# 0. print --sim in real time: the simulator behind a pty of its own, the host on the real
+#    serial stack.
+"$mmprint" print -q "$part" --sim --truth-log "$work/sim.truth.csv" > "$work/sim.out" 2>&1 || fail "print --sim exited with $?"
+grep -q "on the simulated robot" "$work/sim.out" || fail "print --sim did not report"
+rows=$(($(wc -l < "$work/sim.truth.csv") - 1))
+[ "$rows" -ge 600 ] && [ "$rows" -le 602 ] || fail "print --sim: $rows truth rows, not 600"
+echo "print --sim (real time, through a pty): $rows periods"
+
 # 1. print --port: the closed loop over the link.
 start_sim print
 "$mmprint" print -q "$part" --port "$pty" --log "$work/log.csv" > "$work/print.out" 2>&1 || fail "print exited with $?"

@@ -12,11 +12,11 @@
 namespace mmprint::testing {
 
 struct Faults {
-  double byte_loss = 0;      // probability a byte is lost
-  double bit_error = 0;      // probability a bit is flipped
-  int burst_every_ms = 0;    // a burst of `burst_bytes` lost bytes this often (0: never)
+  double byte_loss = 0;    // probability a byte is lost
+  double bit_error = 0;    // probability a bit is flipped
+  int burst_every_ms = 0;  // a burst of `burst_bytes` lost bytes this often (0: never)
   int burst_bytes = 50;
-  int stall_every_ms = 0;    // the line carries nothing for `stall_ms` this often (0: never)
+  int stall_every_ms = 0;  // the line carries nothing for `stall_ms` this often (0: never)
   int stall_ms = 200;
 };
 
@@ -40,8 +40,8 @@ class Line {
   // The bytes that arrive by `now`, after the faults.
   std::vector<std::uint8_t> arrive(int now) {
     std::vector<std::uint8_t> out;
-    const bool stalled = f_.stall_every_ms > 0 && now % f_.stall_every_ms < f_.stall_ms &&
-                         now > f_.stall_ms;
+    const bool stalled =
+        f_.stall_every_ms > 0 && now % f_.stall_every_ms < f_.stall_ms && now > f_.stall_ms;
     if (stalled) return out;  // held on the line (a USB hiccup): delivered after the stall
     while (!queue_.empty() && queue_.front().at <= now) {
       std::uint8_t b = queue_.front().byte;
@@ -58,7 +58,8 @@ class Line {
         continue;
       }
       for (int bit = 0; bit < 8; ++bit)
-        if (uniform_(rng_) < f_.bit_error) b = static_cast<std::uint8_t>(b ^ (1u << bit)), ++flipped_;
+        if (uniform_(rng_) < f_.bit_error)
+          b = static_cast<std::uint8_t>(b ^ (1u << bit)), ++flipped_;
       out.push_back(b);
     }
     return out;

@@ -51,7 +51,8 @@ class FakeBus : public protocol::Md25Bus {
       const int at = r + i;
       if (at >= 2 && at <= 9) {
         const int m = motor_of(b, at >= 6 ? 1 : 0);
-        const auto v = static_cast<std::uint32_t>(m >= 0 ? encoder[static_cast<std::size_t>(m)] : 0);
+        const auto v =
+            static_cast<std::uint32_t>(m >= 0 ? encoder[static_cast<std::size_t>(m)] : 0);
         d[i] = static_cast<std::uint8_t>(v >> (8 * (3 - (at - 2) % 4)));
       } else if (at == 10) {
         d[i] = 124;
@@ -112,7 +113,8 @@ struct Rig {
         down.send(out, n, now);
       }
     }
-    for (const std::uint8_t b : down.arrive(now)) bridge->receive(b, static_cast<std::uint32_t>(now));
+    for (const std::uint8_t b : down.arrive(now))
+      bridge->receive(b, static_cast<std::uint32_t>(now));
     bridge->tick(static_cast<std::uint32_t>(now));
     std::uint8_t frame[protocol::kMaxFrame];
     while (!up.busy(now)) {
@@ -121,7 +123,8 @@ struct Rig {
       up.send(frame, n, now);
     }
     const std::vector<std::uint8_t> in = up.arrive(now);
-    if (host_alive && !in.empty()) link.on_bytes(in.data(), in.size(), static_cast<std::uint32_t>(now));
+    if (host_alive && !in.empty())
+      link.on_bytes(in.data(), in.size(), static_cast<std::uint32_t>(now));
     ++now;
   }
   void run(int ms) {
@@ -177,7 +180,7 @@ TEST(BridgeLink, EveryCommandOnceInOrderAndTheEncodersUnwrapped) {
   ASSERT_EQ(applied.size(), static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) ASSERT_EQ(applied[static_cast<std::size_t>(i)], i + 1);
   EXPECT_EQ(r.bridge->stats().commands, static_cast<std::uint32_t>(n));
-  r.link.read(t);  // the last, if it came after the loop
+  r.link.read(t);                      // the last, if it came after the loop
   EXPECT_EQ(t.encoders[0], 1000 * n);  // 500 000 counts through a 16-bit field
   EXPECT_EQ(t.encoders[4], 1000 * n);
   EXPECT_GT(readings, n - 5);
@@ -212,7 +215,8 @@ TEST(BridgeLink, FaultyLineLosesNoCommandAndAppliesNoneTwice) {
         << "seed " << seed << ": overflow " << h.overflow << ", dropped " << h.commands_dropped
         << ", restarts " << h.bridge_restarts << ", watchdog stops "
         << r.bridge->stats().watchdog_stops << ", resent " << h.session.resent;
-    for (int i = 0; i < n; ++i) ASSERT_EQ(applied[static_cast<std::size_t>(i)], i + 1) << "seed " << seed;
+    for (int i = 0; i < n; ++i)
+      ASSERT_EQ(applied[static_cast<std::size_t>(i)], i + 1) << "seed " << seed;
     // The host's side of the count: every command handed over once and acknowledged; the
     // bridge's own count (in its telemetry datagrams, which are not resent) as far as the
     // last datagram that arrived.

@@ -77,7 +77,8 @@ TEST(FrameCodec, RoundTripsEveryKindAndLength) {
     for (int trial = 0; trial < 20; ++trial) {
       std::vector<std::uint8_t> p(static_cast<std::size_t>(length));
       // Zeros and 0xFF runs are the bytes COBS has to work for.
-      for (auto& b : p) b = trial % 3 == 0 ? 0 : trial % 3 == 1 ? 0xFF : static_cast<std::uint8_t>(rng());
+      for (auto& b : p)
+        b = trial % 3 == 0 ? 0 : trial % 3 == 1 ? 0xFF : static_cast<std::uint8_t>(rng());
       Frame f = data_frame(static_cast<std::uint8_t>(rng()), static_cast<std::uint8_t>(rng()), p);
       if (trial % 5 == 4) {
         f.kind = FrameKind::datagram;
@@ -85,7 +86,8 @@ TEST(FrameCodec, RoundTripsEveryKindAndLength) {
       }
       const std::vector<std::uint8_t> w = wire(f);
       ASSERT_EQ(w.size(), kFrameOverhead + static_cast<std::size_t>(length));
-      for (std::size_t i = 0; i + 1 < w.size(); ++i) ASSERT_NE(w[i], 0) << "a 0x00 inside the frame";
+      for (std::size_t i = 0; i + 1 < w.size(); ++i)
+        ASSERT_NE(w[i], 0) << "a 0x00 inside the frame";
       ASSERT_EQ(w.back(), 0);
       const std::vector<Frame> got = feed(d, w);
       ASSERT_EQ(got.size(), 1u);
@@ -336,9 +338,9 @@ TEST(Messages, WrongSizeIdOrValueIsRefused) {
   w.push_back(0);
   EXPECT_FALSE(decode(w.data(), w.size(), out));  // long
   w.pop_back();
-  for (const auto& bad : {std::pair<int, int>{1, 2},    // mode 2
-                          std::pair<int, int>{2, 0},    // acceleration 0
-                          std::pair<int, int>{2, 11},   // acceleration 11
+  for (const auto& bad : {std::pair<int, int>{1, 2},     // mode 2
+                          std::pair<int, int>{2, 0},     // acceleration 0
+                          std::pair<int, int>{2, 11},    // acceleration 11
                           std::pair<int, int>{3, 4}}) {  // a reserved flag
     auto v = w;
     v[static_cast<std::size_t>(bad.first)] = static_cast<std::uint8_t>(bad.second);

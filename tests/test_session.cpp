@@ -121,7 +121,9 @@ Outcome run(const Faults& faults, int commands, int period_ms = 10, int latency_
 
 void expect_exactly_once(const std::vector<std::uint32_t>& got, int n, const char* what) {
   ASSERT_EQ(got.size(), static_cast<std::size_t>(n)) << what;
-  for (int i = 0; i < n; ++i) ASSERT_EQ(got[static_cast<std::size_t>(i)], static_cast<std::uint32_t>(i + 1)) << what << " #" << i;
+  for (int i = 0; i < n; ++i)
+    ASSERT_EQ(got[static_cast<std::size_t>(i)], static_cast<std::uint32_t>(i + 1))
+        << what << " #" << i;
 }
 
 }  // namespace

@@ -24,74 +24,11 @@
 #include "mmprint/sim/bridge_sim.hpp"
 #include "number_csv.hpp"
 #include "plot_kit.hpp"
+#include "pty.hpp"
 
 namespace mmprint::host {
 
-namespace {
-
-// A pseudo-terminal whose slave side is reachable at `link` (a symbolic link), removed again
-// when done. The slave stays open here too, so that the host may close and reopen it.
-class Pty {
- public:
-  explicit Pty(const std::string& link) : link_(link) {
-    master_ = ::posix_openpt(O_RDWR | O_NOCTTY);
-    if (master_ < 0 || ::grantpt(master_) != 0 || ::unlockpt(master_) != 0)
-      throw DeviceError(link, fmt::format("cannot make a pseudo-terminal: {}", std::strerror(errno)));
-    const char* name = ::ptsname(master_);
-    if (!name) throw DeviceError(link, "cannot name the pseudo-terminal");
-    slave_name_ = name;
-    slave_ = ::open(name, O_RDWR | O_NOCTTY);
-    if (slave_ < 0) throw DeviceError(link, fmt::format("cannot open {}: {}", slave_name_, std::strerror(errno)));
-    termios t{};
-    ::tcgetattr(slave_, &t);
-    ::cfmakeraw(&t);
-    ::cfsetispeed(&t, B115200);
-    ::cfsetospeed(&t, B115200);
-    ::tcsetattr(slave_, TCSANOW, &t);
-    ::fcntl(master_, F_SETFL, ::fcntl(master_, F_GETFL) | O_NONBLOCK);
-    struct stat st {};
-    if (::lstat(link.c_str(), &st) == 0) {
-      if (!S_ISLNK(st.st_mode))
-        throw DeviceError(link, "exists and is not a symbolic link: not replaced");
-      ::unlink(link.c_str());
-    }
-    if (::symlink(name, link.c_str()) != 0)
-      throw DeviceError(link, fmt::format("cannot make the link to {}: {}", slave_name_, std::strerror(errno)));
-    linked_ = true;
-  }
-  ~Pty() {
-    if (linked_) ::unlink(link_.c_str());
-    if (slave_ >= 0) ::close(slave_);
-    if (master_ >= 0) ::close(master_);
-  }
-  Pty(const Pty&) = delete;
-  Pty& operator=(const Pty&) = delete;
-
-  // What the host wrote (nothing if nothing came).
-  std::size_t read(std::uint8_t* out, std::size_t room) {
-    const ssize_t n = ::read(master_, out, room);
-    return n > 0 ? static_cast<std::size_t>(n) : 0;
-  }
-  // Writes what it can now; the rest stays queued (a host that does not read fills the pty).
-  void write(const std::vector<std::uint8_t>& bytes) {
-    pending_.insert(pending_.end(), bytes.begin(), bytes.end());
-    while (!pending_.empty()) {
-      const ssize_t n = ::write(master_, pending_.data(), pending_.size());
-      if (n <= 0) break;
-      pending_.erase(pending_.begin(), pending_.begin() + n);
-    }
-    if (pending_.size() > 4096) pending_.erase(pending_.begin(), pending_.end() - 4096);
-  }
-  const std::string& slave_name() const { return slave_name_; }
-
- private:
-  std::string link_, slave_name_;
-  int master_ = -1, slave_ = -1;
-  bool linked_ = false;
-  std::vector<std::uint8_t> pending_;
-};
-
-}  // namespace
+namespace {}  // namespace
 
 int run_sim(const SimOptions& o) {
   std::optional<Config> loaded = command_config(o.config);
@@ -102,7 +39,8 @@ int run_sim(const SimOptions& o) {
     sim::BridgeSim bridge(config);
     std::optional<NumberCsv> truth;
     if (!o.truth_log.empty()) truth.emplace(o.truth_log, "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e");
-    const int period_ms = std::max(1, static_cast<int>(std::lround(1000.0 / config.control.rate_hz)));
+    const int period_ms =
+        std::max(1, static_cast<int>(std::lround(1000.0 / config.control.rate_hz)));
     fmt::print("mmprint sim: the simulated bridge on {} (-> {}), 115200 baud 8N1; Ctrl-C stops\n",
                o.pty_link, pty.slave_name());
     std::fflush(stdout);
@@ -122,9 +60,10 @@ int run_sim(const SimOptions& o) {
         truth->row({r.time(), q[0], q[1], q[2], q[3], q[4], q[5], p.x(), p.y(), p.z(), 0.0});
       }
       if (progress.enabled() && bridge.now_ms() % 200 == 0)
-        progress.update_with(0, fmt::format("t {:.1f} s, {} commands, {} watchdog stops",
-                                            bridge.time(), format_count(bridge.core().stats().commands),
-                                            bridge.core().stats().watchdog_stops));
+        progress.update_with(
+            0, fmt::format("t {:.1f} s, {} commands, {} watchdog stops", bridge.time(),
+                           format_count(bridge.core().stats().commands),
+                           bridge.core().stats().watchdog_stops));
       next += std::chrono::milliseconds(1);
       const auto now = clock::now();
       if (now > next + std::chrono::milliseconds(50)) {  // the machine fell behind: catch up
@@ -137,11 +76,12 @@ int run_sim(const SimOptions& o) {
     if (truth) truth->commit();
     const protocol::BridgeStats& s = bridge.core().stats();
     const protocol::FrameDecoder::Counters& f = bridge.core().decoder().counters();
-    fmt::print("mmprint sim: stopped after {:.1f} s: {} commands applied, {} watchdog stops, {} "
-               "frames ({} bad){}\n",
-               bridge.time(), format_count(s.commands), s.watchdog_stops, format_count(f.frames),
-               f.bad_crc + f.malformed + f.overlong,
-               overruns ? fmt::format(", fell behind real time {} times", overruns) : std::string());
+    fmt::print(
+        "mmprint sim: stopped after {:.1f} s: {} commands applied, {} watchdog stops, {} "
+        "frames ({} bad){}\n",
+        bridge.time(), format_count(s.commands), s.watchdog_stops, format_count(f.frames),
+        f.bad_crc + f.malformed + f.overlong,
+        overruns ? fmt::format(", fell behind real time {} times", overruns) : std::string());
   } catch (const Error& e) {
     fmt::print(stderr, "{}\n", e.what());
     return kExitDevice;
@@ -159,9 +99,8 @@ int run_replay(const ReplayOptions& o) {
     drivers::BridgeLinkOptions lo;
     lo.watchdog_ms = static_cast<std::uint16_t>(o.watchdog_ms);
     drivers::BridgeLink link(lo);
-    drivers::SerialLink port({o.port, o.baud}, link, [](const std::string& m) {
-      fmt::print(stderr, "{}\n", m);
-    });
+    drivers::SerialLink port({o.port, o.baud}, link,
+                             [](const std::string& m) { fmt::print(stderr, "{}\n", m); });
     link.configure({});
     connect_or_throw(link, o.port);
     Progress progress("replay", csv.size(), !o.quiet && stderr_is_terminal());
@@ -177,7 +116,9 @@ int run_replay(const ReplayOptions& o) {
       for (int i = 0; i < 5; ++i) {
         const double b = row[2 + static_cast<std::size_t>(i)];
         if (!(b >= 0 && b <= 255 && b == std::floor(b)))
-          throw InputError({o.csv, csv.line(), 0}, fmt::format("{} = {}: not a byte", kColumns[2 + static_cast<std::size_t>(i)], b));
+          throw InputError(
+              {o.csv, csv.line(), 0},
+              fmt::format("{} = {}: not a byte", kColumns[2 + static_cast<std::size_t>(i)], b));
         c.beta[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(b);
       }
       link.write(c);
@@ -203,12 +144,13 @@ int run_replay(const ReplayOptions& o) {
     if (!drained)
       throw DeviceError(o.port, fmt::format("the bridge did not acknowledge the last {} commands",
                                             h.queued + h.in_flight));
-    fmt::print("{}: {} rows streamed to {} over {}; the bridge applied {}, {} frames resent\n", o.csv,
-               format_count(rows), o.port,
+    fmt::print("{}: {} rows streamed to {} over {}; the bridge applied {}, {} frames resent\n",
+               o.csv, format_count(rows), o.port,
                format_duration(std::chrono::duration<double>(clock::now() - start).count()),
                format_count(h.commands_applied), format_count(h.session.resent));
     if (interrupted()) {
-      fmt::print(stderr, "{}: interrupted after line {}; all motors stopped (β = 128)\n", o.csv, line);
+      fmt::print(stderr, "{}: interrupted after line {}; all motors stopped (β = 128)\n", o.csv,
+                 line);
       return kExitInterrupted;
     }
   } catch (const InputError& e) {
@@ -221,18 +163,19 @@ int run_replay(const ReplayOptions& o) {
   return kExitOk;
 }
 
+std::string no_bridge_message(const drivers::LinkHealth& h, double seconds) {
+  if (!h.last_error.empty()) return h.last_error;
+  return fmt::format(
+      "no answer from a bridge within {:.0f} s ({} good frames, {} bad came "
+      "back): is the mmprint bridge firmware on it, at 115200 baud?",
+      seconds, h.frames.frames, h.frames.bad_crc + h.frames.malformed + h.frames.overlong);
+}
+
 void connect_or_throw(drivers::BridgeLink& link, const std::string& port, double timeout_s) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (!link.connected()) {
-    if (std::chrono::steady_clock::now() > until || interrupted()) {
-      const drivers::LinkHealth h = link.health();
-      if (!h.last_error.empty()) throw DeviceError(port, h.last_error);
-      throw DeviceError(port, fmt::format("no answer from a bridge within {:.0f} s ({} good "
-                                          "frames, {} bad came back): is the mmprint bridge "
-                                          "firmware on it, at 115200 baud?",
-                                          timeout_s, h.frames.frames,
-                                          h.frames.bad_crc + h.frames.malformed + h.frames.overlong));
-    }
+    if (std::chrono::steady_clock::now() > until || interrupted())
+      throw DeviceError(port, no_bridge_message(link.health(), timeout_s));
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
 }

@@ -115,10 +115,10 @@ double CsvColumns::number(std::string_view cell, std::uint64_t line, std::size_t
     return v;
   const bool numeric = ec == std::errc::result_out_of_range ||
                        (ec == std::errc() && end == digits.data() + digits.size());
-  throw InputError({path_, line, static_cast<std::uint32_t>(offset + lead + 1)},
-                   fmt::format("column '{}': {} is not a {}number",
-                               names_[static_cast<std::size_t>(col)], quoted(cell),
-                               numeric && !digits.empty() ? "finite " : ""));
+  throw InputError(
+      {path_, line, static_cast<std::uint32_t>(offset + lead + 1)},
+      fmt::format("column '{}': {} is not a {}number", names_[static_cast<std::size_t>(col)],
+                  quoted(cell), numeric && !digits.empty() ? "finite " : ""));
 }
 
 bool CsvColumns::has_column(const std::string& path, std::string_view column) {
@@ -190,7 +190,8 @@ std::string fit(std::string s, double width, double size, bool bold) {
 void Envelope::add(std::uint64_t index, double t, double v) {
   const double f = (t - t0_) / (t1_ - t0_);
   const int columns = static_cast<int>(bins_.size());
-  Bin& b = bins_[static_cast<std::size_t>(std::clamp(static_cast<int>(f * columns), 0, columns - 1))];
+  Bin& b =
+      bins_[static_cast<std::size_t>(std::clamp(static_cast<int>(f * columns), 0, columns - 1))];
   if (!b.used) {
     b = Bin{v, v, v, v, index, index, true};
     return;

@@ -138,7 +138,7 @@ void draw_envelope(Canvas& c, const Box& plot, const std::vector<Bin>& bins, YOf
   }
 }
 
-inline constexpr Rgb kBlack{0, 0, 0}, kText{40, 40, 40}, kGrey{110, 110, 110},
-    kGrid{228, 228, 228}, kFrame{150, 150, 150}, kZero{185, 185, 185};
+inline constexpr Rgb kBlack{0, 0, 0}, kText{40, 40, 40}, kGrey{110, 110, 110}, kGrid{228, 228, 228},
+    kFrame{150, 150, 150}, kZero{185, 185, 185};
 
 }  // namespace mmprint::host::plot

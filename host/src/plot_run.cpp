@@ -11,6 +11,8 @@
 //
 // Both files are read in step, twice (ranges and statistics, then the curves), in constant
 // memory; their rows must be the same periods.
+#include "plot_run.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -27,7 +29,6 @@
 #include "mmprint/host/progress.hpp"
 #include "mmprint/host/text.hpp"
 #include "plot_kit.hpp"
-#include "plot_run.hpp"
 
 namespace mmprint::host::plot {
 
@@ -39,10 +40,10 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 enum Coord : int { kX, kY, kTheta, kRot, kZ, kR, kCoords };
 
 constexpr std::array<const char*, kCoords> kCoordName = {"x_q",   "y_q", "theta_q",
-                                                           "rot_q", "z_q", "r_q"};
+                                                         "rot_q", "z_q", "r_q"};
 constexpr std::array<std::string_view, 1 + 2 * kCoords> kLogColumns = {
-    "t",    "x_q",  "y_q",      "theta_q", "rot_q",  "z_q",  "r_q",
-    "x_qd", "y_qd", "theta_qd", "rot_qd",  "z_qd", "r_qd"};
+    "t",    "x_q",  "y_q",      "theta_q", "rot_q", "z_q", "r_q",
+    "x_qd", "y_qd", "theta_qd", "rot_qd",  "z_qd",  "r_qd"};
 constexpr std::array<std::string_view, 1 + kCoords> kTruthColumns = {
     "t", "x_q", "y_q", "theta_q", "rot_q", "z_q", "r_q"};
 
@@ -101,17 +102,23 @@ std::vector<Panel> panels_for(bool truth) {
     return Curve{coord, Of::tracking, color, false, std::move(label)};
   };
   std::vector<Panel> p;
-  p.push_back({fmt::format("Figure 7: prismatic joints' errors, {}", error_is), "mm", 1e3, true,
+  p.push_back({fmt::format("Figure 7: prismatic joints' errors, {}", error_is),
+               "mm",
+               1e3,
+               true,
                {tracking(kZ, "z_q", kTrue), tracking(kR, "r_q", kSecond)}});
-  p.push_back({fmt::format("Figure 8: revolute joint's error, {}", error_is), "deg", kDeg, true,
+  p.push_back({fmt::format("Figure 8: revolute joint's error, {}", error_is),
+               "deg",
+               kDeg,
+               true,
                {tracking(kRot, "rot_q", kTrue)}});
   const auto evolution = [&](int coord, const char* name, const char* fig, const char* unit,
                              double to_unit) {
     Panel e{fmt::format("Figure {}: {} over time", fig, name), unit, to_unit, false, {}};
     e.curves.push_back({coord, Of::desired, kDesired, true, "desired"});
-    e.curves.push_back({coord, Of::measured, kMeasured, false,
-                        coord == kTheta || coord == kX || coord == kY ? "measured (odometry)"
-                                                                      : "measured"});
+    e.curves.push_back(
+        {coord, Of::measured, kMeasured, false,
+         coord == kTheta || coord == kX || coord == kY ? "measured (odometry)" : "measured"});
     if (truth) e.curves.push_back({coord, Of::truth, kTrue, false, "true (simulator)"});
     p.push_back(std::move(e));
   };
@@ -292,8 +299,7 @@ void draw_panel(Canvas& c, const Layout& L, const Box& b, const Panel& p,
     const double py = b.y1 - (v - lo) / (hi - lo) * b.h();
     c.line({b.x0, py}, {b.x1, py}, grid);
     c.line({b.x0 - 4 * L.s, py}, {b.x0, py}, Pen{kFrame, 1});
-    c.text({b.x0 - 7 * L.s, py + L.small / 2}, tick_label(v, ystep), L.small, kText,
-           Align::right);
+    c.text({b.x0 - 7 * L.s, py + L.small / 2}, tick_label(v, ystep), L.small, kText, Align::right);
   }
   if (p.error) c.line({b.x0, y_of(0)}, {b.x1, y_of(0)}, Pen{kZero, 1});
   // The desired curve last, dashed over the others: where they meet, both stay visible.
@@ -316,13 +322,15 @@ void draw_print_figure(const PrintFigureInput& in, Canvas& c) {
 
   const std::string title = fmt::format(
       "mmprint plot: {}{}", std::filesystem::path(in.log).filename().string(),
-      in.truth.empty() ? std::string()
-                       : fmt::format(" with {}", std::filesystem::path(in.truth).filename().string()));
+      in.truth.empty()
+          ? std::string()
+          : fmt::format(" with {}", std::filesystem::path(in.truth).filename().string()));
   c.text({14 * L.s, 14 * L.s + L.title}, fit(title, c.width() * 0.6, L.title, true), L.title,
          kBlack, Align::left, true);
-  c.text({c.width() - 14 * L.s, 14 * L.s + L.title},
-         fmt::format("{}, {}", counted(scan.rows, "period"), format_duration(scan.t.hi - scan.t.lo)),
-         L.font, kGrey, Align::right);
+  c.text(
+      {c.width() - 14 * L.s, 14 * L.s + L.title},
+      fmt::format("{}, {}", counted(scan.rows, "period"), format_duration(scan.t.hi - scan.t.lo)),
+      L.font, kGrey, Align::right);
 
   std::vector<std::vector<Envelope>> env;
   for (std::size_t i = 0; i < panels.size(); ++i)
@@ -352,8 +360,7 @@ void draw_print_figure(const PrintFigureInput& in, Canvas& c) {
   const char* error_kind = in.truth.empty() ? "measured - desired" : "true - desired";
   for (std::size_t i = 0; i < panels.size(); ++i) {
     if (!panels[i].error) continue;
-    for (std::size_t k = 0; k < panels[i].curves.size(); ++k)
-    {
+    for (std::size_t k = 0; k < panels[i].curves.size(); ++k) {
       const Panel& p = panels[i];
       const Curve& cv = p.curves[k];
       const Stats& st = scan.curves[i][k];

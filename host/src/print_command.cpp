@@ -28,8 +28,10 @@
 #include "mmprint/host/text.hpp"
 #include "mmprint/host/trajectory_csv.hpp"
 #include "mmprint/planner/trajectory.hpp"
+#include "mmprint/sim/bridge_sim.hpp"
 #include "mmprint/sim/sim_device.hpp"
 #include "number_csv.hpp"
+#include "pty.hpp"
 
 namespace mmprint::host {
 
@@ -109,56 +111,144 @@ class SimPlant : public Plant {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-class PortPlant : public Plant {
+// A robot behind the bridge link: the serial port, the session, its health.
+class LinkPlant : public Plant {
  public:
-  PortPlant(const std::string& port, const Config& config) : port_(port), link_(options(config)) {
-    serial_.emplace(drivers::SerialOptions{port, 115200, 250}, link_,
-                    [this](const std::string& m) { note(m); });
-    connect_or_throw(link_, port);
-    const drivers::LinkHealth h = link_.health();
-    if (h.bridge)
-      fmt::print(stderr, "{}: bridge firmware {}.{}.{}, boards {}\n", port, h.bridge->firmware[0],
-                 h.bridge->firmware[1], h.bridge->firmware[2],
-                 h.bridge->boards_found == 7 ? std::string("all three found")
-                                             : fmt::format("found: mask {:03b} (missing ones are named in the status)", h.bridge->boards_found));
-  }
   drivers::Device& device() override { return link_; }
-  // The bridge answers a command with its encoders: one stop first, for the loop's start.
-  void first_reading(drivers::Telemetry& t) {
-    link_.write(drivers::MotorCommand{});
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-    while (!link_.read(t)) {
-      if (std::chrono::steady_clock::now() > until)
-        throw DeviceError(port_, "the bridge sent no encoder reading");
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    start_ = std::chrono::steady_clock::now();
-  }
-  void end_period(double T) override {
-    ticks_ += 1;
-    std::this_thread::sleep_until(start_ + std::chrono::duration<double>(ticks_ * T));
-    period_ = T;
-  }
-  double time() const override { return ticks_ * period_; }
-  void settle() override { link_.drain(1.0); }
   std::string failure() const override {
     const drivers::LinkHealth h = link_.health();
-    if (h.bridge_restarts > 0) return "the bridge restarted (power? a reset?) and stopped every motor";
+    if (h.bridge_restarts > 0)
+      return "the bridge restarted (power? a reset?) and stopped every motor";
     if (h.overflow)
       return fmt::format("the link stopped taking commands ({} waiting; the line is gone{})",
                          h.queued, serial_->open() ? "" : ", the port closed");
     return {};
   }
-  drivers::LinkHealth health() const { return link_.health(); }
+  // The bridge answers a command with its encoders: one stop first, for the loop's start.
+  virtual void first_reading(drivers::Telemetry& t) {
+    link_.write(drivers::MotorCommand{});
+    wait_for([&] { return link_.read(t); }, "the bridge sent no encoder reading");
+  }
 
- private:
-  static drivers::BridgeLinkOptions options(const Config&) { return {}; }
-  void note(const std::string& m) { fmt::print(stderr, "{}\n", m); }
+ protected:
+  // Opens the port and waits for the bridge's answer.
+  void open(const std::string& port, bool quiet, bool own_thread = true) {
+    port_ = port;
+    serial_.emplace(drivers::SerialOptions{port, 115200, 250, own_thread}, link_,
+                    [](const std::string& m) { fmt::print(stderr, "{}\n", m); });
+    wait_for([&] { return link_.connected(); }, "");
+    const drivers::LinkHealth h = link_.health();
+    if (h.bridge && !quiet)
+      fmt::print(stderr, "{}: bridge firmware {}.{}.{}, {}\n", port, h.bridge->firmware[0],
+                 h.bridge->firmware[1], h.bridge->firmware[2],
+                 h.bridge->boards_found == 7
+                     ? std::string("all three MD25 boards found")
+                     : fmt::format("MD25 boards found: mask {:03b}", h.bridge->boards_found));
+  }
+  // Until `done` holds, doing what the plant does meanwhile (a simulator runs); 3 s at most.
+  template <class Done>
+  void wait_for(Done done, const std::string& what) {
+    constexpr double kSeconds = 3;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(kSeconds);
+    while (!done()) {
+      if (std::chrono::steady_clock::now() > until || interrupted())
+        throw DeviceError(port_, what.empty() ? no_bridge_message(link_.health(), kSeconds) : what);
+      idle();
+    }
+  }
+  virtual void idle() { std::this_thread::sleep_for(std::chrono::milliseconds(1)); }
+
   std::string port_;
   drivers::BridgeLink link_;
   std::optional<drivers::SerialLink> serial_;
+};
+
+// A real bridge: periods end on the wall clock.
+class PortPlant : public LinkPlant {
+ public:
+  PortPlant(const std::string& port, bool quiet) { open(port, quiet); }
+  void first_reading(drivers::Telemetry& t) override {
+    LinkPlant::first_reading(t);
+    start_ = std::chrono::steady_clock::now();
+  }
+  void end_period(double T) override {
+    ticks_ += 1;
+    period_ = T;
+    std::this_thread::sleep_until(start_ + std::chrono::duration<double>(ticks_ * T));
+  }
+  double time() const override { return ticks_ * period_; }
+  void settle() override { link_.drain(1.0); }
+
+ private:
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   double ticks_ = 0, period_ = 0.01;
+};
+
+// The simulated bridge behind a pseudo-terminal, the host on the real serial stack (Asio,
+// the session, the codec): what `print --sim` runs. The simulator advances in step with the
+// control loop — each period, once the period's command has crossed the line — so that
+// --fast runs as fast as both sides allow and real time is paced to the wall clock.
+class PtySimPlant : public LinkPlant {
+ public:
+  PtySimPlant(const Config& config, bool fast) : pty_(""), bridge_(config), fast_(fast) {
+    open(pty_.slave_name(), true, false);  // the host's I/O in this thread, in step
+  }
+  ~PtySimPlant() override { serial_.reset(); }  // the port closes before its far end
+  void first_reading(drivers::Telemetry& t) override {
+    LinkPlant::first_reading(t);
+    start_ = std::chrono::steady_clock::now();
+    sim_start_ = bridge_.time();
+  }
+  void end_period(double T) override {
+    // The period's command must reach the bridge before the robot moves on: a real link's
+    // bytes take no simulated time to cross (the configured latency is the bridge's).
+    const std::uint64_t before = bridge_.data_frames_in();
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+    while (bridge_.data_frames_in() == before && std::chrono::steady_clock::now() < until) {
+      serial_->poll();
+      take();
+    }
+    const int ms = std::max(1, static_cast<int>(std::lround(T * 1e3)));
+    for (int k = 0; k < ms; ++k) {
+      take();
+      pty_.write(bridge_.advance(1));
+      serial_->poll();
+    }
+    // The bridge's answer (its encoders) back on the host's side before the next period.
+    const auto answer = std::chrono::steady_clock::now() + std::chrono::milliseconds(20);
+    while (!link_.fresh() && std::chrono::steady_clock::now() < answer) serial_->poll();
+    if (!fast_)
+      std::this_thread::sleep_until(start_ +
+                                    std::chrono::duration<double>(bridge_.time() - sim_start_));
+  }
+  double time() const override { return bridge_.time() - sim_start_; }
+  const sim::Robot* truth() const override { return &bridge_.robot(); }
+  void settle() override {
+    for (int k = 0; k < 500; ++k) {
+      serial_->poll();
+      take();
+      pty_.write(bridge_.advance(1));
+    }
+  }
+
+ private:
+  void take() {
+    std::uint8_t in[512];
+    for (std::size_t n; (n = pty_.read(in, sizeof in)) > 0;) bridge_.receive(in, n);
+  }
+  // While the host connects, the simulator runs.
+  void idle() override {
+    serial_->poll();
+    take();
+    pty_.write(bridge_.advance(1));
+    serial_->poll();
+  }
+
+  Pty pty_;
+  sim::BridgeSim bridge_;
+  bool fast_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  double sim_start_ = 0;
 };
 
 // The closed loop on the simulated robot, fed one planned period at a time. It runs a period
@@ -175,12 +265,13 @@ class ClosedLoop {
         controller_(config, run.thesis_method),
         model_(config.geometry) {
     device_.configure(drivers::BoardSettings{});
-    if (auto* port = dynamic_cast<PortPlant*>(&plant_))
-      port->first_reading(tel_);
+    if (auto* link = dynamic_cast<LinkPlant*>(&plant_))
+      link->first_reading(tel_);
     else
       device_.read(tel_);
     estimate_.reset(control::Feedforward::initial_q(config), tel_);
-    if (!run.truth_log.empty()) truth_.emplace(run.truth_log, "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e");
+    if (!run.truth_log.empty())
+      truth_.emplace(run.truth_log, "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e");
     if (!run.log.empty())
       log_.emplace(run.log,
                    "t,line,x_q,y_q,theta_q,rot_q,z_q,r_q,x_qd,y_qd,theta_qd,rot_qd,z_qd,r_qd,v,"
@@ -212,7 +303,8 @@ class ClosedLoop {
     rep_.p95 = err_.p95();
     rep_.max = err_.max();
     rep_.extruding_samples = err_.count();
-    rep_.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    rep_.wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
     if (truth_) truth_->commit();
     if (log_) log_->commit();
     return rep_;
@@ -252,11 +344,31 @@ class ClosedLoop {
     if (log_) {
       const kinematics::Q qh = estimate_.q();
       const kinematics::Eta& u = controller_.commanded();
-      log_->row({plant_.time(), static_cast<double>(a.line), qh[0], qh[1], qh[2], qh[3], qh[4],
-                 qh[5], ref.q[0], ref.q[1], ref.q[2], ref.q[3], ref.q[4], ref.q[5], u[0], u[1],
-                 u[2], u[3], u[4], static_cast<double>(cmd.beta[0]),
-                 static_cast<double>(cmd.beta[1]), static_cast<double>(cmd.beta[2]),
-                 static_cast<double>(cmd.beta[3]), static_cast<double>(cmd.beta[4]), tel_.battery});
+      log_->row({plant_.time(),
+                 static_cast<double>(a.line),
+                 qh[0],
+                 qh[1],
+                 qh[2],
+                 qh[3],
+                 qh[4],
+                 qh[5],
+                 ref.q[0],
+                 ref.q[1],
+                 ref.q[2],
+                 ref.q[3],
+                 ref.q[4],
+                 ref.q[5],
+                 u[0],
+                 u[1],
+                 u[2],
+                 u[3],
+                 u[4],
+                 static_cast<double>(cmd.beta[0]),
+                 static_cast<double>(cmd.beta[1]),
+                 static_cast<double>(cmd.beta[2]),
+                 static_cast<double>(cmd.beta[3]),
+                 static_cast<double>(cmd.beta[4]),
+                 tel_.battery});
     }
     rep_.last_line = a.line;
     rep_.final_error = (nozzle - b.nozzle).norm();
@@ -322,8 +434,9 @@ PrintReport print_gcode(gcode::Reader& reader, const Config& config, const Print
     }
     run_samples();
     if (progress && progress->enabled())
-      progress->update_with(reader.bytes_read(),
-                            fmt::format("line {}, layer {}", format_count(loop.last_line()), layer));
+      progress->update_with(
+          reader.bytes_read(),
+          fmt::format("line {}, layer {}", format_count(loop.last_line()), layer));
     if (stopping()) break;
   }
   if (!stopping()) {
@@ -337,8 +450,8 @@ PrintReport print_gcode(gcode::Reader& reader, const Config& config, const Print
   return r;
 }
 
-PrintReport print_joints(planner::JointTrajectory& traj, planner::JointSample s, const Config& config,
-                         const PrintRun& run, Plant& plant) {
+PrintReport print_joints(planner::JointTrajectory& traj, planner::JointSample s,
+                         const Config& config, const PrintRun& run, Plant& plant) {
   const kinematics::RobotModel model(config.geometry);
   ClosedLoop loop(config, run, true, plant);
   std::string failure;
@@ -356,6 +469,10 @@ PrintReport print_joints(planner::JointTrajectory& traj, planner::JointSample s,
 
 PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const PrintRun& run,
                          Progress* progress) {
+  if (run.serial_stack) {
+    PtySimPlant plant(config, run.fast);
+    return print_gcode(reader, config, run, plant, progress);
+  }
   SimPlant plant(config, run.fast);
   return print_gcode(reader, config, run, plant, progress);
 }
@@ -369,6 +486,10 @@ PrintReport print_joints_on_sim(planner::JointTrajectory& traj, const Config& co
   Config start = config;
   start.platform.initial_pose = s.q.head<3>();
   start.platform.initial_arm = s.q.tail<3>();
+  if (run.serial_stack) {
+    PtySimPlant plant(start, run.fast);
+    return print_joints(traj, s, start, run, plant);
+  }
   SimPlant plant(start, run.fast);
   return print_joints(traj, s, start, run, plant);
 }
@@ -386,9 +507,10 @@ int run_print(const PrintOptions& o) {
                        : "where to print: --port DEV (a bridge, or the link `mmprint sim "
                          "--pty-link` made), or --sim (the built-in simulator)");
   if (!o.sim && (o.fast || !o.truth_log.empty()))
-    return usage(fmt::format("{} goes with --sim (a real robot runs in real time, and its truth "
-                             "is the simulator's: mmprint sim --truth-log)",
-                             o.fast ? "--fast" : "--truth-log"));
+    return usage(
+        fmt::format("{} goes with --sim (a real robot runs in real time, and its truth "
+                    "is the simulator's: mmprint sim --truth-log)",
+                    o.fast ? "--fast" : "--truth-log"));
   DiagnosticLog log;
   gcode::Options options;
   options.on_diagnostic = [&log](const gcode::Diagnostic& d) { log.add(d); };
@@ -397,6 +519,11 @@ int run_print(const PrintOptions& o) {
   run.truth_log = o.truth_log;
   run.log = o.log;
   run.thesis_method = o.method == "thesis";
+  // Real time: the simulator behind a pseudo-terminal, the host on its serial stack — the
+  // demo runs what a real bridge would. --fast: the simulator in process behind the same
+  // Device seam, 6× faster than through the pty's two hops a period (measured: 465× against
+  // 74× real time).
+  run.serial_stack = !o.fast;
   std::string name = o.file;
   PrintReport r;
   const bool joints = is_joint_plan_file(o.file);
@@ -413,7 +540,7 @@ int run_print(const PrintOptions& o) {
     }
     std::unique_ptr<Plant> port;
     try {
-      if (!o.sim) port = std::make_unique<PortPlant>(o.port, config);
+      if (!o.sim) port = std::make_unique<PortPlant>(o.port, o.quiet);
     } catch (const DeviceError& e) {
       fmt::print(stderr, "{}\n", e.what());
       return kExitDevice;
@@ -426,9 +553,9 @@ int run_print(const PrintOptions& o) {
         r = print_joints_on_sim(*traj, config, run);
       }
     } else {
-      Progress progress(o.sim ? (o.fast ? "print (simulated, fast)" : "print (simulated)")
-                              : "print",
-                        reader->size(), !o.quiet && stderr_is_terminal());
+      Progress progress(
+          o.sim ? (o.fast ? "print (simulated, fast)" : "print (simulated)") : "print",
+          reader->size(), !o.quiet && stderr_is_terminal());
       r = port ? print_gcode(*reader, config, run, *port, &progress)
                : print_on_sim(*reader, config, run, &progress);
       progress.clear();
@@ -445,11 +572,11 @@ int run_print(const PrintOptions& o) {
                format_duration(r.duration), r.wall, r.duration / std::max(r.wall, 1e-9));
   else
     fmt::print("  {:<15} {}\n", "duration", format_duration(r.duration));
-  fmt::print("  {:<15} rms {:.3f} mm, p95 {:.3f} mm, max {:.3f} mm over {} periods ({} "
-             "nozzle against the plan)\n",
-             joints ? "nozzle" : "while extruding", units::m_to_mm(r.rms), units::m_to_mm(r.p95),
-             units::m_to_mm(r.max), format_count(r.extruding_samples),
-             o.sim ? "true" : "measured");
+  fmt::print(
+      "  {:<15} rms {:.3f} mm, p95 {:.3f} mm, max {:.3f} mm over {} periods ({} "
+      "nozzle against the plan)\n",
+      joints ? "nozzle" : "while extruding", units::m_to_mm(r.rms), units::m_to_mm(r.p95),
+      units::m_to_mm(r.max), format_count(r.extruding_samples), o.sim ? "true" : "measured");
   if (r.beta_clamped > 0)
     fmt::print("  {:<15} {} bytes clamped to 0..255\n", "beta", format_count(r.beta_clamped));
   if (!r.failure.empty()) {

@@ -9,7 +9,7 @@
 namespace mmprint::host {
 
 struct SimOptions {
-  std::string pty_link;   // --pty-link PATH: where the pseudo-terminal's slave is linked
+  std::string pty_link;  // --pty-link PATH: where the pseudo-terminal's slave is linked
   std::string config;
   std::string truth_log;  // --truth-log T.csv: the true state at the control rate
   double seconds = 0;     // --seconds: stop after this much simulated time (0: when stopped)
@@ -28,6 +28,9 @@ struct ReplayOptions {
 };
 // Streams the CSV's five bytes per row to the bridge at the rows' times (open loop).
 int run_replay(const ReplayOptions& options);
+
+// Why a bridge did not answer within `seconds`, in words.
+std::string no_bridge_message(const drivers::LinkHealth& health, double seconds);
 
 // Waits until the bridge has answered (or throws DeviceError naming `port` and why not).
 void connect_or_throw(drivers::BridgeLink& link, const std::string& port, double timeout_s = 3.0);

@@ -30,6 +30,9 @@ struct PrintRun {
   bool fast = true;
   std::string truth_log, log;
   bool thesis_method = false;
+  // The simulator behind a pseudo-terminal and the host on the real serial stack (true), or
+  // the simulator called in process behind the same Device seam (false).
+  bool serial_stack = false;
 };
 
 struct PrintReport {
