@@ -28,6 +28,17 @@ rows=$(($(wc -l < "$work/sim.truth.csv") - 1))
 [ "$rows" -ge 600 ] && [ "$rows" -le 602 ] || fail "print --sim: $rows truth rows, not 600"
 echo "print --sim (real time, through a pty): $rows periods"
 
+# 0b. Pause and resume by signal: the plan's clock ramps to a stop and back, the print takes
+#     the pause longer and finishes.
+"$mmprint" print -q "$part" --sim > "$work/pause.out" 2>&1 &
+host=$!
+sleep 2; kill -USR1 "$host"; sleep 2; kill -USR1 "$host"
+wait "$host" || fail "the paused print exited with $?"
+secs=$(grep -Eo 'duration +[0-9.]+ s' "$work/pause.out" | grep -Eo '[0-9.]+')
+/usr/bin/python3 -c "import sys; s=float('$secs'); sys.exit(0 if 7.3 < s < 9.5 else 1)" ||
+  fail "paused for ~2 s, the 6-s plan took $secs s"
+echo "pause/resume (SIGUSR1): the 6-s plan took $secs s"
+
 # 1. print --port: the closed loop over the link.
 start_sim print
 "$mmprint" print -q "$part" --port "$pty" --log "$work/log.csv" > "$work/print.out" 2>&1 || fail "print exited with $?"

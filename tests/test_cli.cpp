@@ -110,6 +110,15 @@ TEST(Cli, PrintSaysWhereAndRefusesWhatDoesNotGoTogether) {
   EXPECT_EQ(read_file(f.string()), "x");
 }
 
+TEST(Cli, M112StopsEveryMotorWhereTheFileSaysSo) {
+  const fs::path g = temp("m112.gcode");
+  std::ofstream(g) << "G1 X100 Y100 Z5 F3000\nG1 X101 Y100 F600\nM112\nG1 X110 Y100\n";
+  const Result r = sh("print -q --sim --fast " + g.string());
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("M112 at line 3: emergency stop"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("stopped after line 2"), std::string::npos) << r.err;
+}
+
 TEST(Cli, CheckABundledPart) {
   const Result r = sh("check " + kCube);
   EXPECT_EQ(r.code, 0) << r.err;

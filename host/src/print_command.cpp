@@ -3,11 +3,14 @@
 // encoders → the controllers → five speed bytes → the device; the device's time advances by
 // one period, paced to the wall clock unless --fast.
 #include <fmt/format.h>
+#include <termios.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <thread>
 #include <vector>
 
@@ -29,9 +32,9 @@
 #include "mmprint/host/trajectory_csv.hpp"
 #include "mmprint/planner/trajectory.hpp"
 #include "mmprint/sim/bridge_sim.hpp"
+#include "mmprint/sim/pty.hpp"
 #include "mmprint/sim/sim_device.hpp"
 #include "number_csv.hpp"
-#include "pty.hpp"
 
 namespace mmprint::host {
 
@@ -90,6 +93,38 @@ class Plant {
   virtual void settle() = 0;
   // Why the robot cannot go on ("" while it can).
   virtual std::string failure() const { return {}; }
+  // Every motor to stop at once (M112, the operator's key).
+  virtual void emergency_stop() { device().stop(); }
+};
+
+// The operator's keys while printing: the terminal in non-canonical mode, no echo, restored
+// when done. Nothing if standard input is not a terminal (or carries the G-code).
+class TerminalKeys {
+ public:
+  explicit TerminalKeys(bool wanted) {
+    if (!wanted || !::isatty(STDIN_FILENO) || ::tcgetattr(STDIN_FILENO, &saved_) != 0) return;
+    termios t = saved_;
+    t.c_lflag &= static_cast<tcflag_t>(~(ICANON | ECHO));
+    t.c_cc[VMIN] = 0;
+    t.c_cc[VTIME] = 0;
+    active_ = ::tcsetattr(STDIN_FILENO, TCSANOW, &t) == 0;
+  }
+  ~TerminalKeys() {
+    if (active_) ::tcsetattr(STDIN_FILENO, TCSANOW, &saved_);
+  }
+  TerminalKeys(const TerminalKeys&) = delete;
+  TerminalKeys& operator=(const TerminalKeys&) = delete;
+  bool active() const { return active_; }
+  // The next key pressed, or −1.
+  int poll() {
+    if (!active_) return -1;
+    unsigned char c = 0;
+    return ::read(STDIN_FILENO, &c, 1) == 1 ? c : -1;
+  }
+
+ private:
+  termios saved_{};
+  bool active_ = false;
 };
 
 class SimPlant : public Plant {
@@ -178,6 +213,7 @@ class PortPlant : public LinkPlant {
   }
   double time() const override { return ticks_ * period_; }
   void settle() override { link_.drain(1.0); }
+  void emergency_stop() override { link_.emergency_stop(); }
 
  private:
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
@@ -244,7 +280,7 @@ class PtySimPlant : public LinkPlant {
     serial_->poll();
   }
 
-  Pty pty_;
+  sim::Pty pty_;
   sim::BridgeSim bridge_;
   bool fast_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
@@ -279,22 +315,44 @@ class ClosedLoop {
     wall_start_ = std::chrono::steady_clock::now();
   }
 
+  // Takes the next planned period and runs every control period it completes.
+  //
+  // Pause and resume: the plan's clock advances by s·T each control period, and s ramps from
+  // 1 to 0 (pause) or back (resume) in kRamp, so the nozzle slows to a stop along its path and
+  // speeds up again, its acceleration v/kRamp (32 mm/s² from 16 mm/s: within the limits).
+  // Unpaused, s = 1 and the periods are the plan's own, unchanged.
   void push(const PlanPoint& p) {
-    if (have_ < 3) {
-      w_[static_cast<std::size_t>(have_++)] = p;
-      if (have_ < 3) return;
-    } else {
-      w_[0] = w_[1];
-      w_[1] = w_[2];
-      w_[2] = p;
+    buf_.push_back(p);
+    for (;;) {
+      controls();
+      if (interrupted() || !plant_.failure().empty() || estop_) return;
+      // Three points, s apart, must be there: now, one period on, two on.
+      if (static_cast<double>(buf_.size()) < std::ceil(phase_ + 2 * s_) + 1 && s_ > 0) return;
+      period(at(phase_), at(phase_ + s_), at(phase_ + 2 * s_));
+      phase_ += s_;
+      while (phase_ >= 1 && buf_.size() > 1) {
+        phase_ -= 1;
+        buf_.pop_front();
+      }
     }
-    period(w_[0], w_[1], w_[2]);
   }
+  bool paused() const { return pause_ && s_ == 0; }
+  bool pausing() const { return pause_; }
+  bool emergency() const { return estop_; }
+  // The operator's emergency stop (a key) or the file's M112: every motor stops at once.
+  void emergency_stop() {
+    estop_ = true;
+    plant_.emergency_stop();
+  }
+  void set_keys(TerminalKeys* keys) { keys_ = keys; }
 
   // The last period (standing at the end), the stop, the logs; the report.
   PrintReport finish(bool interrupted) {
-    if (!interrupted && have_ == 3) push(w_[2]);
-    rep_.interrupted = interrupted;
+    if (!interrupted && !buf_.empty()) {
+      // Standing at the end: the last point once more, so that it is reached.
+      push(buf_.back());
+    }
+    rep_.interrupted = interrupted || estop_;
     // Stopping: the boards ramp every motor down (their acceleration register), then stop.
     device_.stop();
     plant_.settle();
@@ -310,10 +368,41 @@ class ClosedLoop {
     return rep_;
   }
   std::uint64_t last_line() const { return rep_.last_line; }
+  static constexpr double kRamp = 0.5;  // [s] from full speed to standing, and back
   // Why the print must stop ("" while it can go on).
   std::string failure() const { return plant_.failure(); }
 
  private:
+  // The plan at `x` periods from the buffer's front, its rates those of the scaled clock.
+  PlanPoint at(double x) const {
+    const auto i = std::min(static_cast<std::size_t>(x), buf_.size() - 1);
+    const double f = std::min(x - static_cast<double>(i), 1.0);
+    const PlanPoint& a = buf_[i];
+    const PlanPoint& b = buf_[std::min(i + 1, buf_.size() - 1)];
+    PlanPoint r = a;
+    if (f > 0) {
+      r.t = a.t + f * (b.t - a.t);
+      r.nozzle = a.nozzle + f * (b.nozzle - a.nozzle);
+      r.e = a.e + f * (b.e - a.e);
+      r.q = a.q + f * (b.q - a.q);
+      r.eta = a.eta + f * (b.eta - a.eta);
+    }
+    r.eta *= s_;
+    return r;
+  }
+  // Keys and signals; the pause's ramp.
+  void controls() {
+    for (int n = take_pause_requests(); n > 0; --n) pause_ = !pause_;
+    if (keys_) {
+      for (int c; (c = keys_->poll()) >= 0;) {
+        if (c == 'p' || c == 'P' || c == ' ') pause_ = !pause_;
+        if (c == 'x' || c == 'X') emergency_stop();
+      }
+    }
+    const double step = T_ / kRamp;
+    s_ = pause_ ? std::max(0.0, s_ - step) : std::min(1.0, s_ + step);
+  }
+
   void period(const PlanPoint& a, const PlanPoint& b, const PlanPoint& c) {
     control::JointReference ref;
     ref.q = a.q;
@@ -387,8 +476,11 @@ class ClosedLoop {
   ErrorStats err_;
   PrintReport rep_;
   kinematics::Eta eta_previous_ = kinematics::Eta::Zero();
-  std::array<PlanPoint, 3> w_;
-  int have_ = 0;
+  std::deque<PlanPoint> buf_;  // planned periods from the one under way
+  double phase_ = 0;           // [periods] the plan's clock, from buf_'s front
+  double s_ = 1;               // the plan's clock rate (1: as planned, 0: paused)
+  bool pause_ = false, estop_ = false;
+  TerminalKeys* keys_ = nullptr;
   std::uint64_t tick_ = 0;
   double e_before_ = 0;
   std::chrono::steady_clock::time_point wall_start_;
@@ -402,10 +494,12 @@ PrintReport print_gcode(gcode::Reader& reader, const Config& config, const Print
   planner::Sampler sampler(config.control.rate_hz);
   sampler.set_start(plan.nozzle());
   ClosedLoop loop(config, run, false, plant);
+  TerminalKeys keys(run.keys);
+  if (keys.active()) loop.set_keys(&keys);
   std::string failure;
   const auto stopping = [&] {
     if (failure.empty()) failure = loop.failure();
-    return interrupted() || !failure.empty();
+    return interrupted() || !failure.empty() || loop.emergency();
   };
   // The feed-forward needs each sample and the next: a period is planned one sample late.
   planner::Sample a, b;
@@ -425,18 +519,25 @@ PrintReport print_gcode(gcode::Reader& reader, const Config& config, const Print
     }
   };
   int layer = 0;
+  std::uint64_t m112 = 0;  // the line of an M112: the job ends there, with an emergency stop
   while (const gcode::Item* item = reader.next()) {
     if (item->type == gcode::Item::Type::move) {
       planner.add(item->move);
     } else {
       if (item->action.kind == ActionKind::layer_change) ++layer;
+      if (item->action.kind == ActionKind::emergency_stop) {
+        m112 = item->action.line;
+        break;
+      }
       planner.add(item->action);
     }
     run_samples();
     if (progress && progress->enabled())
-      progress->update_with(
-          reader.bytes_read(),
-          fmt::format("line {}, layer {}", format_count(loop.last_line()), layer));
+      progress->update_with(reader.bytes_read(), fmt::format("line {}, layer {}{}",
+                                                             format_count(loop.last_line()), layer,
+                                                             loop.paused() ? "  PAUSED (p resumes)"
+                                                             : loop.pausing() ? "  pausing..."
+                                                                              : ""));
     if (stopping()) break;
   }
   if (!stopping()) {
@@ -444,6 +545,12 @@ PrintReport print_gcode(gcode::Reader& reader, const Config& config, const Print
     sampler.finish();
     run_samples();
     if (have_a) planned(a, a);  // standing at the end
+  }
+  if (m112 > 0 && !interrupted() && failure.empty()) {
+    loop.emergency_stop();  // what came before it ran; now every motor stops at once
+    failure = fmt::format("M112 at line {}: emergency stop", m112);
+  } else if (loop.emergency() && failure.empty()) {
+    failure = "emergency stop (the x key)";
   }
   PrintReport r = loop.finish(stopping());
   r.failure = failure;
@@ -454,12 +561,15 @@ PrintReport print_joints(planner::JointTrajectory& traj, planner::JointSample s,
                          const Config& config, const PrintRun& run, Plant& plant) {
   const kinematics::RobotModel model(config.geometry);
   ClosedLoop loop(config, run, true, plant);
+  TerminalKeys keys(run.keys);
+  if (keys.active()) loop.set_keys(&keys);
   std::string failure;
   do {
     loop.push({s.t, s.line, model.nozzle(s.q), 0.0, s.q, s.eta});
     if (failure.empty()) failure = loop.failure();
-    if (interrupted() || !failure.empty()) break;
+    if (interrupted() || !failure.empty() || loop.emergency()) break;
   } while (traj.next(s));
+  if (loop.emergency() && failure.empty()) failure = "emergency stop (the x key)";
   PrintReport r = loop.finish(interrupted() || !failure.empty());
   r.failure = failure;
   return r;
@@ -524,6 +634,7 @@ int run_print(const PrintOptions& o) {
   // Device seam, 6× faster than through the pty's two hops a period (measured: 465× against
   // 74× real time).
   run.serial_stack = !o.fast;
+  run.keys = !o.quiet && o.file != "-";
   std::string name = o.file;
   PrintReport r;
   const bool joints = is_joint_plan_file(o.file);

@@ -6,10 +6,18 @@ namespace mmprint::host {
 
 namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
+volatile std::sig_atomic_t g_pause_requests = 0;
 extern "C" void on_signal(int) { g_interrupted = 1; }
+extern "C" void on_pause(int) { g_pause_requests = g_pause_requests + 1; }
 }  // namespace
 
 bool interrupted() { return g_interrupted != 0; }
+
+int take_pause_requests() {
+  const int n = g_pause_requests;
+  g_pause_requests = 0;
+  return n;
+}
 
 void install_signal_handlers() {
   struct sigaction sa {};
@@ -17,6 +25,10 @@ void install_signal_handlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  struct sigaction pause {};
+  pause.sa_handler = on_pause;
+  sigemptyset(&pause.sa_mask);
+  sigaction(SIGUSR1, &pause, nullptr);
 }
 
 }  // namespace mmprint::host

@@ -45,6 +45,8 @@ std::optional<Config> command_config(const std::string& file);
 
 // Set by SIGINT/SIGTERM; long commands poll it and stop cleanly.
 bool interrupted();
+// SIGUSR1s since the last call: each toggles a print's pause.
+int take_pause_requests();
 void install_signal_handlers();
 
 }  // namespace mmprint::host

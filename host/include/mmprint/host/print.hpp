@@ -33,6 +33,9 @@ struct PrintRun {
   // The simulator behind a pseudo-terminal and the host on the real serial stack (true), or
   // the simulator called in process behind the same Device seam (false).
   bool serial_stack = false;
+  // The terminal's keys (if standard input is one): p or space pauses and resumes, x stops
+  // every motor at once. SIGUSR1 pauses and resumes in any case.
+  bool keys = false;
 };
 
 struct PrintReport {
