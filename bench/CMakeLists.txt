@@ -34,3 +34,7 @@ target_link_libraries(bench_dryrun PRIVATE mmprint_bench_support mmprint::host b
 add_executable(sim_figures sim_figures.cpp)
 target_link_libraries(sim_figures PRIVATE mmprint::host fmt::fmt)
 target_compile_definitions(sim_figures PRIVATE MMPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The bridge link's budget over a pseudo-terminal: bytes per cycle, utilisation, round trips.
+add_executable(link_budget link_budget.cpp)
+target_link_libraries(link_budget PRIVATE mmprint::host mmprint::sim mmprint::drivers fmt::fmt)

@@ -22,9 +22,9 @@
 #include "mmprint/host/progress.hpp"
 #include "mmprint/host/text.hpp"
 #include "mmprint/sim/bridge_sim.hpp"
+#include "mmprint/sim/pty.hpp"
 #include "number_csv.hpp"
 #include "plot_kit.hpp"
-#include "pty.hpp"
 
 namespace mmprint::host {
 
@@ -35,7 +35,7 @@ int run_sim(const SimOptions& o) {
   if (!loaded) return kExitUsage;
   const Config& config = *loaded;
   try {
-    Pty pty(o.pty_link);
+    sim::Pty pty(o.pty_link);
     sim::BridgeSim bridge(config);
     std::optional<NumberCsv> truth;
     if (!o.truth_log.empty()) truth.emplace(o.truth_log, "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e");

@@ -17,7 +17,7 @@
 
 #include "mmprint/core/error.hpp"
 
-namespace mmprint::host {
+namespace mmprint::sim {
 
 // A pseudo-terminal whose slave side is reachable at `link` (a symbolic link; none if empty),
 // removed again when done. The slave stays open here too, so that the host may close and
@@ -86,4 +86,4 @@ class Pty {
   std::vector<std::uint8_t> pending_;
 };
 
-}  // namespace mmprint::host
+}  // namespace mmprint::sim

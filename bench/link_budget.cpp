@@ -1,0 +1,150 @@
+// The link budget (issue 6, section 6): the host on its real serial stack (Asio, the session,
+// the codec) against the simulated bridge behind a pseudo-terminal, one `set_beta` per
+// control period at 100 Hz and at 200 Hz. Prints the bytes per control cycle each way, the
+// line's utilisation at 115200 baud 8N1 (11 520 bytes/s each way) and the round trip — from
+// the command queued to its `encoders` answer back in the host — as percentiles.
+//
+//   build/bench/link_budget [SECONDS per rate, default 5]
+// Target: ≤ 50 % of the line used each way at both rates. Exit 1 when it is missed.
+//
+// The simulated bridge runs its loop every millisecond, as the firmware does, and is given no
+// extra latency (sim.link.latency = 0): the round trip is the link's own.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <thread>
+#include <vector>
+
+#include "mmprint/core/config.hpp"
+#include "mmprint/core/error.hpp"
+#include "mmprint/drivers/bridge_link.hpp"
+#include "mmprint/drivers/serial_link.hpp"
+#include "mmprint/host/link.hpp"
+#include "mmprint/sim/bridge_sim.hpp"
+#include "mmprint/sim/pty.hpp"
+
+namespace {
+
+using namespace mmprint;
+using clock_type = std::chrono::steady_clock;
+
+struct Figures {
+  double rate = 0;
+  double out_per_cycle = 0, in_per_cycle = 0;  // [bytes]
+  double out_use = 0, in_use = 0;              // [1] of 11 520 bytes/s
+  std::vector<double> rtt;                     // [ms]
+  std::uint64_t resent = 0, missing = 0;
+};
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size()))) - 1;
+  return v[std::min(i, v.size() - 1)];
+}
+
+Figures run(double rate, double seconds) {
+  Config config = default_config();
+  config.sim.link.latency = 0;
+  sim::Pty pty("");
+  sim::BridgeSim bridge(config);
+  std::atomic<bool> stop{false};
+  // The bridge: its millisecond loop, in real time, on its own thread.
+  std::thread device([&] {
+    auto next = clock_type::now();
+    std::uint8_t in[512];
+    while (!stop) {
+      for (std::size_t n; (n = pty.read(in, sizeof in)) > 0;) bridge.receive(in, n);
+      pty.write(bridge.advance(1));
+      next += std::chrono::milliseconds(1);
+      std::this_thread::sleep_until(next);
+    }
+  });
+  Figures f;
+  f.rate = rate;
+  {
+    drivers::BridgeLink link;
+    drivers::SerialLink serial({pty.slave_name()}, link);
+    host::connect_or_throw(link, pty.slave_name());
+    link.configure({});
+    link.write(drivers::MotorCommand{});
+    if (!link.drain(1.0)) throw DeviceError(pty.slave_name(), "the bridge took no command");
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const std::uint64_t out0 = serial.bytes_out(), in0 = serial.bytes_in();
+    const std::uint64_t applied0 = link.health().commands_applied;
+    const std::uint64_t resent0 = link.health().session.resent;
+    const auto n = static_cast<int>(std::lround(rate * seconds));
+    const auto period = std::chrono::duration<double>(1.0 / rate);
+    const auto start = clock_type::now();
+    for (int k = 1; k <= n; ++k) {
+      drivers::MotorCommand c;
+      c.beta = {static_cast<std::uint8_t>(120 + k % 16), 136, 128, 129, 127};
+      const auto t0 = clock_type::now();
+      link.write(c);
+      // Its answer: the bridge's count of applied commands reaches this one.
+      const auto deadline = start + std::chrono::duration_cast<clock_type::duration>(period * k);
+      bool answered = false;
+      while (clock_type::now() < deadline) {
+        if (link.health().commands_applied >= applied0 + static_cast<std::uint64_t>(k)) {
+          answered = true;
+          break;
+        }
+        std::this_thread::sleep_for(std::chrono::microseconds(20));
+      }
+      if (answered)
+        f.rtt.push_back(std::chrono::duration<double, std::milli>(clock_type::now() - t0).count());
+      else
+        ++f.missing;  // not within its period (counted, not timed)
+      std::this_thread::sleep_until(deadline);
+    }
+    const double elapsed = std::chrono::duration<double>(clock_type::now() - start).count();
+    const double out = static_cast<double>(serial.bytes_out() - out0);
+    const double in = static_cast<double>(serial.bytes_in() - in0);
+    f.out_per_cycle = out / n;
+    f.in_per_cycle = in / n;
+    f.out_use = out / elapsed / 11520.0;
+    f.in_use = in / elapsed / 11520.0;
+    f.resent = link.health().session.resent - resent0;
+    link.write(drivers::MotorCommand{});
+    link.drain(1.0);
+  }
+  stop = true;
+  device.join();
+  return f;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const double seconds = argc > 1 ? std::atof(argv[1]) : 5.0;
+  try {
+    std::vector<Figures> all;
+    for (const double rate : {100.0, 200.0}) all.push_back(run(rate, seconds));
+    fmt::print(
+        "link budget over a pseudo-terminal, 115200 baud 8N1 (11 520 bytes/s each way), "
+        "{:.0f} s per rate\n",
+        seconds);
+    fmt::print("{:>6} {:>16} {:>16} {:>9} {:>9} {:>28} {:>7}\n", "rate", "host→bridge",
+               "bridge→host", "use out", "use in", "round trip p50/p95/p99/max", "late");
+    bool ok = true;
+    for (const Figures& f : all) {
+      fmt::print(
+          "{:>4.0f}Hz {:>9.1f} B/cyc {:>9.1f} B/cyc {:>8.1f}% {:>8.1f}% {:>8.2f} {:>5.2f} "
+          "{:>5.2f} {:>5.2f} ms {:>7}\n",
+          f.rate, f.out_per_cycle, f.in_per_cycle, 100 * f.out_use, 100 * f.in_use,
+          percentile(f.rtt, 0.5), percentile(f.rtt, 0.95), percentile(f.rtt, 0.99),
+          percentile(f.rtt, 1.0), f.missing);
+      ok = ok && f.out_use <= 0.5 && f.in_use <= 0.5;
+    }
+    fmt::print("target (≤ 50 % of the line each way at 100 and 200 Hz): {}\n",
+               ok ? "met" : "MISSED");
+    return ok ? 0 : 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "link_budget: {}\n", e.what());
+    return 2;
+  }
+}
