@@ -65,6 +65,10 @@ find_program(MMPRINT_AVR_GXX avr-g++)
 add_test(NAME protocol_builds_for_avr
          COMMAND ${PROJECT_SOURCE_DIR}/drivers/protocol/avr_build_check.sh "${MMPRINT_AVR_GXX}"
                  ${PROJECT_SOURCE_DIR}/drivers/protocol ${CMAKE_CURRENT_BINARY_DIR}/avr)
+# The bridge firmware builds for both Arduinos and fits (firmware/build.sh).
+add_test(NAME firmware_builds
+         COMMAND ${PROJECT_SOURCE_DIR}/firmware/build.sh ${CMAKE_CURRENT_BINARY_DIR}/firmware
+                 "${MMPRINT_AVR_GXX}")
 mmprint_test(test_cli test_cli.cpp)
 target_compile_definitions(test_cli PRIVATE MMPRINT_BINARY="$<TARGET_FILE:mmprint>")
 add_dependencies(test_cli mmprint)

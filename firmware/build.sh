@@ -1,0 +1,35 @@
+#!/bin/bash
+# firmware/build.sh OUT_DIR [AVR_GXX]: builds the bridge firmware for the Arduino Uno
+# (ATmega328P) and Mega (ATmega2560) with Debian's gcc-avr — firmware/src and the protocol's
+# own sources (drivers/protocol), every warning an error — and checks that it fits: flash
+# below the board's minus its bootloader (Optiboot 512 B, the Mega's 8 KB), static RAM leaving
+# at least 512 B for the stack. Prints flash and RAM use.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(dirname "$here")
+out=${1:?usage: build.sh OUT_DIR [AVR_GXX]}
+gxx=${2:-avr-g++}
+if ! command -v "$gxx" >/dev/null || ! command -v avr-objcopy >/dev/null; then
+  echo "avr-g++/avr-objcopy not found: the bridge's toolchain is Debian's gcc-avr, binutils-avr and avr-libc (scripts/setup.sh installs them)" >&2
+  exit 1
+fi
+mkdir -p "$out"
+status=0
+for spec in atmega328p:32256:2048 atmega2560:253952:8192; do
+  IFS=: read -r mcu flash_max ram <<< "$spec"
+  elf=$out/bridge_$mcu.elf
+  "$gxx" -std=c++14 -Os -mmcu="$mcu" -DF_CPU=16000000UL -fno-exceptions -fno-rtti \
+    -fno-threadsafe-statics -ffunction-sections -fdata-sections -Wl,--gc-sections \
+    -Wall -Wextra -Werror -I"$root/drivers/protocol/include" \
+    "$here/src/main.cpp" "$root"/drivers/protocol/src/*.cpp -o "$elf"
+  avr-objcopy -O ihex -R .eeprom "$elf" "$out/bridge_$mcu.hex"
+  read -r text data bss _ < <(avr-size "$elf" | tail -1)
+  flash=$((text + data)) static_ram=$((data + bss))
+  printf '%s: flash %d B of %d (%d %%), static RAM %d B of %d (%d B left for the stack)\n' \
+    "$mcu" "$flash" "$flash_max" $((100 * flash / flash_max)) "$static_ram" "$ram" $((ram - static_ram))
+  if [ "$flash" -gt "$flash_max" ] || [ $((ram - static_ram)) -lt 512 ]; then
+    echo "$mcu: does not fit" >&2
+    status=1
+  fi
+done
+exit $status

@@ -1,0 +1,213 @@
+// The bridge firmware: an Arduino Uno (ATmega328P) or Mega (ATmega2560) at 16 MHz between the
+// host's USB serial line and the three MD25 boards on the I2C bus. All the protocol's logic is
+// protocol::BridgeCore (drivers/protocol, the same source the host's simulator runs); this
+// file is the hardware under it:
+//
+//   UART0   115200 baud 8N1 (U2X, UBRR 16: 117 647 baud, +2.1 %, inside the 8N1 tolerance),
+//           received bytes into a ring by the RX interrupt, sent from a ring by UDRE.
+//   TWI     100 kHz master; every transfer bounded in time, so a dead board cannot hang the
+//           loop (the access fails and is reported instead).
+//   Timer0  a 1-ms tick (CTC, /64, OCR0A 249).
+//   WDT     the AVR's watchdog at 250 ms, reset every loop: a hung loop restarts the bridge,
+//           which then stops every motor and tells the host why (status flag).
+//
+// The link watchdog — every motor to stop when no good frame came for 200 ms — is BridgeCore's.
+#include <avr/interrupt.h>
+#include <avr/io.h>
+#include <avr/wdt.h>
+#include <stdint.h>
+#include <util/twi.h>
+
+#include "mmprint/protocol/bridge_core.hpp"
+
+#ifndef F_CPU
+#error "F_CPU must be set (16000000UL for the Uno and the Mega)"
+#endif
+
+// The Mega names its first UART's vectors with a 0.
+#if defined(USART0_RX_vect)
+#define BRIDGE_UART_RX USART0_RX_vect
+#define BRIDGE_UART_UDRE USART0_UDRE_vect
+#else
+#define BRIDGE_UART_RX USART_RX_vect
+#define BRIDGE_UART_UDRE USART_UDRE_vect
+#endif
+
+namespace {
+
+using namespace mmprint::protocol;
+
+constexpr uint8_t kFirmwareVersion[3] = {0, 6, 0};
+constexpr uint8_t kMd25Address[kBoards] = {0x58, 0x59, 0x5A};  // 7-bit (0xB0, 0xB2, 0xB4)
+
+// --- the millisecond clock
+volatile uint32_t g_ms = 0;
+
+uint32_t millis() {
+  const uint8_t sreg = SREG;
+  cli();
+  const uint32_t ms = g_ms;
+  SREG = sreg;
+  return ms;
+}
+
+// --- the UART's rings (one writer, one reader each: the index updates are single bytes)
+constexpr uint8_t kRing = 128;  // a power of two
+volatile uint8_t g_rx[kRing], g_tx[kRing];
+volatile uint8_t g_rx_head = 0, g_rx_tail = 0, g_tx_head = 0, g_tx_tail = 0;
+volatile uint16_t g_rx_overruns = 0;
+
+void uart_init() {
+  UBRR0H = 0;
+  UBRR0L = 16;
+  UCSR0A = _BV(U2X0);
+  UCSR0B = _BV(RXEN0) | _BV(TXEN0) | _BV(RXCIE0);
+  UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);  // 8N1
+}
+
+bool rx_pop(uint8_t& b) {
+  if (g_rx_tail == g_rx_head) return false;
+  b = g_rx[g_rx_tail];
+  g_rx_tail = static_cast<uint8_t>((g_rx_tail + 1) & (kRing - 1));
+  return true;
+}
+
+uint8_t tx_room() { return static_cast<uint8_t>((g_tx_tail - g_tx_head - 1) & (kRing - 1)); }
+
+void tx_push(const uint8_t* data, uint8_t n) {
+  for (uint8_t i = 0; i < n; ++i) {
+    g_tx[g_tx_head] = data[i];
+    g_tx_head = static_cast<uint8_t>((g_tx_head + 1) & (kRing - 1));
+  }
+  UCSR0B |= _BV(UDRIE0);
+}
+
+// --- the I2C bus, bounded: each wait gives up after ~1 ms
+constexpr uint16_t kTwiSpins = 2000;
+
+void twi_init() {
+  TWSR = 0;                              // prescaler 1
+  TWBR = ((F_CPU / 100000UL) - 16) / 2;  // 100 kHz
+  TWCR = _BV(TWEN);
+}
+
+bool twi_wait() {
+  for (uint16_t i = 0; i < kTwiSpins; ++i)
+    if (TWCR & _BV(TWINT)) return true;
+  return false;
+}
+
+bool twi_start(uint8_t address_rw) {
+  TWCR = _BV(TWINT) | _BV(TWSTA) | _BV(TWEN);
+  if (!twi_wait() || (TW_STATUS != TW_START && TW_STATUS != TW_REP_START)) return false;
+  TWDR = address_rw;
+  TWCR = _BV(TWINT) | _BV(TWEN);
+  if (!twi_wait()) return false;
+  return TW_STATUS == TW_MT_SLA_ACK || TW_STATUS == TW_MR_SLA_ACK;
+}
+
+bool twi_send(uint8_t b) {
+  TWDR = b;
+  TWCR = _BV(TWINT) | _BV(TWEN);
+  return twi_wait() && TW_STATUS == TW_MT_DATA_ACK;
+}
+
+void twi_stop() { TWCR = _BV(TWINT) | _BV(TWSTO) | _BV(TWEN); }
+
+class TwiBus : public Md25Bus {
+ public:
+  bool write(uint8_t board, uint8_t reg, const uint8_t* data, uint8_t n) override {
+    if (board >= kBoards) return false;
+    bool ok = twi_start(static_cast<uint8_t>(kMd25Address[board] << 1)) && twi_send(reg);
+    for (uint8_t i = 0; ok && i < n; ++i) ok = twi_send(data[i]);
+    twi_stop();
+    return ok;
+  }
+  bool read(uint8_t board, uint8_t reg, uint8_t* data, uint8_t n) override {
+    if (board >= kBoards || n == 0) return false;
+    bool ok = twi_start(static_cast<uint8_t>(kMd25Address[board] << 1)) && twi_send(reg) &&
+              twi_start(static_cast<uint8_t>((kMd25Address[board] << 1) | 1));
+    for (uint8_t i = 0; ok && i < n; ++i) {
+      const bool last = i + 1 == n;
+      TWCR = static_cast<uint8_t>(_BV(TWINT) | _BV(TWEN) | (last ? 0 : _BV(TWEA)));
+      ok = twi_wait() && TW_STATUS == (last ? TW_MR_DATA_NACK : TW_MR_DATA_ACK);
+      if (ok) data[i] = TWDR;
+    }
+    twi_stop();
+    return ok;
+  }
+};
+
+void timer_init() {
+  TCCR0A = _BV(WGM01);             // CTC
+  TCCR0B = _BV(CS01) | _BV(CS00);  // /64: 250 kHz
+  OCR0A = 249;                     // 1 ms
+  TIMSK0 = _BV(OCIE0A);
+}
+
+TwiBus g_bus;
+
+}  // namespace
+
+ISR(TIMER0_COMPA_vect) { g_ms = g_ms + 1; }
+
+ISR(BRIDGE_UART_RX) {
+  const uint8_t b = UDR0;
+  const uint8_t next = static_cast<uint8_t>((g_rx_head + 1) & (kRing - 1));
+  if (next == g_rx_tail) {
+    g_rx_overruns = g_rx_overruns + 1;  // lost: the session resends it
+    return;
+  }
+  g_rx[g_rx_head] = b;
+  g_rx_head = next;
+}
+
+ISR(BRIDGE_UART_UDRE) {
+  if (g_tx_tail == g_tx_head) {
+    UCSR0B &= static_cast<uint8_t>(~_BV(UDRIE0));
+    return;
+  }
+  UDR0 = g_tx[g_tx_tail];
+  g_tx_tail = static_cast<uint8_t>((g_tx_tail + 1) & (kRing - 1));
+}
+
+// Pure virtual calls cannot happen here; the symbol must exist for the vtable.
+extern "C" void __cxa_pure_virtual() {
+  for (;;) {
+  }
+}
+
+int main() {
+  // Why we (re)started: the host learns it from the status flags.
+  const uint8_t cause = MCUSR;
+  MCUSR = 0;
+  wdt_disable();
+  uint16_t reset_flags = 0;
+  if (cause & (_BV(PORF) | _BV(BORF))) reset_flags |= kResetPowerOn;
+  if (cause & _BV(WDRF)) reset_flags |= kResetWatchdog;
+  if (reset_flags == 0) reset_flags = kResetPowerOn;  // external reset (the USB chip's DTR)
+
+  uart_init();
+  twi_init();
+  timer_init();
+  sei();
+
+  BridgeSetup setup;
+  for (uint8_t i = 0; i < 3; ++i) setup.firmware[i] = kFirmwareVersion[i];
+  static BridgeCore core(g_bus, setup);
+  core.start(millis(), reset_flags);
+  wdt_enable(WDTO_250MS);
+
+  uint8_t frame[kMaxFrame];
+  for (;;) {
+    wdt_reset();
+    const uint32_t now = millis();
+    for (uint8_t b; rx_pop(b);) core.receive(b, now);
+    core.tick(now);
+    while (tx_room() >= kMaxFrame) {
+      const uint8_t n = core.transmit(frame, now);
+      if (n == 0) break;
+      tx_push(frame, n);
+    }
+  }
+}
