@@ -29,7 +29,7 @@ Frame data_frame(std::uint8_t seq, std::uint8_t ack, std::vector<std::uint8_t> p
   f.seq = seq;
   f.ack = ack;
   f.length = static_cast<std::uint8_t>(payload.size());
-  std::memcpy(f.payload, payload.data(), payload.size());
+  if (!payload.empty()) std::memcpy(f.payload, payload.data(), payload.size());
   return f;
 }
 
