@@ -590,7 +590,6 @@ void draw_panel(Canvas& c, const Layout& L, const Box& b, const Series& s, const
   lo -= pad;
   hi += pad;
   const auto y_of = [&](double si) { return b.y1 - (si * s.to_unit - lo) / (hi - lo) * b.h(); };
-  const auto x_of = [&](double t) { return b.x0 + (t - ta.t0) / (ta.t1 - ta.t0) * b.w(); };
 
   // Header: name and unit on the left, the range and the verdict on the right.
   const std::string name = fmt::format("{} [{}]", s.name, s.unit);
@@ -621,25 +620,8 @@ void draw_panel(Canvas& c, const Layout& L, const Box& b, const Series& s, const
 
   // Grid, then the reference lines, then the data, then the frame over it all.
   c.rect({b.x0, b.y0}, {b.x1, b.y1}, Rgb{255, 255, 255}, std::nullopt);
-  const Pen grid{kGrid, 1};
-  for (const double t : ticks(ta.t0, ta.t1, ta.step)) {
-    const double x = x_of(t);
-    c.line({x, b.y0}, {x, b.y1}, grid);
-    if (tick_labels) {
-      c.line({x, b.y1}, {x, b.y1 + 4 * L.s}, Pen{kFrame, 1});
-      c.text({x, b.y1 + 6 * L.s + L.small}, tick_label(t, ta.step), L.small, kText, Align::center);
-    }
-  }
-  if (tick_labels)
-    c.text({b.x1 + 0, b.y1 + 6 * L.s + 2 * L.small + 6 * L.s}, "t [s]", L.small, kText,
-           Align::right);
-  const double ystep = nice_step(hi - lo, std::clamp(b.h() / (28 * L.s), 2.0, 6.0));
-  for (const double v : ticks(lo, hi, ystep)) {
-    const double y = b.y1 - (v - lo) / (hi - lo) * b.h();
-    c.line({b.x0, y}, {b.x1, y}, grid);
-    c.line({b.x0 - 4 * L.s, y}, {b.x0, y}, Pen{kFrame, 1});
-    c.text({b.x0 - 7 * L.s, y + L.small / 2}, tick_label(v, ystep), L.small, kText, Align::right);
-  }
+  draw_time_grid(c, b, ta.t0, ta.t1, ta.step, L.s, L.small, tick_labels);
+  draw_value_grid(c, b, lo, hi, L.s, L.small);
   if (s.velocity) c.line({b.x0, y_of(0)}, {b.x1, y_of(0)}, Pen{kZero, 1});
   const Pen limit{kLimit, 1.5 * L.s, true};
   c.line({b.x0, y_of(s.lo)}, {b.x1, y_of(s.lo)}, limit);

@@ -187,6 +187,31 @@ std::string fit(std::string s, double width, double size, bool bold) {
   return s + "...";
 }
 
+void draw_time_grid(Canvas& c, const Box& b, double t0, double t1, double t_step, double s,
+                    double small, bool labels) {
+  const Pen grid{kGrid, 1};
+  for (const double t : ticks(t0, t1, t_step)) {
+    const double x = b.x0 + (t - t0) / (t1 - t0) * b.w();
+    c.line({x, b.y0}, {x, b.y1}, grid);
+    if (labels) {
+      c.line({x, b.y1}, {x, b.y1 + 4 * s}, Pen{kFrame, 1});
+      c.text({x, b.y1 + 6 * s + small}, tick_label(t, t_step), small, kText, Align::center);
+    }
+  }
+  if (labels) c.text({b.x1, b.y1 + 12 * s + 2 * small}, "t [s]", small, kText, Align::right);
+}
+
+void draw_value_grid(Canvas& c, const Box& b, double lo, double hi, double s, double small) {
+  const Pen grid{kGrid, 1};
+  const double step = nice_step(hi - lo, std::clamp(b.h() / (28 * s), 2.0, 6.0));
+  for (const double v : ticks(lo, hi, step)) {
+    const double y = b.y1 - (v - lo) / (hi - lo) * b.h();
+    c.line({b.x0, y}, {b.x1, y}, grid);
+    c.line({b.x0 - 4 * s, y}, {b.x0, y}, Pen{kFrame, 1});
+    c.text({b.x0 - 7 * s, y + small / 2}, tick_label(v, step), small, kText, Align::right);
+  }
+}
+
 void Envelope::add(std::uint64_t index, double t, double v) {
   const double f = (t - t0_) / (t1_ - t0_);
   const int columns = static_cast<int>(bins_.size());

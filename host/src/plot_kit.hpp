@@ -138,6 +138,14 @@ void draw_envelope(Canvas& c, const Box& plot, const std::vector<Bin>& bins, YOf
   }
 }
 
+// A time series panel's grid and axes over the plot area `b`: vertical lines at `t_step` over
+// [t0, t1] (their labels and "t [s]" below when `labels`), horizontal ones at a round step over
+// the value range [lo, hi] (in the labels' unit) with their labels on the left. `s` is the
+// layout's scale, `small` the labels' cap height [px].
+void draw_time_grid(Canvas& c, const Box& b, double t0, double t1, double t_step, double s,
+                    double small, bool labels);
+void draw_value_grid(Canvas& c, const Box& b, double lo, double hi, double s, double small);
+
 inline constexpr Rgb kBlack{0, 0, 0}, kText{40, 40, 40}, kGrey{110, 110, 110}, kGrid{228, 228, 228},
     kFrame{150, 150, 150}, kZero{185, 185, 185};
 

@@ -284,23 +284,9 @@ void draw_panel(Canvas& c, const Layout& L, const Box& b, const Panel& p,
   const auto y_of = [&](double si) { return b.y1 - (si * p.to_unit - lo) / (hi - lo) * b.h(); };
 
   c.rect({b.x0, b.y0}, {b.x1, b.y1}, Rgb{255, 255, 255}, std::nullopt);
-  const Pen grid{kGrid, 1};
   const double t0 = scan.t.lo, t1 = scan.t.hi > scan.t.lo ? scan.t.hi : scan.t.lo + 1;
-  const double tstep = nice_step(t1 - t0, b.w() / (85 * L.s));
-  for (const double t : ticks(t0, t1, tstep)) {
-    const double px = b.x0 + (t - t0) / (t1 - t0) * b.w();
-    c.line({px, b.y0}, {px, b.y1}, grid);
-    c.line({px, b.y1}, {px, b.y1 + 4 * L.s}, Pen{kFrame, 1});
-    c.text({px, b.y1 + 6 * L.s + L.small}, tick_label(t, tstep), L.small, kText, Align::center);
-  }
-  c.text({b.x1, b.y1 + 12 * L.s + 2 * L.small}, "t [s]", L.small, kText, Align::right);
-  const double ystep = nice_step(hi - lo, std::clamp(b.h() / (28 * L.s), 2.0, 6.0));
-  for (const double v : ticks(lo, hi, ystep)) {
-    const double py = b.y1 - (v - lo) / (hi - lo) * b.h();
-    c.line({b.x0, py}, {b.x1, py}, grid);
-    c.line({b.x0 - 4 * L.s, py}, {b.x0, py}, Pen{kFrame, 1});
-    c.text({b.x0 - 7 * L.s, py + L.small / 2}, tick_label(v, ystep), L.small, kText, Align::right);
-  }
+  draw_time_grid(c, b, t0, t1, nice_step(t1 - t0, b.w() / (85 * L.s)), L.s, L.small, true);
+  draw_value_grid(c, b, lo, hi, L.s, L.small);
   if (p.error) c.line({b.x0, y_of(0)}, {b.x1, y_of(0)}, Pen{kZero, 1});
   // The desired curve last, dashed over the others: where they meet, both stay visible.
   for (std::size_t k = p.curves.size(); k-- > 0;) {
