@@ -83,18 +83,22 @@ void BridgeLink::queue(const std::uint8_t* payload, std::size_t n, Priority prio
     queue_.push_back(m);
 }
 
+p::Configure BridgeLink::configure_message(const BoardSettings& s) const {
+  p::Configure c;
+  c.mode = 0;
+  c.acceleration = s.acceleration;
+  c.regulation = s.regulation;
+  c.md25_timeout = s.timeout;
+  c.watchdog_ms = o_.watchdog_ms;
+  return c;
+}
+
 void BridgeLink::configure(const BoardSettings& s) {
   {
     std::lock_guard lock(mutex_);
     settings_ = s;
-    p::Configure c;
-    c.mode = 0;
-    c.acceleration = s.acceleration;
-    c.regulation = s.regulation;
-    c.md25_timeout = s.timeout;
-    c.watchdog_ms = o_.watchdog_ms;
     std::uint8_t b[p::kMaxPayload];
-    queue(b, p::encode(c, b), Priority::normal);
+    queue(b, p::encode(configure_message(s), b), Priority::normal);
     queue(b, p::encode(p::ResetEncoders{}, b), Priority::normal);
   }
   if (wake_) wake_();
@@ -118,30 +122,26 @@ void BridgeLink::write(const MotorCommand& command) {
   if (wake_) wake_();
 }
 
-void BridgeLink::stop() {
+void BridgeLink::drop_commands_for(const std::uint8_t* payload, std::size_t n) {
   {
     std::lock_guard lock(mutex_);
-    const auto n =
+    const auto queued =
         std::count_if(queue_.begin(), queue_.end(), [](const Message& m) { return m.command; });
-    health_.commands_dropped += static_cast<std::uint64_t>(n);
+    health_.commands_dropped += static_cast<std::uint64_t>(queued);
     std::erase_if(queue_, [](const Message& m) { return m.command; });
-    std::uint8_t b[p::kMaxPayload];
-    queue(b, p::encode(p::SetBeta{}, b), Priority::urgent);  // all 128
+    queue(payload, n, Priority::urgent);
   }
   if (wake_) wake_();
 }
 
+void BridgeLink::stop() {
+  std::uint8_t b[p::kMaxPayload];
+  drop_commands_for(b, p::encode(p::SetBeta{}, b));  // all 128
+}
+
 void BridgeLink::emergency_stop() {
-  {
-    std::lock_guard lock(mutex_);
-    const auto n =
-        std::count_if(queue_.begin(), queue_.end(), [](const Message& m) { return m.command; });
-    health_.commands_dropped += static_cast<std::uint64_t>(n);
-    std::erase_if(queue_, [](const Message& m) { return m.command; });
-    std::uint8_t b[p::kMaxPayload];
-    queue(b, p::encode(p::EmergencyStop{}, b), Priority::urgent);
-  }
-  if (wake_) wake_();
+  std::uint8_t b[p::kMaxPayload];
+  drop_commands_for(b, p::encode(p::EmergencyStop{}, b));
 }
 
 bool BridgeLink::read(Telemetry& t) {
@@ -211,15 +211,9 @@ void BridgeLink::handle(const p::Frame& f, std::uint32_t now_ms) {
       health_.last_error = "the bridge restarted; it stopped every motor";
       start_session(now_ms);
       if (settings_) {
-        const BoardSettings s = *settings_;
-        p::Configure c;
-        c.acceleration = s.acceleration;
-        c.regulation = s.regulation;
-        c.md25_timeout = s.timeout;
-        c.watchdog_ms = o_.watchdog_ms;
         std::uint8_t b[p::kMaxPayload];
         queue(b, p::encode(p::ResetEncoders{}, b), Priority::urgent);
-        queue(b, p::encode(c, b), Priority::urgent);
+        queue(b, p::encode(configure_message(*settings_), b), Priority::urgent);
       }
       return;
     case p::Session::Event::data: {

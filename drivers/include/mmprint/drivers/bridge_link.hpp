@@ -89,6 +89,9 @@ class BridgeLink : public Device {
  private:
   enum class Priority { normal, urgent };
   void queue(const std::uint8_t* payload, std::size_t n, Priority p);
+  // Drops the queued commands (counted) and queues `payload` ahead of everything else.
+  void drop_commands_for(const std::uint8_t* payload, std::size_t n);
+  protocol::Configure configure_message(const BoardSettings& s) const;
   void handle(const protocol::Frame& f, std::uint32_t now_ms);
   void start_session(std::uint32_t now_ms);
   std::size_t put(const protocol::Frame& f, std::uint8_t* out, std::size_t room);
