@@ -95,6 +95,14 @@ class Plant {
   virtual std::string failure() const { return {}; }
   // Every motor to stop at once (M112, the operator's key).
   virtual void emergency_stop() { device().stop(); }
+  // A line for the summary about the plant's link ("" if it has none).
+  virtual std::string summary() const { return {}; }
+  // The end of the print: every motor to stop — `at_once` (Ctrl-C, a failure) dropping what
+  // is still queued, else after the last command.
+  virtual void stop(bool at_once) {
+    (void)at_once;
+    device().stop();
+  }
 };
 
 // The operator's keys while printing: the terminal in non-canonical mode, no echo, restored
@@ -159,10 +167,36 @@ class LinkPlant : public Plant {
                          h.queued, serial_->open() ? "" : ", the port closed");
     return {};
   }
-  // The bridge answers a command with its encoders: one stop first, for the loop's start.
+  void stop(bool at_once) override {
+    if (at_once)
+      link_.stop();
+    else
+      link_.write(drivers::MotorCommand{});  // behind the last command: none is dropped
+  }
+  // The bridge answers a command with its encoders: a stop first, for the loop's start —
+  // again every 100 ms until an answer comes (an answer is a datagram, and may be lost).
   virtual void first_reading(drivers::Telemetry& t) {
-    link_.write(drivers::MotorCommand{});
-    wait_for([&] { return link_.read(t); }, "the bridge sent no encoder reading");
+    auto asked = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+    wait_for(
+        [&] {
+          if (link_.read(t)) return true;
+          if (std::chrono::steady_clock::now() - asked > std::chrono::milliseconds(100)) {
+            link_.write(drivers::MotorCommand{});
+            asked = std::chrono::steady_clock::now();
+          }
+          return false;
+        },
+        "the bridge sent no encoder reading");
+  }
+  // The link's own figures, for the summary.
+  std::string summary() const override {
+    const drivers::LinkHealth h = link_.health();
+    return fmt::format(
+        "{} commands sent, {} applied by the bridge (its count); {} frames resent, "
+        "{} bad frames dropped",
+        format_count(h.commands_sent), format_count(h.commands_applied),
+        format_count(h.session.resent),
+        format_count(h.frames.bad_crc + h.frames.malformed + h.frames.overlong));
   }
 
  protected:
@@ -354,9 +388,10 @@ class ClosedLoop {
     }
     rep_.interrupted = interrupted || estop_;
     // Stopping: the boards ramp every motor down (their acceleration register), then stop.
-    device_.stop();
+    plant_.stop(interrupted || estop_);
     plant_.settle();
     rep_.duration = plant_.time();
+    rep_.link = plant_.summary();
     rep_.rms = err_.rms();
     rep_.p95 = err_.p95();
     rep_.max = err_.max();
@@ -671,6 +706,9 @@ int run_print(const PrintOptions& o) {
                : print_on_sim(*reader, config, run, &progress);
       progress.clear();
     }
+  } catch (const DeviceError& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return kExitDevice;
   } catch (const Error& e) {
     fmt::print(stderr, "{}\n", e.what());
     return kExitInput;
@@ -690,6 +728,7 @@ int run_print(const PrintOptions& o) {
       units::m_to_mm(r.max), format_count(r.extruding_samples), o.sim ? "true" : "measured");
   if (r.beta_clamped > 0)
     fmt::print("  {:<15} {} bytes clamped to 0..255\n", "beta", format_count(r.beta_clamped));
+  if (!r.link.empty() && !o.sim) fmt::print("  {:<15} {}\n", "link", r.link);
   if (!r.failure.empty()) {
     fmt::print(stderr, "{}: {}: stopped after line {}; all motors stopped (β = 128)\n", name,
                r.failure, r.last_line);

@@ -48,6 +48,7 @@ struct PrintReport {
   std::uint64_t beta_clamped = 0;
   bool interrupted = false;  // stopped early: Ctrl-C, or `failure`
   std::string failure;       // why the robot could not go on ("" if it could)
+  std::string link;          // the bridge link's figures ("" without one)
 };
 
 // The whole print on the simulator (in process); the logs written when named.
