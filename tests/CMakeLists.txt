@@ -140,3 +140,13 @@ add_test(NAME link_pty
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_pty.sh $<TARGET_FILE:mmprint>
                  ${CMAKE_CURRENT_SOURCE_DIR}/parts/link_moves.yaml ${CMAKE_CURRENT_BINARY_DIR}/link_pty)
 set_tests_properties(link_pty PROPERTIES TIMEOUT 120)
+
+# The issue's faults as processes: a relay between `mmprint print --port` and `mmprint sim`.
+add_executable(link_relay link_relay.cpp)
+target_link_libraries(link_relay PRIVATE mmprint::sim mmprint::core)
+mmprint_warnings(link_relay)
+add_test(NAME link_faults
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_faults.sh $<TARGET_FILE:mmprint>
+                 $<TARGET_FILE:link_relay> ${CMAKE_CURRENT_SOURCE_DIR}/parts/link_moves.yaml
+                 ${CMAKE_CURRENT_BINARY_DIR}/link_faults)
+set_tests_properties(link_faults PROPERTIES TIMEOUT 180)
