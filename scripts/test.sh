@@ -35,8 +35,11 @@ echo "== tests (Release)"
 ctest_run build release
 
 echo "== tests under ASan + UBSan"
+# -O1 and line tables only (-g1): what the sanitizers' reports need, at a fraction of the
+# compile time of -O2 -g.
 if cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMMPRINT_SANITIZE=ON \
-      -DMMPRINT_BUILD_BENCH=OFF >/dev/null && cmake --build build-asan; then
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMMPRINT_BUILD_BENCH=OFF >/dev/null &&
+   cmake --build build-asan; then
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest_run build-asan sanitizers
 else
@@ -47,7 +50,7 @@ fi
 echo "== fuzzing (${fuzz_seconds} s per target)"
 if cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DMMPRINT_BUILD_FUZZ=ON -DMMPRINT_BUILD_TESTS=OFF -DMMPRINT_BUILD_BENCH=OFF >/dev/null &&
-   cmake --build build-fuzz; then
+   cmake --build build-fuzz --target fuzz_gcode fuzz_config fuzz_joint_plan fuzz_plot fuzz_frame; then
   for target in gcode config joint_plan plot frame; do
     work=$(mktemp -d)
     mkdir "$work/corpus"
