@@ -1,15 +1,10 @@
 // mmprint sim --pty-link PATH: the simulated bridge and robot on a pseudo-terminal, in real
 // time, until stopped. mmprint replay CSV --port DEV: a dry-run's bytes streamed to a bridge.
-#include <errno.h>
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <stdlib.h>
-#include <sys/stat.h>
-#include <termios.h>
-#include <unistd.h>
 
+#include <array>
 #include <chrono>
-#include <cstring>
+#include <cmath>
 #include <optional>
 #include <thread>
 #include <vector>

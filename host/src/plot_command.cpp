@@ -142,9 +142,7 @@ struct Scan {
 // ------------------------------------------------------------------------------ layout
 
 // Where everything goes, scaled from the 1600×1200 design so other sizes look alike.
-struct Layout {
-  double s = 1;                              // scale of the design
-  double title = 15, font = 11, small = 10;  // [px] cap heights
+struct Layout : TypeScale {
   double line = 17;                          // [px] line spacing of the figures
   Box left;                                  // the top views, the legend and the figures
   std::array<Box, kSeries> panel;            // plot areas of the time series
@@ -153,11 +151,8 @@ struct Layout {
 
 Layout layout_for(int width, int height) {
   Layout L;
-  L.s = std::clamp(std::min(width / 1600.0, height / 1200.0), 0.5, 4.0);
+  static_cast<TypeScale&>(L) = type_scale(width, height);
   const double s = L.s;
-  L.title = 15 * s;
-  L.font = 11 * s;
-  L.small = 10 * s;
   L.line = 17 * s;
   const double m = 14 * s;
   const double top = m + L.title + 22 * s;  // below the title line

@@ -187,6 +187,15 @@ std::string fit(std::string s, double width, double size, bool bold) {
   return s + "...";
 }
 
+TypeScale type_scale(int width, int height) {
+  TypeScale t;
+  t.s = std::clamp(std::min(width / 1600.0, height / 1200.0), 0.5, 4.0);
+  t.title = 15 * t.s;
+  t.font = 11 * t.s;
+  t.small = 10 * t.s;
+  return t;
+}
+
 void draw_time_grid(Canvas& c, const Box& b, double t0, double t1, double t_step, double s,
                     double small, bool labels) {
   const Pen grid{kGrid, 1};

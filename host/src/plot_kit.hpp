@@ -138,6 +138,13 @@ void draw_envelope(Canvas& c, const Box& plot, const std::vector<Bin>& bins, YOf
   }
 }
 
+// The pictures' type sizes, scaled from their 1600×1200 design so other sizes look alike.
+struct TypeScale {
+  double s = 1;                              // scale of the design
+  double title = 15, font = 11, small = 10;  // [px] cap heights
+};
+TypeScale type_scale(int width, int height);
+
 // A time series panel's grid and axes over the plot area `b`: vertical lines at `t_step` over
 // [t0, t1] (their labels and "t [s]" below when `labels`), horizontal ones at a round step over
 // the value range [lo, hi] (in the labels' unit) with their labels on the left. `s` is the

@@ -228,18 +228,14 @@ std::string stats_text(const Panel& p, const Curve& c, const Stats& s, std::uint
                      figure(s.max_abs * p.to_unit), p.unit);
 }
 
-struct Layout {
-  double s = 1, title = 15, font = 11, small = 10;
+struct Layout : TypeScale {
   std::vector<Box> panel;  // plot areas
 };
 
 Layout layout_for(int width, int height, std::size_t panels) {
   Layout L;
-  L.s = std::clamp(std::min(width / 1600.0, height / 1200.0), 0.5, 4.0);
+  static_cast<TypeScale&>(L) = type_scale(width, height);
   const double s = L.s;
-  L.title = 15 * s;
-  L.font = 11 * s;
-  L.small = 10 * s;
   const double m = 14 * s, top = m + L.title + 26 * s, left_axis = 64 * s, gap_x = 36 * s;
   const double header = 2 * 17 * s + 6 * s, below = 34 * s;
   const std::size_t rows = (panels + 1) / 2;
