@@ -6,4 +6,6 @@ mmprint_library(sim
   src/md25.cpp
   src/robot.cpp
   src/sim_device.cpp
-  PUBLIC mmprint::core mmprint::kinematics mmprint::drivers mmprint::protocol Eigen3::Eigen)
+  src/simulated_bridge.cpp
+  PUBLIC mmprint::core mmprint::kinematics mmprint::drivers mmprint::protocol Eigen3::Eigen
+  PRIVATE fmt::fmt)

@@ -1,8 +1,16 @@
 #include "mmprint/sim/bridge_sim.hpp"
 
-#include <cmath>
+#include <fmt/format.h>
 
 namespace mmprint::sim {
+
+namespace {
+protocol::BridgeSetup setup() {
+  protocol::BridgeSetup s;
+  for (int i = 0; i < 3; ++i) s.firmware[i] = BridgeSim::kFirmware[i];
+  return s;
+}
+}  // namespace
 
 bool BridgeSim::Bus::write(std::uint8_t board, std::uint8_t reg, const std::uint8_t* d,
                            std::uint8_t n) {
@@ -17,42 +25,40 @@ bool BridgeSim::Bus::read(std::uint8_t board, std::uint8_t reg, std::uint8_t* d,
   return true;
 }
 
-BridgeSim::BridgeSim(const Config& config)
-    : robot_(config),
-      bus_(robot_),
-      core_(bus_,
-            [] {
-              protocol::BridgeSetup s;
-              for (int i = 0; i < 3; ++i) s.firmware[i] = kFirmware[i];
-              return s;
-            }()),
-      latency_ms_(static_cast<std::uint32_t>(std::lround(config.sim.link.latency * 1e3))) {
-  core_.start(0, protocol::kResetPowerOn);
+BridgeSim::BridgeSim(const Config& config) : SimulatedBridge(config), bus_(robot_) {
+  core_.emplace(bus_, setup());
+  core_->start(0, protocol::kResetPowerOn);
 }
 
-void BridgeSim::receive(const std::uint8_t* data, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) {
-    inbound_.emplace_back(now_ms_ + latency_ms_, data[i]);
-    if (arrivals_.push(data[i]) && arrivals_.frame().kind == protocol::FrameKind::data)
-      ++data_frames_in_;
-  }
+void BridgeSim::restart() {
+  const protocol::BridgeStats& s = core_->stats();
+  before_.commands += s.commands;
+  before_.watchdog_stops += s.watchdog_stops;
+  core_.emplace(bus_, setup());
+  core_->start(now_ms(), protocol::kResetPowerOn);
 }
 
-std::vector<std::uint8_t> BridgeSim::advance(int ms) {
-  std::vector<std::uint8_t> out;
+void BridgeSim::run_ms(const std::vector<std::uint8_t>& in, std::vector<std::uint8_t>& out) {
+  const std::uint32_t now = now_ms();
+  for (const std::uint8_t b : in) core_->receive(b, now);
+  core_->tick(now);
   std::uint8_t frame[protocol::kMaxFrame];
-  for (int k = 0; k < ms; ++k) {
-    while (!inbound_.empty() && inbound_.front().first <= now_ms_) {
-      core_.receive(inbound_.front().second, now_ms_);
-      inbound_.pop_front();
-    }
-    core_.tick(now_ms_);
-    while (const std::uint8_t n = core_.transmit(frame, now_ms_))
-      out.insert(out.end(), frame, frame + n);
-    robot_.advance(Robot::kStep);
-    ++now_ms_;
-  }
-  return out;
+  while (const std::uint8_t n = core_->transmit(frame, now))
+    out.insert(out.end(), frame, frame + n);
+}
+
+std::string BridgeSim::activity() const {
+  return fmt::format("{} commands, {} watchdog stops", before_.commands + core_->stats().commands,
+                     before_.watchdog_stops + core_->stats().watchdog_stops);
+}
+
+std::string BridgeSim::summary() const {
+  const protocol::FrameDecoder::Counters& f = core_->decoder().counters();
+  return fmt::format("{} commands applied, {} watchdog stops, {} frames ({} bad){}",
+                     before_.commands + core_->stats().commands,
+                     before_.watchdog_stops + core_->stats().watchdog_stops, f.frames,
+                     f.bad_crc + f.malformed + f.overlong,
+                     resets() ? fmt::format(", {} resets", resets()) : std::string());
 }
 
 }  // namespace mmprint::sim
