@@ -10,10 +10,12 @@
 //   Timer0  a 1-ms tick (CTC, /64, OCR0A 249).
 //   WDT     the AVR's watchdog at 250 ms, reset every loop: a hung loop restarts the bridge,
 //           which then stops every motor and tells the host why (status flag).
+//   Sleep   idle mode whenever the loop has nothing to do: an interrupt wakes it.
 //
 // The link watchdog — every motor to stop when no good frame came for 200 ms — is BridgeCore's.
 #include <avr/interrupt.h>
 #include <avr/io.h>
+#include <avr/sleep.h>
 #include <avr/wdt.h>
 #include <stdint.h>
 #include <util/twi.h>
@@ -58,9 +60,9 @@ volatile uint8_t g_rx_head = 0, g_rx_tail = 0, g_tx_head = 0, g_tx_tail = 0;
 volatile uint16_t g_rx_overruns = 0;
 
 void uart_init() {
+  UCSR0A = _BV(U2X0);  // the speed's doubling before the divisor (as the Arduino core does)
   UBRR0H = 0;
   UBRR0L = 16;
-  UCSR0A = _BV(U2X0);
   UCSR0B = _BV(RXEN0) | _BV(TXEN0) | _BV(RXCIE0);
   UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);  // 8N1
 }
@@ -189,6 +191,7 @@ int main() {
 
   uart_init();
   twi_init();
+  set_sleep_mode(SLEEP_MODE_IDLE);  // the UART, the TWI and Timer0 keep running
   timer_init();
   sei();
 
@@ -209,5 +212,16 @@ int main() {
       if (n == 0) break;
       tx_push(frame, n);
     }
+    // Nothing came: sleep until the next interrupt — a byte in, room in the UART, or the
+    // millisecond tick — so that the loop's load shows as the time it is awake. Interrupts
+    // are enabled by the instruction before `sleep`, so a byte arriving in between wakes it.
+    cli();
+    if (g_rx_tail == g_rx_head) {
+      sleep_enable();
+      sei();
+      sleep_cpu();
+      sleep_disable();
+    }
+    sei();
   }
 }
