@@ -41,6 +41,7 @@ add_subdirectory(gcode)
 add_subdirectory(kinematics)
 add_subdirectory(planner)
 add_subdirectory(drivers)
+add_subdirectory(firmware)
 add_subdirectory(control)
 add_subdirectory(host)
 
