@@ -11,3 +11,5 @@ mmprint_library(drivers
   PRIVATE fmt::fmt Boost::headers)
 add_subdirectory(protocol)
 add_subdirectory(sim)
+add_subdirectory(avr)
+set(MMPRINT_HAVE_SIMAVR ${MMPRINT_HAVE_SIMAVR} PARENT_SCOPE)
