@@ -25,6 +25,10 @@ mmprint_library(host
   PUBLIC mmprint::core mmprint::gcode mmprint::planner mmprint::drivers
   PRIVATE mmprint::control mmprint::sim fmt::fmt yaml-cpp)
 target_link_libraries(mmprint_host PRIVATE opencv_core opencv_imgproc PNG::PNG)
+if(MMPRINT_HAVE_SIMAVR)  # --firmware: the bridge firmware's image in an emulated AVR
+  target_link_libraries(mmprint_host PRIVATE mmprint::avr)
+  target_compile_definitions(mmprint_host PRIVATE MMPRINT_HAVE_SIMAVR=1)
+endif()
 target_include_directories(mmprint_host SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 add_executable(mmprint main.cpp)

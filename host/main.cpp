@@ -94,6 +94,11 @@ int main(int argc, char** argv) {
   print_cmd->add_flag("--fast", print.fast,
                       "With --sim: as fast as the CPU allows, not in real time");
   print_cmd
+      ->add_option("--firmware", print.firmware,
+                   "With --sim: the bridge is the firmware's own image in an emulated AVR "
+                   "(e.g. build/firmware/bridge_atmega328p.elf)")
+      ->type_name("ELF");
+  print_cmd
       ->add_option("--truth-log", print.truth_log,
                    "With --sim: the simulated robot's true state per period: "
                    "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e")
@@ -134,6 +139,11 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--seconds", sim.seconds, "Stop after this much time [s] (default: run until stopped)")
       ->check(CLI::NonNegativeNumber)
       ->type_name("S");
+  sim_cmd
+      ->add_option("--firmware", sim.firmware,
+                   "Run the bridge firmware's own image in an emulated AVR (simavr), with the "
+                   "MD25 boards on its I2C bus: e.g. build/firmware/bridge_atmega328p.elf")
+      ->type_name("ELF");
   sim_cmd->add_flag("-q,--quiet", sim.quiet, "No status line");
   sim_cmd->footer(kExitCodes);
 

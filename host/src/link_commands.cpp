@@ -17,13 +17,26 @@
 #include "mmprint/host/progress.hpp"
 #include "mmprint/host/text.hpp"
 #include "mmprint/sim/bridge_sim.hpp"
+#if MMPRINT_HAVE_SIMAVR
+#include "mmprint/avr/firmware_bridge.hpp"
+#endif
 #include "mmprint/sim/pty.hpp"
 #include "number_csv.hpp"
 #include "plot_kit.hpp"
 
 namespace mmprint::host {
 
-namespace {}  // namespace
+std::unique_ptr<sim::SimulatedBridge> make_sim_bridge(const Config& config,
+                                                      const std::string& firmware) {
+  if (firmware.empty()) return std::make_unique<sim::BridgeSim>(config);
+#if MMPRINT_HAVE_SIMAVR
+  return std::make_unique<avr::FirmwareBridge>(config, firmware);
+#else
+  throw DeviceError(firmware,
+                    "this mmprint was built without simavr (Debian: libsimavr-dev): it cannot "
+                    "run the firmware's image");
+#endif
+}
 
 int run_sim(const SimOptions& o) {
   std::optional<Config> loaded = command_config(o.config);
@@ -31,13 +44,17 @@ int run_sim(const SimOptions& o) {
   const Config& config = *loaded;
   try {
     sim::Pty pty(o.pty_link);
-    sim::BridgeSim bridge(config);
+    const std::unique_ptr<sim::SimulatedBridge> made = make_sim_bridge(config, o.firmware);
+    sim::SimulatedBridge& bridge = *made;
     std::optional<NumberCsv> truth;
     if (!o.truth_log.empty()) truth.emplace(o.truth_log, "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e");
     const int period_ms =
         std::max(1, static_cast<int>(std::lround(1000.0 / config.control.rate_hz)));
-    fmt::print("mmprint sim: the simulated bridge on {} (-> {}), 115200 baud 8N1; Ctrl-C stops\n",
-               o.pty_link, pty.slave_name());
+    fmt::print(
+        "mmprint sim: the simulated bridge{} on {} (-> {}), 115200 baud 8N1; Ctrl-C stops, "
+        "SIGUSR1 resets the bridge\n",
+        o.firmware.empty() ? "" : fmt::format(" (the firmware {} in an emulated AVR)", o.firmware),
+        o.pty_link, pty.slave_name());
     std::fflush(stdout);
     Progress progress("sim", std::nullopt, !o.quiet && stderr_is_terminal());
     using clock = std::chrono::steady_clock;
@@ -45,6 +62,12 @@ int run_sim(const SimOptions& o) {
     std::uint64_t overruns = 0;
     std::uint8_t in[512];
     while (!interrupted() && (o.seconds <= 0 || bridge.time() < o.seconds)) {
+      if (take_usr1_requests() > 0) {
+        bridge.reset();
+        progress.clear();
+        fmt::print("mmprint sim: the bridge reset at t {:.3f} s\n", bridge.time());
+        std::fflush(stdout);
+      }
       for (std::size_t n; (n = pty.read(in, sizeof in)) > 0;) bridge.receive(in, n);
       pty.write(bridge.advance(1));
       if (truth && bridge.now_ms() % static_cast<std::uint32_t>(period_ms) == 0) {
@@ -55,10 +78,7 @@ int run_sim(const SimOptions& o) {
         truth->row({r.time(), q[0], q[1], q[2], q[3], q[4], q[5], p.x(), p.y(), p.z(), 0.0});
       }
       if (progress.enabled() && bridge.now_ms() % 200 == 0)
-        progress.update_with(
-            0, fmt::format("t {:.1f} s, {} commands, {} watchdog stops", bridge.time(),
-                           format_count(bridge.core().stats().commands),
-                           bridge.core().stats().watchdog_stops));
+        progress.update_with(0, fmt::format("t {:.1f} s, {}", bridge.time(), bridge.activity()));
       next += std::chrono::milliseconds(1);
       const auto now = clock::now();
       if (now > next + std::chrono::milliseconds(50)) {  // the machine fell behind: catch up
@@ -69,13 +89,8 @@ int run_sim(const SimOptions& o) {
     }
     progress.clear();
     if (truth) truth->commit();
-    const protocol::BridgeStats& s = bridge.core().stats();
-    const protocol::FrameDecoder::Counters& f = bridge.core().decoder().counters();
     fmt::print(
-        "mmprint sim: stopped after {:.1f} s: {} commands applied, {} watchdog stops, {} "
-        "frames ({} bad){}\n",
-        bridge.time(), format_count(s.commands), s.watchdog_stops, format_count(f.frames),
-        f.bad_crc + f.malformed + f.overlong,
+        "mmprint sim: stopped after {:.1f} s: {}{}\n", bridge.time(), bridge.summary(),
         overruns ? fmt::format(", fell behind real time {} times", overruns) : std::string());
   } catch (const Error& e) {
     fmt::print(stderr, "{}\n", e.what());

@@ -260,28 +260,29 @@ class PortPlant : public LinkPlant {
 // --fast runs as fast as both sides allow and real time is paced to the wall clock.
 class PtySimPlant : public LinkPlant {
  public:
-  PtySimPlant(const Config& config, bool fast) : pty_(""), bridge_(config), fast_(fast) {
+  PtySimPlant(const Config& config, bool fast, const std::string& firmware)
+      : pty_(""), bridge_(make_sim_bridge(config, firmware)), fast_(fast) {
     open(pty_.slave_name(), true, false);  // the host's I/O in this thread, in step
   }
   ~PtySimPlant() override { serial_.reset(); }  // the port closes before its far end
   void first_reading(drivers::Telemetry& t) override {
     LinkPlant::first_reading(t);
     start_ = std::chrono::steady_clock::now();
-    sim_start_ = bridge_.time();
+    sim_start_ = bridge_->time();
   }
   void end_period(double T) override {
     // The period's command must reach the bridge before the robot moves on: a real link's
     // bytes take no simulated time to cross (the configured latency is the bridge's).
-    const std::uint64_t before = bridge_.data_frames_in();
+    const std::uint64_t before = bridge_->data_frames_in();
     const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
-    while (bridge_.data_frames_in() == before && std::chrono::steady_clock::now() < until) {
+    while (bridge_->data_frames_in() == before && std::chrono::steady_clock::now() < until) {
       serial_->poll();
       take();
     }
     const int ms = std::max(1, static_cast<int>(std::lround(T * 1e3)));
     for (int k = 0; k < ms; ++k) {
       take();
-      pty_.write(bridge_.advance(1));
+      pty_.write(bridge_->advance(1));
       serial_->poll();
     }
     // The bridge's answer (its encoders) back on the host's side before the next period.
@@ -289,33 +290,33 @@ class PtySimPlant : public LinkPlant {
     while (!link_.fresh() && std::chrono::steady_clock::now() < answer) serial_->poll();
     if (!fast_)
       std::this_thread::sleep_until(start_ +
-                                    std::chrono::duration<double>(bridge_.time() - sim_start_));
+                                    std::chrono::duration<double>(bridge_->time() - sim_start_));
   }
-  double time() const override { return bridge_.time() - sim_start_; }
-  const sim::Robot* truth() const override { return &bridge_.robot(); }
+  double time() const override { return bridge_->time() - sim_start_; }
+  const sim::Robot* truth() const override { return &bridge_->robot(); }
   void settle() override {
     for (int k = 0; k < 500; ++k) {
       serial_->poll();
       take();
-      pty_.write(bridge_.advance(1));
+      pty_.write(bridge_->advance(1));
     }
   }
 
  private:
   void take() {
     std::uint8_t in[512];
-    for (std::size_t n; (n = pty_.read(in, sizeof in)) > 0;) bridge_.receive(in, n);
+    for (std::size_t n; (n = pty_.read(in, sizeof in)) > 0;) bridge_->receive(in, n);
   }
   // While the host connects, the simulator runs.
   void idle() override {
     serial_->poll();
     take();
-    pty_.write(bridge_.advance(1));
+    pty_.write(bridge_->advance(1));
     serial_->poll();
   }
 
   sim::Pty pty_;
-  sim::BridgeSim bridge_;
+  std::unique_ptr<sim::SimulatedBridge> bridge_;
   bool fast_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   double sim_start_ = 0;
@@ -427,7 +428,7 @@ class ClosedLoop {
   }
   // Keys and signals; the pause's ramp.
   void controls() {
-    for (int n = take_pause_requests(); n > 0; --n) pause_ = !pause_;
+    for (int n = take_usr1_requests(); n > 0; --n) pause_ = !pause_;
     if (keys_) {
       for (int c; (c = keys_->poll()) >= 0;) {
         if (c == 'p' || c == 'P' || c == ' ') pause_ = !pause_;
@@ -615,7 +616,7 @@ PrintReport print_joints(planner::JointTrajectory& traj, planner::JointSample s,
 PrintReport print_on_sim(gcode::Reader& reader, const Config& config, const PrintRun& run,
                          Progress* progress) {
   if (run.serial_stack) {
-    PtySimPlant plant(config, run.fast);
+    PtySimPlant plant(config, run.fast, run.firmware);
     return print_gcode(reader, config, run, plant, progress);
   }
   SimPlant plant(config, run.fast);
@@ -632,7 +633,7 @@ PrintReport print_joints_on_sim(planner::JointTrajectory& traj, const Config& co
   start.platform.initial_pose = s.q.head<3>();
   start.platform.initial_arm = s.q.tail<3>();
   if (run.serial_stack) {
-    PtySimPlant plant(start, run.fast);
+    PtySimPlant plant(start, run.fast, run.firmware);
     return print_joints(traj, s, start, run, plant);
   }
   SimPlant plant(start, run.fast);
@@ -651,11 +652,11 @@ int run_print(const PrintOptions& o) {
     return usage(o.sim ? "--sim and --port: the built-in simulator or a bridge, not both"
                        : "where to print: --port DEV (a bridge, or the link `mmprint sim "
                          "--pty-link` made), or --sim (the built-in simulator)");
-  if (!o.sim && (o.fast || !o.truth_log.empty()))
+  if (!o.sim && (o.fast || !o.truth_log.empty() || !o.firmware.empty()))
     return usage(
         fmt::format("{} goes with --sim (a real robot runs in real time, and its truth "
                     "is the simulator's: mmprint sim --truth-log)",
-                    o.fast ? "--fast" : "--truth-log"));
+                    o.fast ? "--fast" : !o.truth_log.empty() ? "--truth-log" : "--firmware"));
   DiagnosticLog log;
   gcode::Options options;
   options.on_diagnostic = [&log](const gcode::Diagnostic& d) { log.add(d); };
@@ -668,7 +669,9 @@ int run_print(const PrintOptions& o) {
   // demo runs what a real bridge would. --fast: the simulator in process behind the same
   // Device seam, 6× faster than through the pty's two hops a period (measured: 465× against
   // 74× real time).
-  run.serial_stack = !o.fast;
+  // The firmware's image can only be reached through the line.
+  run.serial_stack = !o.fast || !o.firmware.empty();
+  run.firmware = o.firmware;
   run.keys = !o.quiet && o.file != "-";
   std::string name = o.file;
   PrintReport r;

@@ -6,16 +6,16 @@ namespace mmprint::host {
 
 namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
-volatile std::sig_atomic_t g_pause_requests = 0;
+volatile std::sig_atomic_t g_usr1_requests = 0;
 extern "C" void on_signal(int) { g_interrupted = 1; }
-extern "C" void on_pause(int) { g_pause_requests = g_pause_requests + 1; }
+extern "C" void on_usr1(int) { g_usr1_requests = g_usr1_requests + 1; }
 }  // namespace
 
 bool interrupted() { return g_interrupted != 0; }
 
-int take_pause_requests() {
-  const int n = g_pause_requests;
-  g_pause_requests = 0;
+int take_usr1_requests() {
+  const int n = g_usr1_requests;
+  g_usr1_requests = 0;
   return n;
 }
 
@@ -26,7 +26,7 @@ void install_signal_handlers() {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   struct sigaction pause {};
-  pause.sa_handler = on_pause;
+  pause.sa_handler = on_usr1;
   sigemptyset(&pause.sa_mask);
   sigaction(SIGUSR1, &pause, nullptr);
 }

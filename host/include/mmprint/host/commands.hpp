@@ -45,8 +45,9 @@ std::optional<Config> command_config(const std::string& file);
 
 // Set by SIGINT/SIGTERM; long commands poll it and stop cleanly.
 bool interrupted();
-// SIGUSR1s since the last call: each toggles a print's pause.
-int take_pause_requests();
+// SIGUSR1s since the last call: each toggles a print's pause; in `mmprint sim`, each resets the
+// simulated bridge (its reset button).
+int take_usr1_requests();
 void install_signal_handlers();
 
 }  // namespace mmprint::host

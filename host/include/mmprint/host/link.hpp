@@ -2,20 +2,34 @@
 // dry-run's bytes streamed to a bridge.
 #pragma once
 
+#include <memory>
 #include <string>
 
+#include "mmprint/core/config.hpp"
 #include "mmprint/drivers/bridge_link.hpp"
 
+namespace mmprint::sim {
+class SimulatedBridge;
+}
+
 namespace mmprint::host {
+
+// The simulator's bridge: the bridge's logic compiled in (`firmware` empty), or the firmware
+// image `firmware` (an AVR ELF) in an emulated AVR. Throws DeviceError naming the image when
+// it cannot run it (or when mmprint was built without simavr).
+std::unique_ptr<sim::SimulatedBridge> make_sim_bridge(const Config& config,
+                                                      const std::string& firmware);
 
 struct SimOptions {
   std::string pty_link;  // --pty-link PATH: where the pseudo-terminal's slave is linked
   std::string config;
   std::string truth_log;  // --truth-log T.csv: the true state at the control rate
   double seconds = 0;     // --seconds: stop after this much simulated time (0: when stopped)
+  std::string firmware;   // --firmware ELF: the bridge is this image in an emulated AVR
   bool quiet = false;
 };
-// Serves the protocol on the pseudo-terminal in real time until SIGINT/SIGTERM (or --seconds).
+// Serves the protocol on the pseudo-terminal in real time until SIGINT/SIGTERM (or --seconds);
+// SIGUSR1 resets the bridge.
 int run_sim(const SimOptions& options);
 
 struct ReplayOptions {

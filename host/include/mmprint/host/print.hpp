@@ -22,6 +22,7 @@ struct PrintOptions {
   std::string log;        // --log L.csv: what the host measured and commanded
   std::string config;
   std::string method = "mmprint";  // --method: mmprint or thesis (as published)
+  std::string firmware;            // --firmware ELF: with --sim, the bridge's own image
   bool quiet = false;
 };
 int run_print(const PrintOptions& options);
@@ -33,6 +34,9 @@ struct PrintRun {
   // The simulator behind a pseudo-terminal and the host on the real serial stack (true), or
   // the simulator called in process behind the same Device seam (false).
   bool serial_stack = false;
+  // With serial_stack: the bridge is this firmware image in an emulated AVR (empty: the
+  // bridge's logic compiled in).
+  std::string firmware;
   // The terminal's keys (if standard input is one): p or space pauses and resumes, x stops
   // every motor at once. SIGUSR1 pauses and resumes in any case.
   bool keys = false;
