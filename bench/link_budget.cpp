@@ -4,7 +4,10 @@
 // line's utilisation at 115200 baud 8N1 (11 520 bytes/s each way) and the round trip — from
 // the command queued to its `encoders` answer back in the host — as percentiles.
 //
-//   build/bench/link_budget [SECONDS per rate, default 5]
+//   build/bench/link_budget [SECONDS per rate, default 5] [--firmware ELF]
+// With --firmware, the bridge is the firmware's own image in the emulated AVR (its I2C bus at
+// 100 kHz to the emulated MD25s): the round trip then includes the bus, and the firmware's
+// load and turnaround are printed too.
 // Target: ≤ 50 % of the line used each way at both rates. Exit 1 when it is missed.
 //
 // The simulated bridge runs its loop every millisecond, as the firmware does, and is given no
@@ -16,6 +19,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -24,7 +29,7 @@
 #include "mmprint/drivers/bridge_link.hpp"
 #include "mmprint/drivers/serial_link.hpp"
 #include "mmprint/host/link.hpp"
-#include "mmprint/sim/bridge_sim.hpp"
+#include "mmprint/sim/simulated_bridge.hpp"
 #include "mmprint/sim/pty.hpp"
 
 namespace {
@@ -38,6 +43,7 @@ struct Figures {
   double out_use = 0, in_use = 0;              // [1] of 11 520 bytes/s
   std::vector<double> rtt;                     // [ms]
   std::uint64_t resent = 0, missing = 0;
+  std::string bridge;  // the simulated bridge's own account
 };
 
 double percentile(std::vector<double> v, double p) {
@@ -47,11 +53,12 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(i, v.size() - 1)];
 }
 
-Figures run(double rate, double seconds) {
+Figures run(double rate, double seconds, const std::string& firmware) {
   Config config = default_config();
   config.sim.link.latency = 0;
   sim::Pty pty("");
-  sim::BridgeSim bridge(config);
+  const std::unique_ptr<sim::SimulatedBridge> made = host::make_sim_bridge(config, firmware);
+  sim::SimulatedBridge& bridge = *made;
   std::atomic<bool> stop{false};
   // The bridge: its millisecond loop, in real time, on its own thread.
   std::thread device([&] {
@@ -114,20 +121,29 @@ Figures run(double rate, double seconds) {
   }
   stop = true;
   device.join();
+  f.bridge = bridge.summary();
   return f;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double seconds = argc > 1 ? std::atof(argv[1]) : 5.0;
+  double seconds = 5.0;
+  std::string firmware;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--firmware" && i + 1 < argc)
+      firmware = argv[++i];
+    else
+      seconds = std::atof(argv[i]);
+  }
   try {
     std::vector<Figures> all;
-    for (const double rate : {100.0, 200.0}) all.push_back(run(rate, seconds));
+    for (const double rate : {100.0, 200.0}) all.push_back(run(rate, seconds, firmware));
     fmt::print(
         "link budget over a pseudo-terminal, 115200 baud 8N1 (11 520 bytes/s each way), "
-        "{:.0f} s per rate\n",
-        seconds);
+        "{:.0f} s per rate; the bridge: {}\n",
+        seconds, firmware.empty() ? "its logic in process" : firmware + " in an emulated AVR");
     fmt::print("{:>6} {:>16} {:>16} {:>9} {:>9} {:>28} {:>7}\n", "rate", "host→bridge",
                "bridge→host", "use out", "use in", "round trip p50/p95/p99/max", "late");
     bool ok = true;
@@ -140,6 +156,8 @@ int main(int argc, char** argv) {
           percentile(f.rtt, 1.0), f.missing);
       ok = ok && f.out_use <= 0.5 && f.in_use <= 0.5;
     }
+    if (!firmware.empty())
+      for (const Figures& f : all) fmt::print("{:>4.0f}Hz: {}\n", f.rate, f.bridge);
     fmt::print("target (≤ 50 % of the line each way at 100 and 200 Hz): {}\n",
                ok ? "met" : "MISSED");
     return ok ? 0 : 1;
