@@ -150,3 +150,20 @@ add_test(NAME link_faults
                  $<TARGET_FILE:link_relay> ${CMAKE_CURRENT_SOURCE_DIR}/parts/link_moves.yaml
                  ${CMAKE_CURRENT_BINARY_DIR}/link_faults)
 set_tests_properties(link_faults PROPERTIES TIMEOUT 180)
+
+# The firmware's own image in the emulated AVR (simavr), against the host's link.
+if(MMPRINT_HAVE_SIMAVR AND TARGET firmware)
+  mmprint_test(test_firmware_bridge test_firmware_bridge.cpp)
+  target_link_libraries(test_firmware_bridge PRIVATE mmprint::avr mmprint::drivers)
+  target_compile_definitions(test_firmware_bridge PRIVATE
+                             MMPRINT_FIRMWARE_ELF="${MMPRINT_FIRMWARE_DIR}/bridge_atmega328p.elf")
+  add_dependencies(test_firmware_bridge firmware)
+endif()
+if(MMPRINT_HAVE_SIMAVR AND TARGET firmware)
+  add_test(NAME link_firmware
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_firmware.sh $<TARGET_FILE:mmprint>
+                   ${MMPRINT_FIRMWARE_DIR}/bridge_atmega328p.elf
+                   ${CMAKE_CURRENT_SOURCE_DIR}/parts/link_moves.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/link_firmware)
+  set_tests_properties(link_firmware PROPERTIES TIMEOUT 180)
+endif()
