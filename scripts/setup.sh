@@ -17,6 +17,7 @@ packages=(
   clang-14 libfuzzer-14-dev libclang-rt-14-dev  # fuzzing (libFuzzer) and sanitizers
   python3 python3-yaml               # the contract checker of ../shared/checks
   gcc-avr avr-libc binutils-avr      # the bridge firmware, and the protocol codec it shares
+  libsimavr-dev libelf-dev           # the firmware's image in an emulated AVR (sim --firmware)
 )
 
 missing=()
