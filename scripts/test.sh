@@ -41,7 +41,7 @@ if cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMMPRINT
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMMPRINT_BUILD_BENCH=OFF >/dev/null &&
    cmake --build build-asan; then
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest_run build-asan sanitizers
+    LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp ctest_run build-asan sanitizers
 else
   echo "test: the sanitizer build failed" >&2
   failed=$((failed + 1))

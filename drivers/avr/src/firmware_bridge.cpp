@@ -104,6 +104,14 @@ struct FirmwareBridge::Impl {
       avr_terminate(avr);
       std::free(avr);
     }
+    // What elf_read_firmware allocated is the caller's. (simavr 1.6 never frees its IRQs'
+    // names and hooks: scripts/lsan.supp names those three functions for the leak check.)
+    std::free(firmware.flash);
+    std::free(firmware.eeprom);
+    std::free(firmware.fuse);
+    std::free(firmware.lockbits);
+    for (std::uint32_t i = 0; i < firmware.symbolcount; ++i) std::free(firmware.symbol[i]);
+    std::free(firmware.symbol);
   }
 
   void load() {
@@ -135,14 +143,15 @@ struct FirmwareBridge::Impl {
     for (avr_io_t* io = avr->io_port; io; io = io->next)
       if (std::strcmp(io->kind, "uart") == 0 && reinterpret_cast<avr_uart_t*>(io)->name == '0')
         uart = reinterpret_cast<avr_uart_t*>(io);
-    if (uart) avr_register_io_write(avr, uart->ubrrl.reg, &Impl::divisor_written, this);
     uart_in = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
-    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT),
-                            &Impl::uart_output, this);
+    avr_irq_t* uart_out = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT);
+    if (!uart || !uart_in || !uart_out)
+      throw DeviceError(elf, fmt::format("the emulated {} has no UART0", figures.mcu));
+    avr_irq_register_notify(uart_out, &Impl::uart_output, this);
     // The TWI is ours (see twcr()): the firmware's writes of TWCR come here.
     avr->io[AVR_DATA_TO_IO(kTwcr)].w.c = &Impl::write_twcr;
     avr->io[AVR_DATA_TO_IO(kTwcr)].w.param = this;
-    if (!uart_in) throw DeviceError(elf, fmt::format("the emulated {} has no UART0", figures.mcu));
+    avr_register_io_write(avr, uart->ubrrl.reg, &Impl::divisor_written, this);
     figures.turnaround_us.assign(kTurnaroundBins, 0);
   }
 

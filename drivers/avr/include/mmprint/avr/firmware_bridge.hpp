@@ -39,7 +39,6 @@ struct FirmwareFigures {
   std::uint64_t bus_bytes = 0;        // I2C bytes (addresses included) since the start
   std::uint64_t bus_transfers = 0;    // I2C transfers (START … STOP)
   std::uint64_t resets = 0;           // the AVR restarted: reset line or its own watchdog
-  std::uint64_t watchdog_resets = 0;  // … by its hardware watchdog
   // The turnaround of each answered set_beta [µs]: a histogram, 1 µs wide bins (the last
   // bin holds everything longer).
   std::vector<std::uint32_t> turnaround_us;
