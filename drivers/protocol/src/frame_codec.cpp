@@ -10,8 +10,8 @@ namespace {
 constexpr uint8_t kMaxEncoded = kMaxFrame - 1;  // COBS bytes before the 0x00
 
 bool known_kind(uint8_t ctrl) {
-  const uint8_t kind = ctrl >> 4;
-  return (ctrl & 0x0F) == 0 && kind >= static_cast<uint8_t>(FrameKind::data) &&
+  const uint8_t kind = ctrl >> 5;
+  return kind >= static_cast<uint8_t>(FrameKind::data) &&
          kind <= static_cast<uint8_t>(FrameKind::reset);
 }
 
@@ -20,7 +20,7 @@ bool known_kind(uint8_t ctrl) {
 size_t encode_frame(const Frame& f, uint8_t* out) {
   if (f.length > kMaxPayload) return 0;
   uint8_t raw[kFrameRaw + kMaxPayload];
-  raw[0] = static_cast<uint8_t>(static_cast<uint8_t>(f.kind) << 4);
+  raw[0] = static_cast<uint8_t>((static_cast<uint8_t>(f.kind) << 5) | f.length);
   raw[1] = f.kind == FrameKind::data ? f.seq : 0;
   raw[2] = f.ack;
   for (uint8_t i = 0; i < f.length; ++i) raw[kFrameHeader + i] = f.payload[i];
@@ -81,7 +81,10 @@ bool FrameDecoder::finish() {
     for (uint8_t k = 1; k < code; ++k) raw[o++] = buffer_[i++];
     if (code != 0xFF && i < used_) raw[o++] = 0;
   }
-  if (o < kFrameRaw || o - kFrameRaw > kMaxPayload || !known_kind(raw[0])) {
+  // The length in ctrl must be the length that came: a CRC alone does not see a lost 0x00 at
+  // the end of a frame whose CRC register stood at 0 there (a zero register stays zero).
+  if (o < kFrameRaw || o - kFrameRaw > kMaxPayload || !known_kind(raw[0]) ||
+      (raw[0] & 0x1F) != o - kFrameRaw) {
     ++counters_.malformed;
     return false;
   }
@@ -90,7 +93,7 @@ bool FrameDecoder::finish() {
     ++counters_.bad_crc;
     return false;
   }
-  const FrameKind kind = static_cast<FrameKind>(raw[0] >> 4);
+  const FrameKind kind = static_cast<FrameKind>(raw[0] >> 5);
   const uint8_t length = static_cast<uint8_t>(o - kFrameRaw);
   // Only data and datagrams carry a payload; only data a sequence number.
   if ((kind != FrameKind::data && kind != FrameKind::datagram && length != 0) ||

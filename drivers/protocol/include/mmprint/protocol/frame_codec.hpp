@@ -1,10 +1,11 @@
 // The link's frames: what goes over the serial line between host and bridge, both ways
 // (docs/protocol.md draws them byte by byte).
 //
-//   frame on the wire:  COBS( ctrl | seq | ack | payload (0..32) | crc_hi | crc_lo )  0x00
+//   frame on the wire:  COBS( ctrl | seq | ack | payload (0..31) | crc_hi | crc_lo )  0x00
 //
-// - ctrl: the frame's kind (data, datagram, ack, nak, reset) in the high nibble; the low
-//   nibble is 0 (reserved).
+// - ctrl: the frame's kind (data, datagram, ack, nak, reset) in the high 3 bits, the payload's
+//   length (0 … 31) in the low 5: a frame that lost or gained a byte is refused even where
+//   its CRC happens to hold (a lost trailing 0x00 after a CRC register at 0).
 // - seq: a data frame's sequence number (mod 256); 0 in the other kinds.
 // - ack: the next data sequence number the sender expects from its peer (cumulative: every
 //   data frame before it has arrived). Every frame carries it.
@@ -31,7 +32,7 @@ enum class FrameKind : uint8_t {
   reset = 5,     // the sender starts its sequence numbers over (after a connect or a reset)
 };
 
-constexpr uint8_t kMaxPayload = 32;                // [bytes]
+constexpr uint8_t kMaxPayload = 31;                // [bytes] (5 bits of ctrl)
 constexpr uint8_t kFrameHeader = 3;                // ctrl, seq, ack
 constexpr uint8_t kFrameRaw = kFrameHeader + 2;    // … and the CRC: a frame with no payload
 constexpr uint8_t kFrameOverhead = kFrameRaw + 2;  // … and COBS' byte and the 0x00
@@ -56,7 +57,7 @@ class FrameDecoder {
   struct Counters {
     uint32_t frames = 0;     // good frames
     uint32_t bad_crc = 0;    // CRC mismatch: bit errors or lost bytes
-    uint32_t malformed = 0;  // COBS broken, too short, unknown kind, a reserved bit set
+    uint32_t malformed = 0;  // COBS broken, too short, unknown kind, the wrong length
     uint32_t overlong = 0;   // more bytes than any frame before a 0x00
   };
 
