@@ -216,14 +216,61 @@ TEST(FrameCodec, ControlFramesCarryNoPayloadOrSequence) {
     out.push_back(0);
     return out;
   };
+  // ctrl = kind << 5 | length: an ack with a payload, a datagram with a sequence number, kind
+  // 7, a data frame whose ctrl says 2 bytes but carries 1.
   for (const auto& raw : std::vector<std::vector<std::uint8_t>>{
-           {0x30, 0, 1, 0x42}, {0x20, 7, 1, 0x90}, {0x70, 0, 0}, {0x11, 1, 0, 0x10}}) {
+           {0x61, 0, 1, 0x42}, {0x41, 7, 1, 0x90}, {0xE0, 0, 0}, {0x22, 1, 0, 0x10}}) {
     FrameDecoder d;
     EXPECT_TRUE(feed(d, raw_frame(raw)).empty());
     EXPECT_EQ(d.counters().malformed, 1u);
   }
   FrameDecoder d;  // the same construction accepts a proper one
-  EXPECT_EQ(feed(d, raw_frame({0x10, 7, 1, 0x15})).size(), 1u);
+  EXPECT_EQ(feed(d, raw_frame({0x21, 7, 1, 0x15})).size(), 1u);
+}
+
+TEST(FrameCodec, ALostTrailingZeroIsRefusedWhereTheCrcCannotSeeIt) {
+  // A frame whose CRC register stands at 0 after its last payload byte: the CRC is 0x0000,
+  // and a CRC register at 0 stays 0 through more zeros — so with the set_beta's two zero
+  // bytes at the end (extruder 0), losing one of them keeps the CRC right. Only the length in
+  // ctrl refuses it. (Found by the faulty-line test: a command refused as malformed.)
+  std::vector<std::uint8_t> raw;
+  bool found = false;
+  for (int v = 0; v < 65536 && !found; ++v) {
+    raw = {static_cast<std::uint8_t>(static_cast<int>(FrameKind::data) << 5 | 8), 1, 0,
+           0x10, static_cast<std::uint8_t>(v & 0xFF), static_cast<std::uint8_t>(v >> 8),
+           129, 130, 131, 0, 0};
+    found = crc16(raw.data(), raw.size()) == 0;
+  }
+  ASSERT_TRUE(found) << "no such frame among 65 536";
+  const auto wire = [](std::vector<std::uint8_t> r) {  // COBS, then the 0x00
+    std::vector<std::uint8_t> out(1);
+    std::size_t code_at = 0;
+    std::uint8_t code = 1;
+    for (const std::uint8_t b : r) {
+      if (b == 0) {
+        out[code_at] = code;
+        code_at = out.size();
+        out.push_back(0);
+        code = 1;
+      } else {
+        out.push_back(b);
+        ++code;
+      }
+    }
+    out[code_at] = code;
+    out.push_back(0);
+    return out;
+  };
+  std::vector<std::uint8_t> whole = raw;
+  whole.push_back(0);  // the CRC, 0x0000
+  whole.push_back(0);
+  FrameDecoder d;
+  ASSERT_EQ(feed(d, wire(whole)).size(), 1u);
+  std::vector<std::uint8_t> short_one = whole;
+  short_one.erase(short_one.begin() + 10);  // the last payload zero lost
+  ASSERT_EQ(crc16(short_one.data(), short_one.size() - 2), 0) << "the CRC alone would pass it";
+  EXPECT_TRUE(feed(d, wire(short_one)).empty());
+  EXPECT_EQ(d.counters().malformed, 1u);
 }
 
 TEST(FrameCodec, SequenceArithmeticWraps) {
@@ -247,11 +294,26 @@ TEST(Messages, RoundTripWithTheirSizes) {
   SetBeta b;
   const std::uint8_t beta[5] = {0, 127, 128, 129, 255};
   std::memcpy(b.beta, beta, 5);
+  b.extruder = -1234;
   auto w = bytes_of(b);
-  EXPECT_EQ(w.size(), 6u);
+  EXPECT_EQ(w.size(), 8u);
   SetBeta b2;
   ASSERT_TRUE(decode(w.data(), w.size(), b2));
   EXPECT_EQ(std::memcmp(b2.beta, beta, 5), 0);
+  EXPECT_EQ(b2.extruder, -1234);
+  // The five bytes alone (a host without a print head): the extruder stands.
+  SetBeta b3;
+  b3.extruder = 77;
+  ASSERT_TRUE(decode(w.data(), 6, b3));
+  EXPECT_EQ(b3.extruder, 0);
+  EXPECT_FALSE(decode(w.data(), 7, b3));
+  // A rate beyond the bridge's tick is refused.
+  b.extruder = kMaxExtruderRate;
+  w = bytes_of(b);
+  EXPECT_TRUE(decode(w.data(), w.size(), b2));
+  w[6] = static_cast<std::uint8_t>((kMaxExtruderRate + 1) & 0xFF);
+  w[7] = static_cast<std::uint8_t>((kMaxExtruderRate + 1) >> 8);
+  EXPECT_FALSE(decode(w.data(), w.size(), b2));
 
   Encoders e;
   e.time_ms = 65535;
@@ -361,7 +423,8 @@ TEST(Messages, WrongSizeIdOrValueIsRefused) {
 
 TEST(FrameCodec, DecodesFramesWrittenByAnIndependentEncoder) {
   // fuzz/corpus/frame/*.bin were written by a separate Python implementation of
-  // docs/protocol.md (COBS, CRC-16/CCITT-FALSE): the two readings of the document agree.
+  // docs/protocol.md (fuzz/make_frame_corpus.py: COBS, ctrl's kind and length,
+  // CRC-16/CCITT-FALSE): the two readings of the document agree.
   const auto read = [](const char* name) {
     const std::string path = std::string(MMPRINT_SOURCE_DIR) + "/fuzz/corpus/frame/" + name;
     FILE* f = std::fopen(path.c_str(), "rb");
@@ -374,10 +437,11 @@ TEST(FrameCodec, DecodesFramesWrittenByAnIndependentEncoder) {
   FrameDecoder d;
   std::vector<Frame> got = feed(d, read("set_beta.bin"));
   ASSERT_EQ(got.size(), 1u);
-  EXPECT_TRUE(same(got[0], data_frame(1, 0, {0x10, 128, 128, 0, 255, 129})));
+  EXPECT_TRUE(same(got[0], data_frame(1, 0, {0x10, 128, 128, 0, 255, 129, 0xA3, 0x03})));
   SetBeta b;
   ASSERT_TRUE(decode(got[0].payload, got[0].length, b));
   EXPECT_EQ(b.beta[3], 255);
+  EXPECT_EQ(b.extruder, 931);
   got = feed(d, read("acks.bin"));
   ASSERT_EQ(got.size(), 3u);
   EXPECT_EQ(got[0].kind, FrameKind::ack);

@@ -18,8 +18,8 @@ constexpr uint8_t kResetEncoders = 0x20, kRegulationOff = 0x30, kRegulationOn = 
 
 }  // namespace
 
-BridgeCore::BridgeCore(Md25Bus& bus, const BridgeSetup& setup)
-    : bus_(bus), setup_(setup), session_(), decoder_(), watchdog_ms_(setup.watchdog_ms) {
+BridgeCore::BridgeCore(Md25Bus& bus, const BridgeSetup& setup, Extruder* extruder)
+    : bus_(bus), extruder_(extruder), setup_(setup), session_(), decoder_(), watchdog_ms_(setup.watchdog_ms) {
   for (uint8_t i = 0; i < kReplies; ++i) reply_length_[i] = 0;
   for (uint8_t i = 0; i < kMaxPayload; ++i) telemetry_[i] = 0;
 }
@@ -45,6 +45,7 @@ void BridgeCore::start(uint32_t now_ms, uint16_t reset_flags) {
 }
 
 void BridgeCore::stop_all() {
+  if (extruder_) extruder_->set_rate(0);
   // Mode 0 (offset binary) stops at 128, mode 1 (signed) at 0: the mode register says which.
   for (uint8_t b = 0; b < kBoards; ++b) {
     uint8_t mode = 0;
@@ -82,6 +83,7 @@ void BridgeCore::apply(const SetBeta& m, uint32_t now_ms) {
                 screws[2] = {m.beta[3], m.beta[4]};
   bool ok = true;
   uint8_t failed = 0;
+  if (extruder_) extruder_->set_rate(m.extruder);  // first: it needs no bus
   if (!bus_.write(0, 0, wheels, 2)) ok = false, failed = 0;
   if (!bus_.write(1, 0, rot, 1)) ok = false, failed = 1;
   if (!bus_.write(2, 0, screws, 2)) ok = false, failed = 2;

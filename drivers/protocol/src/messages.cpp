@@ -42,7 +42,8 @@ struct Reader {
 }  // namespace
 
 // Sizes, id included.
-constexpr size_t kHelloSize = 2, kIdentifySize = 8, kSetBetaSize = 1 + kBridgeMotors,
+constexpr size_t kHelloSize = 2, kIdentifySize = 8, kSetBetaSize = 1 + kBridgeMotors + 2,
+                 kSetBetaMotorsOnly = 1 + kBridgeMotors,
                  kConfigureSize = 6, kEncodersSize = 5 + 2 * kBridgeMotors,
                  kStatusSize = 1 + kBoards + kBridgeMotors + 8, kErrorSize = 4;
 
@@ -79,12 +80,17 @@ bool decode(const uint8_t* p, size_t n, Identify& m) {
 size_t encode(const SetBeta& m, uint8_t* out) {
   Writer w(out, MessageId::set_beta);
   for (int i = 0; i < kBridgeMotors; ++i) w.u8(m.beta[i]);
+  w.u16(static_cast<uint16_t>(m.extruder));
   return w.n;
 }
 bool decode(const uint8_t* p, size_t n, SetBeta& m) {
-  Reader r(p, n, MessageId::set_beta, kSetBetaSize);
+  // The five bytes alone (a host without a print head) or with the extruder's rate.
+  Reader r(p, n, MessageId::set_beta, n == kSetBetaMotorsOnly ? kSetBetaMotorsOnly : kSetBetaSize);
   if (!r.ok) return false;
   for (int i = 0; i < kBridgeMotors; ++i) m.beta[i] = r.u8();
+  const int16_t e = n == kSetBetaSize ? static_cast<int16_t>(r.u16()) : 0;
+  if (e < -kMaxExtruderRate || e > kMaxExtruderRate) return false;
+  m.extruder = e;
   return true;
 }
 

@@ -10,7 +10,8 @@
 //   4 horizontal       2       1            6                  12
 //
 // Safety: when no good frame has arrived for the configured watchdog time (200 ms by
-// default), every motor is set to stop (β = 128) and kept there until a command comes; an
+// default), every motor and the extruder are set to stop (β = 128) and kept there until a
+// command comes; an
 // emergency stop latches until the next `configure`. Each MD25's own 2-s timeout stays on
 // as the last line of defence (the bridge itself hung).
 //
@@ -39,6 +40,17 @@ class Md25Bus {
   ~Md25Bus() = default;
 };
 
+// The print head's extruder: a stepper on the bridge's own pins (the firmware: STEP and DIR),
+// the simulator's model of it.
+class Extruder {
+ public:
+  // Steps at this rate [steps/s, the sign the direction] until told otherwise; 0 stops.
+  virtual void set_rate(int16_t steps_per_s) = 0;
+
+ protected:
+  ~Extruder() = default;
+};
+
 struct BridgeSetup {
   uint8_t firmware[3] = {0, 0, 0};  // major, minor, patch
   uint16_t watchdog_ms = 200;       // [ms] until `configure` sets another
@@ -54,7 +66,8 @@ struct BridgeStats {
 
 class BridgeCore {
  public:
-  BridgeCore(Md25Bus& bus, const BridgeSetup& setup);
+  // `extruder` may be null: a bridge without a print head ignores the extruder's rate.
+  BridgeCore(Md25Bus& bus, const BridgeSetup& setup, Extruder* extruder = nullptr);
 
   // At power-on: finds the boards, stops every motor, and announces itself to the host with a
   // reset frame. `reset_flags`: kResetPowerOn and/or kResetWatchdog.
@@ -83,6 +96,7 @@ class BridgeCore {
   void probe();
 
   Md25Bus& bus_;
+  Extruder* extruder_;
   BridgeSetup setup_;
   Session session_;
   FrameDecoder decoder_;

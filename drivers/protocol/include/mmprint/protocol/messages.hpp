@@ -16,20 +16,21 @@
 namespace mmprint {
 namespace protocol {
 
-constexpr uint8_t kProtocolVersion = 1;
+constexpr uint8_t kProtocolVersion = 2;
 constexpr uint8_t kBridgeMotors = 5;  // left wheel, right wheel, revolute, vertical, horizontal
 constexpr uint8_t kBoards = 3;        // MD25: wheels; revolute; the two leadscrews
 
 enum class MessageId : uint8_t {
   // host → bridge
   hello = 0x01,           // start of a session: the host's protocol version
-  set_beta = 0x10,        // the five speed bytes; answered by `encoders`
+  set_beta = 0x10,        // the five speed bytes and the extruder's rate; answered by `encoders`
   reset_encoders = 0x11,  // all encoder counters to 0
   configure = 0x12,       // MD25 mode, acceleration, regulation, timeout; the bridge's watchdog
   get_status = 0x13,      // answered by `status`
   emergency_stop = 0x14,  // all motors to 128 and latched until the next `configure`
   heartbeat = 0x15,       // nothing to do: keeps the watchdog fed while the host waits
-  // 0x20 … 0x2F are kept for the print head (extruder speed, heater targets).
+  // 0x20 … 0x2F are kept for the print head (heater targets, fans); its extruder's rate rides
+  // in set_beta, so that motion and extrusion change in the same instant.
   // bridge → host
   identify = 0x81,  // answer to `hello`
   encoders = 0x90,  // the counters after a `set_beta` was applied
@@ -51,8 +52,13 @@ struct Identify {
   uint16_t watchdog_ms = 0;         // [ms] the bridge's link watchdog
 };
 
+// The print head's extruder: a stepper driver's STEP and DIR on the bridge, stepped at the
+// commanded rate (evenly spread over the bridge's 20-kHz tick).
+constexpr int16_t kMaxExtruderRate = 20000;  // [steps/s] in either direction
+
 struct SetBeta {
   uint8_t beta[kBridgeMotors] = {128, 128, 128, 128, 128};  // MD25 mode 0/1 bytes
+  int16_t extruder = 0;  // [steps/s] the extruder's rate until the next command; > 0 pushes
 };
 
 struct ResetEncoders {};
