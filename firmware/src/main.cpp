@@ -11,6 +11,10 @@
 //   WDT     the AVR's watchdog at 250 ms, reset every loop: a hung loop restarts the bridge,
 //           which then stops every motor and tells the host why (status flag).
 //   Sleep   idle mode whenever the loop has nothing to do: an interrupt wakes it.
+//   Timer1  the print head's extruder, a stepper driver on STEP = PB1, DIR = PB0 (Uno D9/D8,
+//           Mega D52/D53): a 20-kHz tick while it turns; each tick adds the rate to an
+//           accumulator and steps (a 2-µs pulse) when it passes 20 000 — the commanded
+//           steps/s spread evenly, exact on average. DIR high pulls filament back.
 //
 // The link watchdog — every motor to stop when no good frame came for 200 ms — is BridgeCore's.
 #include <avr/interrupt.h>
@@ -39,7 +43,7 @@ namespace {
 
 using namespace mmprint::protocol;
 
-constexpr uint8_t kFirmwareVersion[3] = {0, 6, 0};
+constexpr uint8_t kFirmwareVersion[3] = {0, 7, 0};
 constexpr uint8_t kMd25Address[kBoards] = {0x58, 0x59, 0x5A};  // 7-bit (0xB0, 0xB2, 0xB4)
 
 // --- the millisecond clock
@@ -149,7 +153,47 @@ void timer_init() {
 
 TwiBus g_bus;
 
+// --- the extruder's stepper
+constexpr uint16_t kStepTick = 20000;  // [Hz] Timer1's tick: 16 MHz / 8 / 100
+volatile uint16_t g_step_rate = 0;     // [steps/s] ≤ kStepTick
+volatile uint16_t g_step_accumulator = 0;
+
+void stepper_init() {
+  DDRB |= _BV(PB0) | _BV(PB1);
+  PORTB &= static_cast<uint8_t>(~(_BV(PB0) | _BV(PB1)));
+  TCCR1A = 0;
+  TCCR1B = _BV(WGM12) | _BV(CS11);  // CTC, /8: 2 MHz
+  OCR1A = 99;                       // 20 kHz
+}
+
+class StepperExtruder : public Extruder {
+ public:
+  void set_rate(int16_t steps_per_s) override {
+    const uint16_t rate = static_cast<uint16_t>(steps_per_s < 0 ? -steps_per_s : steps_per_s);
+    if (steps_per_s < 0) PORTB |= _BV(PB0);  // the direction before any step in it
+    if (steps_per_s > 0) PORTB &= static_cast<uint8_t>(~_BV(PB0));
+    const uint8_t sreg = SREG;
+    cli();
+    g_step_rate = rate > kStepTick ? kStepTick : rate;
+    SREG = sreg;
+    TIMSK1 = rate ? _BV(OCIE1A) : 0;  // no tick while it stands
+  }
+};
+
+StepperExtruder g_extruder;
+
 }  // namespace
+
+ISR(TIMER1_COMPA_vect) {
+  uint16_t a = static_cast<uint16_t>(g_step_accumulator + g_step_rate);
+  if (a >= kStepTick) {
+    a = static_cast<uint16_t>(a - kStepTick);
+    PORTB |= _BV(PB1);
+    __builtin_avr_delay_cycles(32);  // 2 µs high: A4988 ≥ 1 µs, DRV8825 ≥ 1.9 µs
+    PORTB &= static_cast<uint8_t>(~_BV(PB1));
+  }
+  g_step_accumulator = a;
+}
 
 ISR(TIMER0_COMPA_vect) { g_ms = g_ms + 1; }
 
@@ -191,26 +235,43 @@ int main() {
 
   uart_init();
   twi_init();
-  set_sleep_mode(SLEEP_MODE_IDLE);  // the UART, the TWI and Timer0 keep running
+  stepper_init();
+  set_sleep_mode(SLEEP_MODE_IDLE);  // the UART, the TWI and the timers keep running
   timer_init();
   sei();
 
   BridgeSetup setup;
   for (uint8_t i = 0; i < 3; ++i) setup.firmware[i] = kFirmwareVersion[i];
-  static BridgeCore core(g_bus, setup);
+  static BridgeCore core(g_bus, setup, &g_extruder);
   core.start(millis(), reset_flags);
   wdt_enable(WDTO_250MS);
 
   uint8_t frame[kMaxFrame];
+  uint32_t last = 0;
+  bool blocked = true;  // a frame may be waiting for room in the UART's ring
   for (;;) {
     wdt_reset();
     const uint32_t now = millis();
-    for (uint8_t b; rx_pop(b);) core.receive(b, now);
-    core.tick(now);
-    while (tx_room() >= kMaxFrame) {
-      const uint8_t n = core.transmit(frame, now);
-      if (n == 0) break;
-      tx_push(frame, n);
+    bool arrived = false;
+    for (uint8_t b; rx_pop(b);) {
+      core.receive(b, now);
+      arrived = true;
+    }
+    // The extruder's tick wakes the loop 20 000 times a second: it works only when a byte
+    // came, the millisecond changed, or a frame waits for room.
+    if (arrived || now != last || blocked) {
+      last = now;
+      core.tick(now);
+      blocked = false;
+      for (;;) {
+        if (tx_room() < kMaxFrame) {
+          blocked = true;
+          break;
+        }
+        const uint8_t n = core.transmit(frame, now);
+        if (n == 0) break;
+        tx_push(frame, n);
+      }
     }
     // Nothing came: sleep until the next interrupt — a byte in, room in the UART, or the
     // millisecond tick — so that the loop's load shows as the time it is awake. Interrupts
