@@ -1,5 +1,6 @@
 #include "mmprint/avr/firmware_bridge.hpp"
 
+#include <avr_ioport.h>
 #include <avr_uart.h>
 #include <fmt/format.h>
 #include <sim_avr.h>
@@ -152,6 +153,11 @@ struct FirmwareBridge::Impl {
     avr->io[AVR_DATA_TO_IO(kTwcr)].w.c = &Impl::write_twcr;
     avr->io[AVR_DATA_TO_IO(kTwcr)].w.param = this;
     avr_register_io_write(avr, uart->ubrrl.reg, &Impl::divisor_written, this);
+    // The extruder's stepper driver: its STEP (PB1) and DIR (PB0) inputs.
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('B'), 1), &Impl::step_pin,
+                            this);
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('B'), 0), &Impl::dir_pin,
+                            this);
     figures.turnaround_us.assign(kTurnaroundBins, 0);
   }
 
@@ -167,6 +173,15 @@ struct FirmwareBridge::Impl {
     const unsigned divisor = avr_regbit_get(avr, u->ubrrl) | (avr_regbit_get(avr, u->ubrrh) << 8);
     const bool u2x = avr_regbit_get(avr, u->u2x);
     u->cycles_per_byte = 10ull * (u2x ? 8 : 16) * (divisor + 1);
+  }
+
+  // --- the extruder's stepper driver: a step on each rising edge of STEP, DIR high backwards
+  static void step_pin(avr_irq_t*, std::uint32_t value, void* param) {
+    auto* self = static_cast<Impl*>(param);
+    if (value) self->owner.extruder_steps_ += self->backwards ? -1 : 1;
+  }
+  static void dir_pin(avr_irq_t*, std::uint32_t value, void* param) {
+    static_cast<Impl*>(param)->backwards = value != 0;
   }
 
   // --- the line into the UART, one byte per byte time
@@ -370,7 +385,7 @@ struct FirmwareBridge::Impl {
   protocol::FrameDecoder arrivals, departures;  // only to measure
   std::deque<avr_cycle_count_t> commands_in;    // set_beta's last bytes in, not answered yet
   avr_cycle_count_t frame_start = 0;
-  bool in_frame = false, announced = false;
+  bool in_frame = false, announced = false, backwards = false;
   std::uint16_t applied = 0;
 
   enum class TwiState { idle, addressing, transmitting, receiving } twi = TwiState::idle;

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cstdlib>
+
 namespace mmprint::sim {
 
 namespace {
@@ -25,8 +28,22 @@ bool BridgeSim::Bus::read(std::uint8_t board, std::uint8_t reg, std::uint8_t* d,
   return true;
 }
 
+int BridgeSim::Stepper::ms() {
+  int steps = 0;
+  constexpr int kTick = protocol::kMaxExtruderRate;  // [Hz]
+  const int rate = std::min(std::abs(static_cast<int>(rate_)), kTick);
+  for (int tick = 0; tick < kTick / 1000; ++tick) {
+    accumulator_ = static_cast<std::uint16_t>(accumulator_ + rate);
+    if (accumulator_ >= kTick) {
+      accumulator_ = static_cast<std::uint16_t>(accumulator_ - kTick);
+      steps += rate_ < 0 ? -1 : 1;
+    }
+  }
+  return steps;
+}
+
 BridgeSim::BridgeSim(const Config& config) : SimulatedBridge(config), bus_(robot_) {
-  core_.emplace(bus_, setup());
+  core_.emplace(bus_, setup(), &stepper_);
   core_->start(0, protocol::kResetPowerOn);
 }
 
@@ -34,7 +51,7 @@ void BridgeSim::restart() {
   const protocol::BridgeStats& s = core_->stats();
   before_.commands += s.commands;
   before_.watchdog_stops += s.watchdog_stops;
-  core_.emplace(bus_, setup());
+  core_.emplace(bus_, setup(), &stepper_);
   core_->start(now_ms(), protocol::kResetPowerOn);
 }
 
@@ -45,6 +62,7 @@ void BridgeSim::run_ms(const std::vector<std::uint8_t>& in, std::vector<std::uin
   std::uint8_t frame[protocol::kMaxFrame];
   while (const std::uint8_t n = core_->transmit(frame, now))
     out.insert(out.end(), frame, frame + n);
+  extruder_steps_ += stepper_.ms();
 }
 
 std::string BridgeSim::activity() const {

@@ -15,7 +15,7 @@ namespace mmprint::sim {
 class BridgeSim : public SimulatedBridge {
  public:
   // The firmware version the simulated bridge reports.
-  static constexpr std::uint8_t kFirmware[3] = {0, 6, 0};
+  static constexpr std::uint8_t kFirmware[3] = {0, 7, 0};
 
   explicit BridgeSim(const Config& config);
 
@@ -34,10 +34,22 @@ class BridgeSim : public SimulatedBridge {
    private:
     Robot& robot_;
   };
+  // The extruder's stepper as the firmware drives it: a 20-kHz tick adding the rate to an
+  // accumulator, a step each time it passes 20 000.
+  class Stepper : public protocol::Extruder {
+   public:
+    void set_rate(std::int16_t steps_per_s) override { rate_ = steps_per_s; }
+    int ms();  // the steps of one millisecond (signed)
+
+   private:
+    std::int16_t rate_ = 0;
+    std::uint16_t accumulator_ = 0;
+  };
   void run_ms(const std::vector<std::uint8_t>& in, std::vector<std::uint8_t>& out) override;
   void restart() override;
 
   Bus bus_;
+  Stepper stepper_;
   std::optional<protocol::BridgeCore> core_;
   protocol::BridgeStats before_{};  // what the cores before the last reset did
 };

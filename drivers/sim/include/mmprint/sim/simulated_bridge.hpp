@@ -40,6 +40,8 @@ class SimulatedBridge {
   // Data frames received so far (counted on arrival, before the latency delays them).
   std::uint64_t data_frames_in() const { return data_frames_in_; }
   std::uint64_t resets() const { return resets_; }
+  // The steps the print head's extruder has made since the start (> 0 pushes filament).
+  std::int64_t extruder_steps() const { return extruder_steps_; }
 
   // One line on what the bridge has done so far (for a progress line), and the closing one.
   virtual std::string activity() const = 0;
@@ -51,6 +53,7 @@ class SimulatedBridge {
   virtual void run_ms(const std::vector<std::uint8_t>& in, std::vector<std::uint8_t>& out) = 0;
   virtual void restart() = 0;
   Robot robot_;
+  std::int64_t extruder_steps_ = 0;
 
  private:
   std::uint32_t now_ms_ = 0;
