@@ -354,6 +354,10 @@ const std::vector<Field>& schema() {
        "filament speed of G11 (M208 F)", MM_AT(c.gcode.retraction.unretract_speed)},
       {"gcode.retraction.swap_length", 1, false, 0.0, 0.5, false, "m",
        "filament pulled back by G10 S1 (tool swap)", MM_AT(c.gcode.retraction.swap_length)},
+      {"print_head.extruder_steps", 1, false, 1.0, 1e7, false, "1/m",
+       "extruder steps per metre of filament (93 per mm: an MK8-style drive gear at 1/16 "
+       "microstepping; assumed)",
+       MM_AT(c.print_head.extruder_steps)},
       {"motion.max_velocity.xy", 1, false, 0.0, 10.0, true, "m/s",
        "nozzle speed in the horizontal plane; M203 X/Y are capped here; assumed, half the "
        "platform's limit",
@@ -625,6 +629,11 @@ void validate(const Config& c) {
     fail("gcode.retraction.speed", "exceeds motion.max_velocity.e");
   if (c.gcode.retraction.unretract_speed > m.max_velocity_e)
     fail("gcode.retraction.unretract_speed", "exceeds motion.max_velocity.e");
+  if (c.print_head.extruder_steps * m.max_velocity_e > 20000)
+    fail("print_head.extruder_steps",
+         fmt::format("× motion.max_velocity.e ({} m/s) is {:.0f} steps/s: the bridge steps at most "
+                     "20 000 a second",
+                     m.max_velocity_e, c.print_head.extruder_steps * m.max_velocity_e));
   if (c.gcode.retraction.length + c.gcode.retraction.unretract_extra < 0)
     fail("gcode.retraction.unretract_extra", "would pull back more filament than G10 retracts");
 }

@@ -54,6 +54,7 @@ struct Config {
   ControlConfig control;
   PartPlacement part;
   GcodeConfig gcode;
+  PrintHeadConfig print_head;
   SimConfig sim;
   MotionLimits motion = default_motion_limits();
 

@@ -126,6 +126,12 @@ struct SimLinkConfig {
   double latency = 0.004;  // [s] host command to MD25 register (USB, bridge loop, I2C)
 };
 
+// The print head on the bridge: its extruder's stepper (STEP/DIR on the Arduino).
+struct PrintHeadConfig {
+  double extruder_steps = 93000.0;  // [1/m] steps per metre of filament (93 per mm: an MK8-style
+                                    // drive gear at 1/16 microstepping; assumed)
+};
+
 struct SimConfig {
   int seed = 1;   // [1] of every random flaw: a run is deterministic for a given seed
   int ideal = 0;  // [1] 1: no flaw of the robot itself (errors, slip, floor, backlash, drive
