@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
   sim_cmd
       ->add_option("--truth-log", sim.truth_log,
                    "The simulated robot's true state at the control rate: "
-                   "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e (e: 0, the bridge has no extruder yet)")
+                   "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e (e: the print head's steps, in mm)")
       ->type_name("T.csv");
   sim_cmd->add_option("--seconds", sim.seconds, "Stop after this much time [s] (default: run until stopped)")
       ->check(CLI::NonNegativeNumber)

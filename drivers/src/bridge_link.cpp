@@ -116,6 +116,7 @@ void BridgeLink::write(const MotorCommand& command) {
     }
     p::SetBeta m;
     std::copy(command.beta.begin(), command.beta.end(), m.beta);
+    m.extruder = command.extruder;
     std::uint8_t b[p::kMaxPayload];
     queue(b, p::encode(m, b), Priority::normal);
   }

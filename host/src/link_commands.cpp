@@ -74,8 +74,10 @@ int run_sim(const SimOptions& o) {
         const sim::Robot& r = bridge.robot();
         const sim::TrueQ& q = r.q();
         const Eigen::Vector3d p = r.nozzle();
-        // The bridge has no extruder yet (the print head's messages are to come): e stays 0.
-        truth->row({r.time(), q[0], q[1], q[2], q[3], q[4], q[5], p.x(), p.y(), p.z(), 0.0});
+        // e: the steps the print head's stepper made, in mm of filament.
+        const double e = static_cast<double>(bridge.extruder_steps()) /
+                         config.print_head.extruder_steps * 1e3;
+        truth->row({r.time(), q[0], q[1], q[2], q[3], q[4], q[5], p.x(), p.y(), p.z(), e});
       }
       if (progress.enabled() && bridge.now_ms() % 200 == 0)
         progress.update_with(0, fmt::format("t {:.1f} s, {}", bridge.time(), bridge.activity()));

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -31,6 +32,7 @@
 #include "mmprint/host/text.hpp"
 #include "mmprint/host/trajectory_csv.hpp"
 #include "mmprint/planner/trajectory.hpp"
+#include "mmprint/protocol/messages.hpp"
 #include "mmprint/sim/bridge_sim.hpp"
 #include "mmprint/sim/pty.hpp"
 #include "mmprint/sim/sim_device.hpp"
@@ -89,6 +91,9 @@ class Plant {
   virtual double time() const = 0;  // [s] since the start
   // The true robot, if this is the simulator.
   virtual const sim::Robot* truth() const { return nullptr; }
+  // The filament the simulated print head has really pushed [m], if it is modelled (the
+  // in-process simulator's extruder follows the plan exactly: none).
+  virtual std::optional<double> extruded() const { return std::nullopt; }
   // After stop(): until every motor has stopped.
   virtual void settle() = 0;
   // Why the robot cannot go on ("" while it can).
@@ -261,7 +266,10 @@ class PortPlant : public LinkPlant {
 class PtySimPlant : public LinkPlant {
  public:
   PtySimPlant(const Config& config, bool fast, const std::string& firmware)
-      : pty_(""), bridge_(make_sim_bridge(config, firmware)), fast_(fast) {
+      : pty_(""),
+        bridge_(make_sim_bridge(config, firmware)),
+        fast_(fast),
+        extruder_steps_(config.print_head.extruder_steps) {
     open(pty_.slave_name(), true, false);  // the host's I/O in this thread, in step
   }
   ~PtySimPlant() override { serial_.reset(); }  // the port closes before its far end
@@ -294,6 +302,13 @@ class PtySimPlant : public LinkPlant {
   }
   double time() const override { return bridge_->time() - sim_start_; }
   const sim::Robot* truth() const override { return &bridge_->robot(); }
+  std::optional<double> extruded() const override {
+    return static_cast<double>(bridge_->extruder_steps()) / extruder_steps_;
+  }
+  // The link's figures and the simulated bridge's own account (the firmware's load …).
+  std::string summary() const override {
+    return LinkPlant::summary() + "\n  " + fmt::format("{:<15} ", "bridge") + bridge_->summary();
+  }
   void settle() override {
     for (int k = 0; k < 500; ++k) {
       serial_->poll();
@@ -318,6 +333,7 @@ class PtySimPlant : public LinkPlant {
   sim::Pty pty_;
   std::unique_ptr<sim::SimulatedBridge> bridge_;
   bool fast_;
+  double extruder_steps_;  // [1/m]
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   double sim_start_ = 0;
 };
@@ -334,7 +350,8 @@ class ClosedLoop {
         device_(plant.device()),
         estimate_(config),
         controller_(config, run.thesis_method),
-        model_(config.geometry) {
+        model_(config.geometry),
+        extruder_steps_(config.print_head.extruder_steps) {
     device_.configure(drivers::BoardSettings{});
     if (auto* link = dynamic_cast<LinkPlant*>(&plant_))
       link->first_reading(tel_);
@@ -449,7 +466,8 @@ class ClosedLoop {
     ref.nozzle_ahead = c.nozzle;
     eta_previous_ = a.eta;
     if (device_.read(tel_)) estimate_.update(tel_);
-    const drivers::MotorCommand cmd = controller_.step(ref, estimate_);
+    drivers::MotorCommand cmd = controller_.step(ref, estimate_);
+    cmd.extruder = extruder_rate(b.e);
     device_.write(cmd);
     rep_.beta_clamped += static_cast<std::uint64_t>(controller_.clamped());
     plant_.end_period(T_);
@@ -464,7 +482,7 @@ class ClosedLoop {
     if (truth_ && robot) {
       const sim::TrueQ& q = robot->q();
       truth_->row({robot->time(), q[0], q[1], q[2], q[3], q[4], q[5], nozzle.x(), nozzle.y(),
-                   nozzle.z(), units::m_to_mm(b.e)});
+                   nozzle.z(), units::m_to_mm(plant_.extruded().value_or(b.e))});
     }
     if (log_) {
       const kinematics::Q qh = estimate_.q();
@@ -499,6 +517,18 @@ class ClosedLoop {
     rep_.final_error = (nozzle - b.nozzle).norm();
   }
 
+  // The extruder's rate over this period [steps/s]: what brings its steps to the plan's e at
+  // the period's end, each period's rounding carried into the next (so the steps follow E
+  // to within one).
+  std::int16_t extruder_rate(double e_end) {
+    const double target = e_end * extruder_steps_;
+    const double rate = std::clamp(std::round((target - extruder_commanded_) / T_),
+                                   -double(protocol::kMaxExtruderRate),
+                                   double(protocol::kMaxExtruderRate));
+    extruder_commanded_ += rate * T_;
+    return static_cast<std::int16_t>(rate);
+  }
+
   const PrintRun& run_;
   bool every_;
   double T_;
@@ -519,6 +549,8 @@ class ClosedLoop {
   TerminalKeys* keys_ = nullptr;
   std::uint64_t tick_ = 0;
   double e_before_ = 0;
+  double extruder_steps_;          // [1/m]
+  double extruder_commanded_ = 0;  // [steps] the rates so far, integrated
   std::chrono::steady_clock::time_point wall_start_;
 };
 
@@ -731,7 +763,8 @@ int run_print(const PrintOptions& o) {
       units::m_to_mm(r.max), format_count(r.extruding_samples), o.sim ? "true" : "measured");
   if (r.beta_clamped > 0)
     fmt::print("  {:<15} {} bytes clamped to 0..255\n", "beta", format_count(r.beta_clamped));
-  if (!r.link.empty() && !o.sim) fmt::print("  {:<15} {}\n", "link", r.link);
+  if (!r.link.empty() && (!o.sim || !o.firmware.empty()))
+    fmt::print("  {:<15} {}\n", "link", r.link);
   if (!r.failure.empty()) {
     fmt::print(stderr, "{}: {}: stopped after line {}; all motors stopped (β = 128)\n", name,
                r.failure, r.last_line);
