@@ -167,3 +167,11 @@ if(MMPRINT_HAVE_SIMAVR AND TARGET firmware)
                    ${CMAKE_CURRENT_BINARY_DIR}/link_firmware)
   set_tests_properties(link_firmware PROPERTIES TIMEOUT 180)
 endif()
+if(MMPRINT_HAVE_SIMAVR AND TARGET firmware)
+  add_test(NAME link_truth
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_truth.sh $<TARGET_FILE:mmprint> ${MMCHECK}
+                   ${MMPRINT_FIRMWARE_DIR}/bridge_atmega328p.elf
+                   ${CMAKE_CURRENT_SOURCE_DIR}/parts/square_here.gcode
+                   ${CMAKE_CURRENT_SOURCE_DIR}/parts/here.yaml ${CMAKE_CURRENT_BINARY_DIR}/link_truth)
+  set_tests_properties(link_truth PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77)
+endif()

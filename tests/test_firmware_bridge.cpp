@@ -8,12 +8,14 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "mmprint/avr/firmware_bridge.hpp"
 #include "mmprint/core/config.hpp"
 #include "mmprint/core/error.hpp"
 #include "mmprint/drivers/bridge_link.hpp"
+#include "mmprint/sim/bridge_sim.hpp"
 
 namespace {
 
@@ -29,8 +31,15 @@ Config quiet_config() {
 
 // The host's link and the emulated bridge, a millisecond at a time. The bridge takes the
 // host's bytes into its UART at the line's pace (115200 baud), as a serial port's buffer would.
+template <class Bridge = avr::FirmwareBridge>
 struct Rig {
-  explicit Rig(const Config& c = quiet_config()) : bridge(c, kElf) {}
+  explicit Rig(const Config& c = quiet_config()) : bridge(make(c)) {}
+  static Bridge make(const Config& c) {
+    if constexpr (std::is_same_v<Bridge, avr::FirmwareBridge>)
+      return Bridge(c, kElf);
+    else
+      return Bridge(c);
+  }
   void step() {
     if (host_alive) {
       std::uint8_t out[256];
@@ -49,7 +58,7 @@ struct Rig {
     return target(0, 0) == 0 && target(0, 1) == 0 && target(1, 0) == 0 && target(2, 0) == 0 &&
            target(2, 1) == 0;
   }
-  avr::FirmwareBridge bridge;
+  Bridge bridge;
   drivers::BridgeLink link;
   std::uint32_t now = 0;
   bool host_alive = true;
@@ -62,14 +71,14 @@ drivers::MotorCommand command(std::array<std::uint8_t, 5> b) {
 }
 
 TEST(FirmwareBridge, AnswersTheHandshakeWithItsVersionAndAllThreeBoards) {
-  Rig r;
+  Rig<> r;
   r.link.configure({});
   r.run(300);
   const drivers::LinkHealth h = r.link.health();
   ASSERT_TRUE(h.connected) << r.bridge.last_log();
   ASSERT_TRUE(h.bridge.has_value());
   EXPECT_EQ(h.bridge->firmware[0], 0);
-  EXPECT_EQ(h.bridge->firmware[1], 6);
+  EXPECT_EQ(h.bridge->firmware[1], 7);
   EXPECT_EQ(h.bridge->boards_found, 0b111) << "all three MD25s answer on the emulated bus";
   EXPECT_EQ(h.bridge->watchdog_ms, 200);
   ASSERT_TRUE(h.status.has_value());
@@ -80,7 +89,7 @@ TEST(FirmwareBridge, AnswersTheHandshakeWithItsVersionAndAllThreeBoards) {
 }
 
 TEST(FirmwareBridge, EveryCommandReachesTheRegistersAndTheEncodersComeBack) {
-  Rig r;
+  Rig<> r;
   r.link.configure({});
   r.run(300);
   ASSERT_TRUE(r.link.connected());
@@ -117,7 +126,7 @@ TEST(FirmwareBridge, EveryCommandReachesTheRegistersAndTheEncodersComeBack) {
 }
 
 TEST(FirmwareBridge, ItsWatchdogStopsEveryMotorWhenTheHostFallsSilent) {
-  Rig r;
+  Rig<> r;
   r.link.configure({});
   r.run(300);
   ASSERT_TRUE(r.link.connected());
@@ -141,7 +150,7 @@ TEST(FirmwareBridge, ItsWatchdogStopsEveryMotorWhenTheHostFallsSilent) {
 }
 
 TEST(FirmwareBridge, AResetStopsTheMotorsAndTheHostNoticesIt) {
-  Rig r;
+  Rig<> r;
   r.link.configure({});
   r.run(300);
   for (int i = 0; i < 30; ++i) {
@@ -159,7 +168,7 @@ TEST(FirmwareBridge, AResetStopsTheMotorsAndTheHostNoticesIt) {
 
 TEST(FirmwareBridge, KeepsUpWithTheControlRate) {
   // 200 Hz, the faster of the two rates: every command is answered before the next comes.
-  Rig r;
+  Rig<> r;
   r.link.configure({});
   r.run(300);
   for (int i = 0; i < 400; ++i) {
@@ -184,7 +193,7 @@ TEST(FirmwareBridge, KeepsUpWithTheControlRate) {
 }
 
 TEST(FirmwareBridge, SurvivesGarbageAndThenServesTheHost) {
-  Rig r;
+  Rig<> r;
   r.host_alive = false;
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> byte(0, 255);
@@ -204,6 +213,57 @@ TEST(FirmwareBridge, SurvivesGarbageAndThenServesTheHost) {
   r.link.write(command({140, 140, 128, 128, 128}));
   r.run(50);
   EXPECT_EQ(r.target(0, 0), 12);
+}
+
+// The extruder's steps for a second at `rate`, then a second back at −rate/2, then the host
+// falls silent with the extruder running: the watchdog must stop it too.
+template <class Bridge>
+void extrude(Rig<Bridge>& r, std::int64_t& forward, std::int64_t& back, std::int64_t& after) {
+  r.link.configure({});
+  r.run(300);
+  ASSERT_TRUE(r.link.connected());
+  const std::int64_t s0 = r.bridge.extruder_steps();
+  drivers::MotorCommand c;
+  c.extruder = 931;  // 10 mm/s of filament at 93.1 steps/mm
+  for (int i = 0; i < 100; ++i) {
+    r.link.write(c);
+    r.run(10);
+  }
+  const std::int64_t s1 = r.bridge.extruder_steps();
+  c.extruder = -466;
+  for (int i = 0; i < 100; ++i) {
+    r.link.write(c);
+    r.run(10);
+  }
+  const std::int64_t s2 = r.bridge.extruder_steps();
+  c.extruder = 5000;
+  r.link.write(c);
+  r.run(5);
+  r.host_alive = false;
+  r.run(400);
+  const std::int64_t s3 = r.bridge.extruder_steps();
+  r.run(1000);
+  forward = s1 - s0;
+  back = s2 - s1;
+  after = r.bridge.extruder_steps() - s3;
+}
+
+TEST(FirmwareBridge, StepsTheExtruderAtItsRateBothWaysAndStopsItWithTheMotors) {
+  Rig<> r;
+  std::int64_t forward = 0, back = 0, after = 0;
+  extrude(r, forward, back, after);
+  // 931 steps/s for the second the rate held (its first command arrives a little late, its
+  // last a little later: ± a few steps), counted on the STEP pin with DIR.
+  EXPECT_NEAR(static_cast<double>(forward), 931.0, 10.0);
+  EXPECT_NEAR(static_cast<double>(back), -466.0, 6.0);
+  EXPECT_EQ(after, 0) << "the link watchdog left the extruder running";
+  // The compiled-in bridge steps the same way, to the step.
+  Rig<sim::BridgeSim> s;
+  std::int64_t sf = 0, sb = 0, sa = 0;
+  extrude(s, sf, sb, sa);
+  EXPECT_NEAR(static_cast<double>(sf), static_cast<double>(forward), 10.0);
+  EXPECT_NEAR(static_cast<double>(sb), static_cast<double>(back), 6.0);
+  EXPECT_EQ(sa, 0);
 }
 
 TEST(FirmwareBridge, ABadImageIsNamed) {
