@@ -123,7 +123,8 @@ int main(int argc, char** argv) {
   CLI::App* sim_cmd = app.add_subcommand(
       "sim",
       "Run the simulated robot behind a pseudo-terminal, as the bridge with its three MD25 "
-      "boards would answer on a serial port, in real time until stopped (Ctrl-C)");
+      "boards would answer on a serial port, in real time until stopped (Ctrl-C); kill -USR1 "
+      "presses the bridge's reset");
   sim_cmd
       ->add_option("--pty-link", sim.pty_link,
                    "Where to link the pseudo-terminal (then: mmprint print FILE --port PATH)")
@@ -150,8 +151,8 @@ int main(int argc, char** argv) {
   ReplayOptions replay;
   CLI::App* replay_cmd = app.add_subcommand(
       "replay",
-      "Stream a dry-run's motor bytes to a bridge at their times (open loop: no feedback), "
-      "then stop every motor");
+      "Stream a dry-run's motor bytes and its extruder (the e column) to a bridge at their "
+      "times (open loop: no feedback), then stop every motor");
   replay_cmd->add_option("csv", replay.csv, "Trajectory CSV, as written by dry-run")
       ->required()
       ->type_name("TRAJ.csv");

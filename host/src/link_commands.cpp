@@ -2,6 +2,7 @@
 // time, until stopped. mmprint replay CSV --port DEV: a dry-run's bytes streamed to a bridge.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "mmprint/host/link.hpp"
 #include "mmprint/host/progress.hpp"
 #include "mmprint/host/text.hpp"
+#include "mmprint/protocol/messages.hpp"
 #include "mmprint/sim/bridge_sim.hpp"
 #if MMPRINT_HAVE_SIMAVR
 #include "mmprint/avr/firmware_bridge.hpp"
@@ -105,8 +107,8 @@ int run_replay(const ReplayOptions& o) {
   std::optional<Config> loaded = command_config(o.config);
   if (!loaded) return kExitUsage;
   try {
-    static constexpr std::array<std::string_view, 7> kColumns = {
-        "t", "line", "beta_left", "beta_right", "beta_rot", "beta_z", "beta_r"};
+    static constexpr std::array<std::string_view, 8> kColumns = {
+        "t", "line", "beta_left", "beta_right", "beta_rot", "beta_z", "beta_r", "e"};
     plot::CsvColumns csv(o.csv, kColumns, "a trajectory CSV written by 'mmprint dry-run'");
     drivers::BridgeLinkOptions lo;
     lo.watchdog_ms = static_cast<std::uint16_t>(o.watchdog_ms);
@@ -118,13 +120,30 @@ int run_replay(const ReplayOptions& o) {
     Progress progress("replay", csv.size(), !o.quiet && stderr_is_terminal());
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
-    std::array<double, 7> row{};
+    // Each row's bytes hold until the next row; the extruder's rate over that time brings its
+    // steps to the next row's e (the rounding carried on): one row of lookahead.
+    const double steps_per_mm = loaded->print_head.extruder_steps * 1e-3;
+    std::array<double, 8> row{}, next{};
     std::uint64_t rows = 0, line = 0;
-    double t0 = 0;
-    while (csv.next(row)) {
-      if (rows == 0) t0 = row[0];
+    bool have = csv.next(row);
+    const double t0 = row[0];
+    double commanded = row[7] * steps_per_mm;  // [steps]
+    while (have) {
+      const bool more = csv.next(next);
       std::this_thread::sleep_until(start + std::chrono::duration<double>(row[0] - t0));
       drivers::MotorCommand c;
+      if (more) {
+        const double dt = next[0] - row[0];
+        if (!(dt > 0))
+          throw InputError({o.csv, csv.line(), 0},
+                           fmt::format("t = {} s does not come after the row before ({} s)",
+                                       next[0], row[0]));
+        const double rate = std::clamp(std::round((next[7] * steps_per_mm - commanded) / dt),
+                                       -double(protocol::kMaxExtruderRate),
+                                       double(protocol::kMaxExtruderRate));
+        commanded += rate * dt;
+        c.extruder = static_cast<std::int16_t>(rate);
+      }
       for (int i = 0; i < 5; ++i) {
         const double b = row[2 + static_cast<std::size_t>(i)];
         if (!(b >= 0 && b <= 255 && b == std::floor(b)))
@@ -144,6 +163,8 @@ int run_replay(const ReplayOptions& o) {
                                               line));
       progress.update_with(csv.bytes_read(), fmt::format("line {}", format_count(line)));
       if (interrupted()) break;
+      row = next;
+      have = more;
     }
     if (interrupted()) {
       link.stop();  // at once: what is queued is dropped

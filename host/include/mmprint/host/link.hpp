@@ -40,7 +40,8 @@ struct ReplayOptions {
   unsigned watchdog_ms = 200;
   bool quiet = false;
 };
-// Streams the CSV's five bytes per row to the bridge at the rows' times (open loop).
+// Streams the CSV's five bytes per row to the bridge at the rows' times (open loop), with the
+// extruder's rate that follows its e column.
 int run_replay(const ReplayOptions& options);
 
 // Why a bridge did not answer within `seconds`, in words.
