@@ -173,5 +173,6 @@ if(MMPRINT_HAVE_SIMAVR AND TARGET firmware)
                    ${MMPRINT_FIRMWARE_DIR}/bridge_atmega328p.elf
                    ${CMAKE_CURRENT_SOURCE_DIR}/parts/square_here.gcode
                    ${CMAKE_CURRENT_SOURCE_DIR}/parts/here.yaml ${CMAKE_CURRENT_BINARY_DIR}/link_truth)
-  set_tests_properties(link_truth PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77)
+  # Real time and judged by its accuracy: alone, so that no other test takes its CPU.
+  set_tests_properties(link_truth PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()

@@ -3,7 +3,9 @@
 # over the link, judged by ../shared's `mmcheck.py truth` from the simulator's own truth — the
 # true nozzle and the print head's true steps (e) against the G-code:
 #   1. `mmprint sim --pty-link --truth-log` and `mmprint print --port` (two processes, real time);
-#   2. `mmprint print --sim --fast --firmware ELF` (the firmware's image steps the extruder).
+#   2. `mmprint print --sim --fast --firmware ELF` (the firmware's image steps the extruder);
+#   3. `mmprint replay` of the part's dry-run: its e column drives the extruder (the last
+#      position only: open loop, the nozzle is not judged).
 # Exit 77 = skipped (no checker or PyYAML).
 set -euo pipefail
 mmprint=$1 checker=$2 elf=$3 part=$4 config=$5 work=$6
@@ -27,9 +29,17 @@ echo "sim --truth-log of print --port: $(grep -E '^FIGURE' "$work/port.check.out
 "$py" "$checker" truth "$part" "$work/fw.truth.csv" --config "$work/config.yaml" > "$work/fw.check.out" ||
   fail "print --sim --firmware: $(grep -E 'FAIL|RESULT' "$work/fw.check.out")"
 echo "print --sim --firmware: $(grep -E '^FIGURE' "$work/fw.check.out")"
+# 3. replay: a dry-run's bytes and its e, open loop — the extruder follows the CSV's e.
+"$mmprint" dry-run -q "$part" --config "$config" -o "$work/traj.csv" > /dev/null
+"$mmprint" sim --pty-link "$pty" --config "$config" --truth-log "$work/replay.truth.csv" --seconds 120 -q > "$work/replay.sim.out" 2>&1 &
+sim=$!
+for _ in $(seq 100); do [ -e "$pty" ] && break; sleep 0.02; done
+"$mmprint" replay -q "$work/traj.csv" --port "$pty" --config "$config" > "$work/replay.out" 2>&1 || fail "replay exited with $?"
+kill -TERM "$sim"; wait "$sim" || fail "the simulator exited with $?"
+
 # The filament: the stepper's last position is the file's, to within a step.
 "$mmprint" check -q "$part" --config "$config" --moves "$work/moves.csv" > /dev/null
-for run in port fw; do
+for run in port fw replay; do
   "$py" - "$work/moves.csv" "$work/$run.truth.csv" "$work/config.yaml" "$run" <<'PY' || fail "$run: the extruder's steps do not add up to the file's E"
 import csv, sys, yaml
 want = float(list(csv.DictReader(open(sys.argv[1])))[-1]['e'])
