@@ -307,13 +307,12 @@ TEST(Messages, RoundTripWithTheirSizes) {
   ASSERT_TRUE(decode(w.data(), 6, b3));
   EXPECT_EQ(b3.extruder, 0);
   EXPECT_FALSE(decode(w.data(), 7, b3));
-  // A rate beyond the bridge's tick is refused.
-  b.extruder = kMaxExtruderRate;
-  w = bytes_of(b);
-  EXPECT_TRUE(decode(w.data(), w.size(), b2));
-  w[6] = static_cast<std::uint8_t>((kMaxExtruderRate + 1) & 0xFF);
-  w[7] = static_cast<std::uint8_t>((kMaxExtruderRate + 1) >> 8);
-  EXPECT_FALSE(decode(w.data(), w.size(), b2));
+  for (const std::int16_t steps : {std::int16_t{-32768}, std::int16_t{32767}}) {
+    b.extruder = steps;
+    w = bytes_of(b);
+    ASSERT_TRUE(decode(w.data(), w.size(), b2));
+    EXPECT_EQ(b2.extruder, steps);
+  }
 
   Encoders e;
   e.time_ms = 65535;

@@ -45,7 +45,8 @@ void BridgeCore::start(uint32_t now_ms, uint16_t reset_flags) {
 }
 
 void BridgeCore::stop_all() {
-  if (extruder_) extruder_->set_rate(0);
+  if (extruder_) extruder_->stop();
+  commanded_ = false;  // the next command's spacing is not the period
   // Mode 0 (offset binary) stops at 128, mode 1 (signed) at 0: the mode register says which.
   for (uint8_t b = 0; b < kBoards; ++b) {
     uint8_t mode = 0;
@@ -83,7 +84,16 @@ void BridgeCore::apply(const SetBeta& m, uint32_t now_ms) {
                 screws[2] = {m.beta[3], m.beta[4]};
   bool ok = true;
   uint8_t failed = 0;
-  if (extruder_) extruder_->set_rate(m.extruder);  // first: it needs no bus
+  // The extruder first (it needs no bus), over the period the commands come at: a running
+  // average (¾ old, ¼ new) of their spacing, 2 … 100 ms.
+  if (commanded_) {
+    uint32_t gap = now_ms - last_command_;
+    gap = gap < 2 ? 2 : gap > 100 ? 100 : gap;
+    period_x16_ = static_cast<uint16_t>((3u * period_x16_ + 16u * gap) / 4u);
+  }
+  commanded_ = true;
+  last_command_ = now_ms;
+  if (extruder_) extruder_->add_steps(m.extruder, static_cast<uint16_t>((period_x16_ + 8) / 16));
   if (!bus_.write(0, 0, wheels, 2)) ok = false, failed = 0;
   if (!bus_.write(1, 0, rot, 1)) ok = false, failed = 1;
   if (!bus_.write(2, 0, screws, 2)) ok = false, failed = 2;

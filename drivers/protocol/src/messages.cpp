@@ -84,13 +84,11 @@ size_t encode(const SetBeta& m, uint8_t* out) {
   return w.n;
 }
 bool decode(const uint8_t* p, size_t n, SetBeta& m) {
-  // The five bytes alone (a host without a print head) or with the extruder's rate.
+  // The five bytes alone (a host without a print head) or with the extruder's steps.
   Reader r(p, n, MessageId::set_beta, n == kSetBetaMotorsOnly ? kSetBetaMotorsOnly : kSetBetaSize);
   if (!r.ok) return false;
   for (int i = 0; i < kBridgeMotors; ++i) m.beta[i] = r.u8();
-  const int16_t e = n == kSetBetaSize ? static_cast<int16_t>(r.u16()) : 0;
-  if (e < -kMaxExtruderRate || e > kMaxExtruderRate) return false;
-  m.extruder = e;
+  m.extruder = n == kSetBetaSize ? static_cast<int16_t>(r.u16()) : 0;
   return true;
 }
 

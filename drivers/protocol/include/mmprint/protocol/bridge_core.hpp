@@ -44,8 +44,11 @@ class Md25Bus {
 // the simulator's model of it.
 class Extruder {
  public:
-  // Steps at this rate [steps/s, the sign the direction] until told otherwise; 0 stops.
-  virtual void set_rate(int16_t steps_per_s) = 0;
+  // `steps` more to make (the sign the direction), spread over `period_ms` together with
+  // those not made yet.
+  virtual void add_steps(int16_t steps, uint16_t period_ms) = 0;
+  // Stops at once; the steps not made are dropped.
+  virtual void stop() = 0;
 
  protected:
   ~Extruder() = default;
@@ -66,7 +69,7 @@ struct BridgeStats {
 
 class BridgeCore {
  public:
-  // `extruder` may be null: a bridge without a print head ignores the extruder's rate.
+  // `extruder` may be null: a bridge without a print head ignores the extruder's steps.
   BridgeCore(Md25Bus& bus, const BridgeSetup& setup, Extruder* extruder = nullptr);
 
   // At power-on: finds the boards, stops every motor, and announces itself to the host with a
@@ -97,6 +100,10 @@ class BridgeCore {
 
   Md25Bus& bus_;
   Extruder* extruder_;
+  // The command period as it arrives [ms, ×16]: what the extruder's steps are spread over.
+  uint16_t period_x16_ = 10 * 16;
+  uint32_t last_command_ = 0;
+  bool commanded_ = false;
   BridgeSetup setup_;
   Session session_;
   FrameDecoder decoder_;

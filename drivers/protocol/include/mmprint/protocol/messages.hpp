@@ -23,13 +23,13 @@ constexpr uint8_t kBoards = 3;        // MD25: wheels; revolute; the two leadscr
 enum class MessageId : uint8_t {
   // host → bridge
   hello = 0x01,           // start of a session: the host's protocol version
-  set_beta = 0x10,        // the five speed bytes and the extruder's rate; answered by `encoders`
+  set_beta = 0x10,        // the five speed bytes and the extruder's steps; answered by `encoders`
   reset_encoders = 0x11,  // all encoder counters to 0
   configure = 0x12,       // MD25 mode, acceleration, regulation, timeout; the bridge's watchdog
   get_status = 0x13,      // answered by `status`
   emergency_stop = 0x14,  // all motors to 128 and latched until the next `configure`
   heartbeat = 0x15,       // nothing to do: keeps the watchdog fed while the host waits
-  // 0x20 … 0x2F are kept for the print head (heater targets, fans); its extruder's rate rides
+  // 0x20 … 0x2F are kept for the print head (heater targets, fans); its extruder's steps ride
   // in set_beta, so that motion and extrusion change in the same instant.
   // bridge → host
   identify = 0x81,  // answer to `hello`
@@ -52,13 +52,15 @@ struct Identify {
   uint16_t watchdog_ms = 0;         // [ms] the bridge's link watchdog
 };
 
-// The print head's extruder: a stepper driver's STEP and DIR on the bridge, stepped at the
-// commanded rate (evenly spread over the bridge's 20-kHz tick).
-constexpr int16_t kMaxExtruderRate = 20000;  // [steps/s] in either direction
+// The print head's extruder: a stepper driver's STEP and DIR on the bridge. Each set_beta
+// gives the steps to make by the next one; the bridge spreads them evenly over the command
+// period it measures, at most this fast, and carries what is not made yet into the next —
+// so that every step is made once, whatever the commands' timing.
+constexpr int16_t kMaxExtruderRate = 20000;  // [steps/s] the bridge's tick
 
 struct SetBeta {
   uint8_t beta[kBridgeMotors] = {128, 128, 128, 128, 128};  // MD25 mode 0/1 bytes
-  int16_t extruder = 0;  // [steps/s] the extruder's rate until the next command; > 0 pushes
+  int16_t extruder = 0;  // [steps] the extruder's steps to make by the next command; > 0 pushes
 };
 
 struct ResetEncoders {};
