@@ -12,9 +12,11 @@
 //           which then stops every motor and tells the host why (status flag).
 //   Sleep   idle mode whenever the loop has nothing to do: an interrupt wakes it.
 //   Timer1  the print head's extruder, a stepper driver on STEP = PB1, DIR = PB0 (Uno D9/D8,
-//           Mega D52/D53): a 20-kHz tick while it turns; each tick adds the rate to an
-//           accumulator and steps (a 2-µs pulse) when it passes 20 000 — the commanded
-//           steps/s spread evenly, exact on average. DIR high pulls filament back.
+//           Mega D52/D53): a 20-kHz tick while steps are due. Each command's steps join
+//           those still due, n, spread over the command period's P ticks as Bresenham
+//           would: each tick adds n to an accumulator and steps (a 2-µs pulse) when it
+//           passes P — n steps in P ticks, evenly, no division, at most one a tick. It
+//           stops when none is due. DIR high pulls filament back.
 //
 // The link watchdog — every motor to stop when no good frame came for 200 ms — is BridgeCore's.
 #include <avr/interrupt.h>
@@ -155,8 +157,10 @@ TwiBus g_bus;
 
 // --- the extruder's stepper
 constexpr uint16_t kStepTick = 20000;  // [Hz] Timer1's tick: 16 MHz / 8 / 100
-volatile uint16_t g_step_rate = 0;     // [steps/s] ≤ kStepTick
+volatile uint16_t g_step_add = 0;      // n: the steps due when the command came (≤ P)
+volatile uint16_t g_step_period = 200;  // P: the command period in ticks
 volatile uint16_t g_step_accumulator = 0;
+volatile int16_t g_steps_due = 0;  // still to make; the sign is the direction
 
 void stepper_init() {
   DDRB |= _BV(PB0) | _BV(PB1);
@@ -168,15 +172,29 @@ void stepper_init() {
 
 class StepperExtruder : public Extruder {
  public:
-  void set_rate(int16_t steps_per_s) override {
-    const uint16_t rate = static_cast<uint16_t>(steps_per_s < 0 ? -steps_per_s : steps_per_s);
-    if (steps_per_s < 0) PORTB |= _BV(PB0);  // the direction before any step in it
-    if (steps_per_s > 0) PORTB &= static_cast<uint8_t>(~_BV(PB0));
+  void add_steps(int16_t steps, uint16_t period_ms) override {
     const uint8_t sreg = SREG;
     cli();
-    g_step_rate = rate > kStepTick ? kStepTick : rate;
+    int32_t due = static_cast<int32_t>(g_steps_due) + steps;
+    due = due > 32767 ? 32767 : due < -32767 ? -32767 : due;
+    g_steps_due = static_cast<int16_t>(due);
+    const uint16_t left = static_cast<uint16_t>(due < 0 ? -due : due);
+    const uint16_t ticks = static_cast<uint16_t>((period_ms < 1 ? 1 : period_ms) * (kStepTick / 1000));
+    g_step_period = ticks;
+    g_step_add = left < ticks ? left : ticks;
+    if (g_step_accumulator >= ticks) g_step_accumulator = 0;
+    if (due < 0) PORTB |= _BV(PB0);  // the direction before any step in it
+    if (due > 0) PORTB &= static_cast<uint8_t>(~_BV(PB0));
+    TIMSK1 = left ? _BV(OCIE1A) : 0;  // no tick while it stands
     SREG = sreg;
-    TIMSK1 = rate ? _BV(OCIE1A) : 0;  // no tick while it stands
+  }
+  void stop() override {
+    const uint8_t sreg = SREG;
+    cli();
+    g_steps_due = 0;
+    g_step_add = 0;
+    TIMSK1 = 0;
+    SREG = sreg;
   }
 };
 
@@ -185,12 +203,18 @@ StepperExtruder g_extruder;
 }  // namespace
 
 ISR(TIMER1_COMPA_vect) {
-  uint16_t a = static_cast<uint16_t>(g_step_accumulator + g_step_rate);
-  if (a >= kStepTick) {
-    a = static_cast<uint16_t>(a - kStepTick);
+  const int16_t due = g_steps_due;
+  if (due == 0) {
+    TIMSK1 = 0;  // all made: the tick stops until the next command brings steps
+    return;
+  }
+  uint16_t a = static_cast<uint16_t>(g_step_accumulator + g_step_add);
+  if (a >= g_step_period) {
+    a = static_cast<uint16_t>(a - g_step_period);
     PORTB |= _BV(PB1);
     __builtin_avr_delay_cycles(32);  // 2 µs high: A4988 ≥ 1 µs, DRV8825 ≥ 1.9 µs
     PORTB &= static_cast<uint8_t>(~_BV(PB1));
+    g_steps_due = static_cast<int16_t>(due > 0 ? due - 1 : due + 1);
   }
   g_step_accumulator = a;
 }
