@@ -28,15 +28,23 @@ bool BridgeSim::Bus::read(std::uint8_t board, std::uint8_t reg, std::uint8_t* d,
   return true;
 }
 
+void BridgeSim::Stepper::add_steps(std::int16_t steps, std::uint16_t period_ms) {
+  due_ = std::clamp(due_ + steps, -32767, 32767);
+  period_ = std::max<int>(period_ms, 1) * (protocol::kMaxExtruderRate / 1000);
+  add_ = std::min(std::abs(due_), period_);
+  if (accumulator_ >= period_) accumulator_ = 0;
+}
+
 int BridgeSim::Stepper::ms() {
-  int steps = 0;
   constexpr int kTick = protocol::kMaxExtruderRate;  // [Hz]
-  const int rate = std::min(std::abs(static_cast<int>(rate_)), kTick);
-  for (int tick = 0; tick < kTick / 1000; ++tick) {
-    accumulator_ = static_cast<std::uint16_t>(accumulator_ + rate);
-    if (accumulator_ >= kTick) {
-      accumulator_ = static_cast<std::uint16_t>(accumulator_ - kTick);
-      steps += rate_ < 0 ? -1 : 1;
+  int steps = 0;
+  for (int tick = 0; tick < kTick / 1000 && due_ != 0; ++tick) {
+    accumulator_ += add_;
+    if (accumulator_ >= period_) {
+      accumulator_ -= period_;
+      const int step = due_ > 0 ? 1 : -1;
+      steps += step;
+      due_ -= step;
     }
   }
   return steps;

@@ -13,7 +13,7 @@ constexpr int kMotors = 5;
 
 struct MotorCommand {
   std::array<std::uint8_t, kMotors> beta{128, 128, 128, 128, 128};  // MD25 mode 0 bytes
-  std::int16_t extruder = 0;  // [steps/s] the print head's extruder until the next command
+  std::int16_t extruder = 0;  // [steps] the print head's extruder makes by the next command
 };
 
 struct Telemetry {

@@ -34,16 +34,18 @@ class BridgeSim : public SimulatedBridge {
    private:
     Robot& robot_;
   };
-  // The extruder's stepper as the firmware drives it: a 20-kHz tick adding the rate to an
-  // accumulator, a step each time it passes 20 000.
+  // The extruder's stepper as the firmware drives it: the n steps due spread over the command
+  // period's P ticks of 20 kHz (each tick adds n to an accumulator, a step each time it
+  // passes P), until none is due.
   class Stepper : public protocol::Extruder {
    public:
-    void set_rate(std::int16_t steps_per_s) override { rate_ = steps_per_s; }
+    void add_steps(std::int16_t steps, std::uint16_t period_ms) override;
+    void stop() override { due_ = 0, add_ = 0; }
     int ms();  // the steps of one millisecond (signed)
 
    private:
-    std::int16_t rate_ = 0;
-    std::uint16_t accumulator_ = 0;
+    int due_ = 0, add_ = 0, period_ = 200;
+    int accumulator_ = 0;
   };
   void run_ms(const std::vector<std::uint8_t>& in, std::vector<std::uint8_t>& out) override;
   void restart() override;
