@@ -120,14 +120,14 @@ int run_replay(const ReplayOptions& o) {
     Progress progress("replay", csv.size(), !o.quiet && stderr_is_terminal());
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
-    // Each row's bytes hold until the next row; the extruder's rate over that time brings its
-    // steps to the next row's e (the rounding carried on): one row of lookahead.
+    // Each row's bytes hold until the next row; the extruder's steps bring it to the next
+    // row's e by then: one row of lookahead.
     const double steps_per_mm = loaded->print_head.extruder_steps * 1e-3;
     std::array<double, 8> row{}, next{};
     std::uint64_t rows = 0, line = 0;
     bool have = csv.next(row);
     const double t0 = row[0];
-    double commanded = row[7] * steps_per_mm;  // [steps]
+    auto commanded = static_cast<std::int64_t>(std::llround(row[7] * steps_per_mm));  // [steps]
     while (have) {
       const bool more = csv.next(next);
       std::this_thread::sleep_until(start + std::chrono::duration<double>(row[0] - t0));
@@ -138,11 +138,10 @@ int run_replay(const ReplayOptions& o) {
           throw InputError({o.csv, csv.line(), 0},
                            fmt::format("t = {} s does not come after the row before ({} s)",
                                        next[0], row[0]));
-        const double rate = std::clamp(std::round((next[7] * steps_per_mm - commanded) / dt),
-                                       -double(protocol::kMaxExtruderRate),
-                                       double(protocol::kMaxExtruderRate));
-        commanded += rate * dt;
-        c.extruder = static_cast<std::int16_t>(rate);
+        const auto target = static_cast<std::int64_t>(std::llround(next[7] * steps_per_mm));
+        const std::int64_t steps = std::clamp<std::int64_t>(target - commanded, -32767, 32767);
+        commanded += steps;
+        c.extruder = static_cast<std::int16_t>(steps);
       }
       for (int i = 0; i < 5; ++i) {
         const double b = row[2 + static_cast<std::size_t>(i)];

@@ -467,7 +467,7 @@ class ClosedLoop {
     eta_previous_ = a.eta;
     if (device_.read(tel_)) estimate_.update(tel_);
     drivers::MotorCommand cmd = controller_.step(ref, estimate_);
-    cmd.extruder = extruder_rate(b.e);
+    cmd.extruder = extruder_steps_for(b.e);
     device_.write(cmd);
     rep_.beta_clamped += static_cast<std::uint64_t>(controller_.clamped());
     plant_.end_period(T_);
@@ -517,16 +517,13 @@ class ClosedLoop {
     rep_.final_error = (nozzle - b.nozzle).norm();
   }
 
-  // The extruder's rate over this period [steps/s]: what brings its steps to the plan's e at
-  // the period's end, each period's rounding carried into the next (so the steps follow E
-  // to within one).
-  std::int16_t extruder_rate(double e_end) {
-    const double target = e_end * extruder_steps_;
-    const double rate = std::clamp(std::round((target - extruder_commanded_) / T_),
-                                   -double(protocol::kMaxExtruderRate),
-                                   double(protocol::kMaxExtruderRate));
-    extruder_commanded_ += rate * T_;
-    return static_cast<std::int16_t>(rate);
+  // The extruder's steps for this period: those that bring it to the plan's e at the
+  // period's end (the bridge makes each step once, whenever the commands come).
+  std::int16_t extruder_steps_for(double e_end) {
+    const auto target = static_cast<std::int64_t>(std::llround(e_end * extruder_steps_));
+    const std::int64_t steps = std::clamp<std::int64_t>(target - extruder_commanded_, -32767, 32767);
+    extruder_commanded_ += steps;
+    return static_cast<std::int16_t>(steps);
   }
 
   const PrintRun& run_;
@@ -550,7 +547,7 @@ class ClosedLoop {
   std::uint64_t tick_ = 0;
   double e_before_ = 0;
   double extruder_steps_;          // [1/m]
-  double extruder_commanded_ = 0;  // [steps] the rates so far, integrated
+  std::int64_t extruder_commanded_ = 0;  // [steps] sent so far
   std::chrono::steady_clock::time_point wall_start_;
 };
 
