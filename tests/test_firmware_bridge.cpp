@@ -215,55 +215,68 @@ TEST(FirmwareBridge, SurvivesGarbageAndThenServesTheHost) {
   EXPECT_EQ(r.target(0, 0), 12);
 }
 
-// The extruder's steps for a second at `rate`, then a second back at −rate/2, then the host
-// falls silent with the extruder running: the watchdog must stop it too.
+// The extruder: 9 steps a command for 100 commands, then −5 for 100, the commands' spacing
+// uneven (7, 13, 10 ms …); then more steps than 200 ms can make, and the host falls silent:
+// the watchdog must stop the extruder too. Returns the steps made in each part and after the
+// watchdog's stop.
+struct Extrusion {
+  std::int64_t forward = 0, back = 0, burst = 0, after = 0;
+};
 template <class Bridge>
-void extrude(Rig<Bridge>& r, std::int64_t& forward, std::int64_t& back, std::int64_t& after) {
+Extrusion extrude(Rig<Bridge>& r) {
+  Extrusion x;
   r.link.configure({});
   r.run(300);
-  ASSERT_TRUE(r.link.connected());
+  EXPECT_TRUE(r.link.connected());
+  const int spacing[3] = {7, 13, 10};
+  const auto part = [&](std::int16_t steps, int n) {
+    const std::int64_t s0 = r.bridge.extruder_steps();
+    drivers::MotorCommand c;
+    for (int i = 0; i < n; ++i) {
+      c.extruder = steps;
+      r.link.write(c);
+      r.run(spacing[i % 3]);
+    }
+    c.extruder = 0;
+    r.link.write(c);
+    r.run(50);  // what was still due is made
+    return r.bridge.extruder_steps() - s0;
+  };
+  x.forward = part(9, 100);
+  x.back = part(-5, 100);
   const std::int64_t s0 = r.bridge.extruder_steps();
   drivers::MotorCommand c;
-  c.extruder = 931;  // 10 mm/s of filament at 93.1 steps/mm
-  for (int i = 0; i < 100; ++i) {
-    r.link.write(c);
-    r.run(10);
-  }
-  const std::int64_t s1 = r.bridge.extruder_steps();
-  c.extruder = -466;
-  for (int i = 0; i < 100; ++i) {
-    r.link.write(c);
-    r.run(10);
-  }
-  const std::int64_t s2 = r.bridge.extruder_steps();
-  c.extruder = 5000;
+  c.extruder = 30000;  // 1.5 s at the bridge's 20 000 steps/s
   r.link.write(c);
   r.run(5);
   r.host_alive = false;
   r.run(400);
-  const std::int64_t s3 = r.bridge.extruder_steps();
+  x.burst = r.bridge.extruder_steps() - s0;
+  const std::int64_t s1 = r.bridge.extruder_steps();
   r.run(1000);
-  forward = s1 - s0;
-  back = s2 - s1;
-  after = r.bridge.extruder_steps() - s3;
+  x.after = r.bridge.extruder_steps() - s1;
+  return x;
 }
 
-TEST(FirmwareBridge, StepsTheExtruderAtItsRateBothWaysAndStopsItWithTheMotors) {
+TEST(FirmwareBridge, MakesEveryExtruderStepOnceWhateverTheTimingAndStopsWithTheMotors) {
   Rig<> r;
-  std::int64_t forward = 0, back = 0, after = 0;
-  extrude(r, forward, back, after);
-  // 931 steps/s for the second the rate held (its first command arrives a little late, its
-  // last a little later: ± a few steps), counted on the STEP pin with DIR.
-  EXPECT_NEAR(static_cast<double>(forward), 931.0, 10.0);
-  EXPECT_NEAR(static_cast<double>(back), -466.0, 6.0);
-  EXPECT_EQ(after, 0) << "the link watchdog left the extruder running";
-  // The compiled-in bridge steps the same way, to the step.
+  const Extrusion x = extrude(r);
+  // Counted on the STEP pin with DIR: exactly what was commanded, though the commands came
+  // 7, 13 and 10 ms apart.
+  EXPECT_EQ(x.forward, 900);
+  EXPECT_EQ(x.back, -500);
+  // The burst: stepped at the bridge's top rate until the watchdog (200 ms after the last
+  // good frame) stopped it — about 20 000 × 0.2 s — then not one step more.
+  EXPECT_GT(x.burst, 3000);
+  EXPECT_LT(x.burst, 5500);
+  EXPECT_EQ(x.after, 0) << "the link watchdog left the extruder running";
+  // The compiled-in bridge steps the same way.
   Rig<sim::BridgeSim> s;
-  std::int64_t sf = 0, sb = 0, sa = 0;
-  extrude(s, sf, sb, sa);
-  EXPECT_NEAR(static_cast<double>(sf), static_cast<double>(forward), 10.0);
-  EXPECT_NEAR(static_cast<double>(sb), static_cast<double>(back), 6.0);
-  EXPECT_EQ(sa, 0);
+  const Extrusion y = extrude(s);
+  EXPECT_EQ(y.forward, 900);
+  EXPECT_EQ(y.back, -500);
+  EXPECT_NEAR(static_cast<double>(y.burst), static_cast<double>(x.burst), 300.0);
+  EXPECT_EQ(y.after, 0);
 }
 
 TEST(FirmwareBridge, ABadImageIsNamed) {
