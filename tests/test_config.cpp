@@ -73,6 +73,14 @@ TEST(Config, InconsistentValues) {
             std::string::npos);
   EXPECT_NE(error_of("gcode:\n  default_feed: 1.0\n").find("gcode.default_feed"),
             std::string::npos);
+  // The extruder's top speed in steps: beyond the bridge's 20 000 a second.
+  EXPECT_NE(error_of("print_head:\n  extruder_steps: 400000\n")
+                .find("print_head.extruder_steps: 400000 steps/m at motion.max_velocity.e = "
+                      "0.12 m/s asks for 48000 steps/s"),
+            std::string::npos);
+  EXPECT_EQ(parse_config("print_head:\n  extruder_steps: 160000\n", "p.yaml")
+                .print_head.extruder_steps,
+            160000.0);
 }
 
 TEST(Config, RobotKeys) {

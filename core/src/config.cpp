@@ -631,9 +631,10 @@ void validate(const Config& c) {
     fail("gcode.retraction.unretract_speed", "exceeds motion.max_velocity.e");
   if (c.print_head.extruder_steps * m.max_velocity_e > 20000)
     fail("print_head.extruder_steps",
-         fmt::format("× motion.max_velocity.e ({} m/s) is {:.0f} steps/s: the bridge steps at most "
-                     "20 000 a second",
-                     m.max_velocity_e, c.print_head.extruder_steps * m.max_velocity_e));
+         fmt::format("{} steps/m at motion.max_velocity.e = {} m/s asks for {:.0f} steps/s; the "
+                     "bridge makes at most 20 000 a second (lower one of the two)",
+                     c.print_head.extruder_steps, m.max_velocity_e,
+                     c.print_head.extruder_steps * m.max_velocity_e));
   if (c.gcode.retraction.length + c.gcode.retraction.unretract_extra < 0)
     fail("gcode.retraction.unretract_extra", "would pull back more filament than G10 retracts");
 }
