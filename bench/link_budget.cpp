@@ -29,8 +29,8 @@
 #include "mmprint/drivers/bridge_link.hpp"
 #include "mmprint/drivers/serial_link.hpp"
 #include "mmprint/host/link.hpp"
-#include "mmprint/sim/simulated_bridge.hpp"
 #include "mmprint/sim/pty.hpp"
+#include "mmprint/sim/simulated_bridge.hpp"
 
 namespace {
 

@@ -236,9 +236,17 @@ TEST(FrameCodec, ALostTrailingZeroIsRefusedWhereTheCrcCannotSeeIt) {
   std::vector<std::uint8_t> raw;
   bool found = false;
   for (int v = 0; v < 65536 && !found; ++v) {
-    raw = {static_cast<std::uint8_t>(static_cast<int>(FrameKind::data) << 5 | 8), 1, 0,
-           0x10, static_cast<std::uint8_t>(v & 0xFF), static_cast<std::uint8_t>(v >> 8),
-           129, 130, 131, 0, 0};
+    raw = {static_cast<std::uint8_t>(static_cast<int>(FrameKind::data) << 5 | 8),
+           1,
+           0,
+           0x10,
+           static_cast<std::uint8_t>(v & 0xFF),
+           static_cast<std::uint8_t>(v >> 8),
+           129,
+           130,
+           131,
+           0,
+           0};
     found = crc16(raw.data(), raw.size()) == 0;
   }
   ASSERT_TRUE(found) << "no such frame among 65 536";

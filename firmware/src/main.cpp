@@ -156,8 +156,8 @@ void timer_init() {
 TwiBus g_bus;
 
 // --- the extruder's stepper
-constexpr uint16_t kStepTick = 20000;  // [Hz] Timer1's tick: 16 MHz / 8 / 100
-volatile uint16_t g_step_add = 0;      // n: the steps due when the command came (≤ P)
+constexpr uint16_t kStepTick = 20000;   // [Hz] Timer1's tick: 16 MHz / 8 / 100
+volatile uint16_t g_step_add = 0;       // n: the steps due when the command came (≤ P)
 volatile uint16_t g_step_period = 200;  // P: the command period in ticks
 volatile uint16_t g_step_accumulator = 0;
 volatile int16_t g_steps_due = 0;  // still to make; the sign is the direction
@@ -179,7 +179,8 @@ class StepperExtruder : public Extruder {
     due = due > 32767 ? 32767 : due < -32767 ? -32767 : due;
     g_steps_due = static_cast<int16_t>(due);
     const uint16_t left = static_cast<uint16_t>(due < 0 ? -due : due);
-    const uint16_t ticks = static_cast<uint16_t>((period_ms < 1 ? 1 : period_ms) * (kStepTick / 1000));
+    const uint16_t ticks =
+        static_cast<uint16_t>((period_ms < 1 ? 1 : period_ms) * (kStepTick / 1000));
     g_step_period = ticks;
     g_step_add = left < ticks ? left : ticks;
     if (g_step_accumulator >= ticks) g_step_accumulator = 0;

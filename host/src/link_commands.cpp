@@ -77,8 +77,8 @@ int run_sim(const SimOptions& o) {
         const sim::TrueQ& q = r.q();
         const Eigen::Vector3d p = r.nozzle();
         // e: the steps the print head's stepper made, in mm of filament.
-        const double e = static_cast<double>(bridge.extruder_steps()) /
-                         config.print_head.extruder_steps * 1e3;
+        const double e =
+            static_cast<double>(bridge.extruder_steps()) / config.print_head.extruder_steps * 1e3;
         truth->row({r.time(), q[0], q[1], q[2], q[3], q[4], q[5], p.x(), p.y(), p.z(), e});
       }
       if (progress.enabled() && bridge.now_ms() % 200 == 0)
@@ -135,9 +135,9 @@ int run_replay(const ReplayOptions& o) {
       if (more) {
         const double dt = next[0] - row[0];
         if (!(dt > 0))
-          throw InputError({o.csv, csv.line(), 0},
-                           fmt::format("t = {} s does not come after the row before ({} s)",
-                                       next[0], row[0]));
+          throw InputError(
+              {o.csv, csv.line(), 0},
+              fmt::format("t = {} s does not come after the row before ({} s)", next[0], row[0]));
         const auto target = static_cast<std::int64_t>(std::llround(next[7] * steps_per_mm));
         const std::int64_t steps = std::clamp<std::int64_t>(target - commanded, -32767, 32767);
         commanded += steps;

@@ -521,7 +521,8 @@ class ClosedLoop {
   // period's end (the bridge makes each step once, whenever the commands come).
   std::int16_t extruder_steps_for(double e_end) {
     const auto target = static_cast<std::int64_t>(std::llround(e_end * extruder_steps_));
-    const std::int64_t steps = std::clamp<std::int64_t>(target - extruder_commanded_, -32767, 32767);
+    const std::int64_t steps =
+        std::clamp<std::int64_t>(target - extruder_commanded_, -32767, 32767);
     extruder_commanded_ += steps;
     return static_cast<std::int16_t>(steps);
   }
@@ -546,7 +547,7 @@ class ClosedLoop {
   TerminalKeys* keys_ = nullptr;
   std::uint64_t tick_ = 0;
   double e_before_ = 0;
-  double extruder_steps_;          // [1/m]
+  double extruder_steps_;                // [1/m]
   std::int64_t extruder_commanded_ = 0;  // [steps] sent so far
   std::chrono::steady_clock::time_point wall_start_;
 };
@@ -685,7 +686,9 @@ int run_print(const PrintOptions& o) {
     return usage(
         fmt::format("{} goes with --sim (a real robot runs in real time, and its truth "
                     "is the simulator's: mmprint sim --truth-log)",
-                    o.fast ? "--fast" : !o.truth_log.empty() ? "--truth-log" : "--firmware"));
+                    o.fast                 ? "--fast"
+                    : !o.truth_log.empty() ? "--truth-log"
+                                           : "--firmware"));
   DiagnosticLog log;
   gcode::Options options;
   options.on_diagnostic = [&log](const gcode::Diagnostic& d) { log.add(d); };

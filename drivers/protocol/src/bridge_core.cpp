@@ -19,7 +19,12 @@ constexpr uint8_t kResetEncoders = 0x20, kRegulationOff = 0x30, kRegulationOn = 
 }  // namespace
 
 BridgeCore::BridgeCore(Md25Bus& bus, const BridgeSetup& setup, Extruder* extruder)
-    : bus_(bus), extruder_(extruder), setup_(setup), session_(), decoder_(), watchdog_ms_(setup.watchdog_ms) {
+    : bus_(bus),
+      extruder_(extruder),
+      setup_(setup),
+      session_(),
+      decoder_(),
+      watchdog_ms_(setup.watchdog_ms) {
   for (uint8_t i = 0; i < kReplies; ++i) reply_length_[i] = 0;
   for (uint8_t i = 0; i < kMaxPayload; ++i) telemetry_[i] = 0;
 }

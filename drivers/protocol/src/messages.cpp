@@ -43,8 +43,8 @@ struct Reader {
 
 // Sizes, id included.
 constexpr size_t kHelloSize = 2, kIdentifySize = 8, kSetBetaSize = 1 + kBridgeMotors + 2,
-                 kSetBetaMotorsOnly = 1 + kBridgeMotors,
-                 kConfigureSize = 6, kEncodersSize = 5 + 2 * kBridgeMotors,
+                 kSetBetaMotorsOnly = 1 + kBridgeMotors, kConfigureSize = 6,
+                 kEncodersSize = 5 + 2 * kBridgeMotors,
                  kStatusSize = 1 + kBoards + kBridgeMotors + 8, kErrorSize = 4;
 
 size_t encode(const Hello& m, uint8_t* out) {
