@@ -8,19 +8,7 @@
 set -euo pipefail
 mmprint=$1 elf=$2 plan=$3 work=$4
 rm -rf "$work"; mkdir -p "$work"
-pty=$work/robot.pty
-fail() { echo "FAIL: $*" >&2; tail -n 5 "$work"/*.out >&2 || true; exit 1; }
-start_sim() {  # NAME [--firmware ELF]
-  local name=$1; shift
-  "$mmprint" sim --pty-link "$pty" --truth-log "$work/$name.truth.csv" --seconds 60 -q "$@" > "$work/$name.sim.out" 2>&1 &
-  sim_pid=$!
-  for _ in $(seq 100); do [ -e "$pty" ] && return; sleep 0.02; done
-  fail "the simulator made no $pty"
-}
-stop_sim() {
-  kill -TERM "$sim_pid"; wait "$sim_pid" || fail "the simulator exited with $?"
-  [ ! -e "$pty" ] || fail "the simulator left $pty behind"
-}
+. "$(dirname "$0")/link_sim.sh"
 standing_still() {  # TRUTH.csv: the true joints and platform did not move in the last 0.2 s
   /usr/bin/python3 - "$1" <<'PY'
 import csv, sys

@@ -7,18 +7,7 @@
 set -euo pipefail
 mmprint=$1 part=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
-pty=$work/robot.pty
-fail() { echo "FAIL: $*" >&2; cat "$work"/*.out >&2 || true; exit 1; }
-start_sim() {
-  "$mmprint" sim --pty-link "$pty" --truth-log "$work/$1.truth.csv" --seconds 60 -q > "$work/$1.sim.out" 2>&1 &
-  sim_pid=$!
-  for _ in $(seq 100); do [ -e "$pty" ] && return; sleep 0.02; done
-  fail "the simulator made no $pty"
-}
-stop_sim() {
-  kill -TERM "$sim_pid"; wait "$sim_pid" || fail "the simulator exited with $?"
-  [ ! -e "$pty" ] || fail "the simulator left $pty behind"
-}
+. "$(dirname "$0")/link_sim.sh"
 
 # 0. print --sim in real time: the simulator behind a pty of its own, the host on the real
 #    serial stack.

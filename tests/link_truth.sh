@@ -11,15 +11,12 @@ set -euo pipefail
 mmprint=$1 checker=$2 elf=$3 part=$4 config=$5 work=$6
 . "$(dirname "$0")/mmcheck_env.sh"
 rm -rf "$work"; mkdir -p "$work"
-pty=$work/robot.pty
-fail() { echo "FAIL: $*" >&2; tail -n 5 "$work"/*.out >&2 || true; exit 1; }
+. "$(dirname "$0")/link_sim.sh"
 "$mmprint" config show --config "$config" > "$work/config.yaml"
 
-"$mmprint" sim --pty-link "$pty" --config "$config" --truth-log "$work/port.truth.csv" --seconds 120 -q > "$work/sim.out" 2>&1 &
-sim=$!
-for _ in $(seq 100); do [ -e "$pty" ] && break; sleep 0.02; done
+start_sim port --config "$config"
 "$mmprint" print -q "$part" --port "$pty" --config "$config" > "$work/port.out" 2>&1 || fail "print --port exited with $?"
-kill -TERM "$sim"; wait "$sim" || fail "the simulator exited with $?"
+stop_sim
 "$py" "$checker" truth "$part" "$work/port.truth.csv" --config "$work/config.yaml" > "$work/port.check.out" ||
   fail "print --port, judged from sim --truth-log: $(grep -E 'FAIL|RESULT' "$work/port.check.out")"
 echo "sim --truth-log of print --port: $(grep -E '^FIGURE' "$work/port.check.out")"
@@ -31,11 +28,9 @@ echo "sim --truth-log of print --port: $(grep -E '^FIGURE' "$work/port.check.out
 echo "print --sim --firmware: $(grep -E '^FIGURE' "$work/fw.check.out")"
 # 3. replay: a dry-run's bytes and its e, open loop — the extruder follows the CSV's e.
 "$mmprint" dry-run -q "$part" --config "$config" -o "$work/traj.csv" > /dev/null
-"$mmprint" sim --pty-link "$pty" --config "$config" --truth-log "$work/replay.truth.csv" --seconds 120 -q > "$work/replay.sim.out" 2>&1 &
-sim=$!
-for _ in $(seq 100); do [ -e "$pty" ] && break; sleep 0.02; done
+start_sim replay --config "$config"
 "$mmprint" replay -q "$work/traj.csv" --port "$pty" --config "$config" > "$work/replay.out" 2>&1 || fail "replay exited with $?"
-kill -TERM "$sim"; wait "$sim" || fail "the simulator exited with $?"
+stop_sim
 
 # The filament: the stepper's last position is the file's, to within a step.
 "$mmprint" check -q "$part" --config "$config" --moves "$work/moves.csv" > /dev/null

@@ -191,30 +191,39 @@ TEST(FrameCodec, NoiseAndOverlongRunsAreDroppedThenFramesFlowAgain) {
   EXPECT_EQ(d.counters().overlong, overlong + 1);
 }
 
+namespace {
+
+// A raw frame (CRC included) as it goes on the wire, built by hand: COBS, then the 0x00.
+std::vector<std::uint8_t> cobs_on_the_wire(const std::vector<std::uint8_t>& raw) {
+  std::vector<std::uint8_t> out(1);
+  std::size_t code_at = 0;
+  std::uint8_t code = 1;
+  for (const std::uint8_t b : raw) {
+    if (b == 0) {
+      out[code_at] = code;
+      code_at = out.size();
+      out.push_back(0);
+      code = 1;
+    } else {
+      out.push_back(b);
+      ++code;
+    }
+  }
+  out[code_at] = code;
+  out.push_back(0);
+  return out;
+}
+
+}  // namespace
+
 TEST(FrameCodec, ControlFramesCarryNoPayloadOrSequence) {
   // Built by hand (the encoder would not write them): an ack with a payload, a datagram with
-  // a sequence number, an unknown kind, a reserved bit. Each is refused as malformed.
+  // a sequence number, an unknown kind, a wrong length. Each is refused as malformed.
   const auto raw_frame = [](std::vector<std::uint8_t> raw) {
     const std::uint16_t c = crc16(raw.data(), raw.size());
     raw.push_back(static_cast<std::uint8_t>(c >> 8));
     raw.push_back(static_cast<std::uint8_t>(c & 0xFF));
-    std::vector<std::uint8_t> out(1);
-    std::size_t code_at = 0;
-    std::uint8_t code = 1;
-    for (const std::uint8_t b : raw) {
-      if (b == 0) {
-        out[code_at] = code;
-        code_at = out.size();
-        out.push_back(0);
-        code = 1;
-      } else {
-        out.push_back(b);
-        ++code;
-      }
-    }
-    out[code_at] = code;
-    out.push_back(0);
-    return out;
+    return cobs_on_the_wire(raw);
   };
   // ctrl = kind << 5 | length: an ack with a payload, a datagram with a sequence number, kind
   // 7, a data frame whose ctrl says 2 bytes but carries 1.
@@ -250,34 +259,15 @@ TEST(FrameCodec, ALostTrailingZeroIsRefusedWhereTheCrcCannotSeeIt) {
     found = crc16(raw.data(), raw.size()) == 0;
   }
   ASSERT_TRUE(found) << "no such frame among 65 536";
-  const auto wire = [](std::vector<std::uint8_t> r) {  // COBS, then the 0x00
-    std::vector<std::uint8_t> out(1);
-    std::size_t code_at = 0;
-    std::uint8_t code = 1;
-    for (const std::uint8_t b : r) {
-      if (b == 0) {
-        out[code_at] = code;
-        code_at = out.size();
-        out.push_back(0);
-        code = 1;
-      } else {
-        out.push_back(b);
-        ++code;
-      }
-    }
-    out[code_at] = code;
-    out.push_back(0);
-    return out;
-  };
   std::vector<std::uint8_t> whole = raw;
   whole.push_back(0);  // the CRC, 0x0000
   whole.push_back(0);
   FrameDecoder d;
-  ASSERT_EQ(feed(d, wire(whole)).size(), 1u);
+  ASSERT_EQ(feed(d, cobs_on_the_wire(whole)).size(), 1u);
   std::vector<std::uint8_t> short_one = whole;
   short_one.erase(short_one.begin() + 10);  // the last payload zero lost
   ASSERT_EQ(crc16(short_one.data(), short_one.size() - 2), 0) << "the CRC alone would pass it";
-  EXPECT_TRUE(feed(d, wire(short_one)).empty());
+  EXPECT_TRUE(feed(d, cobs_on_the_wire(short_one)).empty());
   EXPECT_EQ(d.counters().malformed, 1u);
 }
 
