@@ -47,30 +47,45 @@ else
   failed=$((failed + 1))
 fi
 
+fuzz_one() {  # fuzz_one TARGET: its seeds, $fuzz_seconds of fuzzing; "fuzz_TARGET: ok (…)"
+  local target=$1 work
+  work=$(mktemp -d)
+  mkdir "$work/corpus"
+  if [ "$target" = gcode ]; then  # the golden cases and the bad corpus are the seeds
+    cp tests/gcode/*.gcode tests/gcode/bad/*.gcode "$work/corpus/"
+  else
+    cp fuzz/corpus/"$target"/* "$work/corpus/"
+  fi
+  if (cd "$work" && "$OLDPWD/build-fuzz/fuzz/fuzz_$target" -max_total_time="$fuzz_seconds" \
+        -timeout=10 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 corpus) >"$work/log" 2>&1; then
+    echo "fuzz_$target: ok ($(grep -Eo 'Done [0-9]+ runs in [0-9]+ second' "$work/log" | tail -1))"
+    rm -rf "$work"
+  else
+    tail -60 "$work/log"
+    echo "fuzz_$target: FAILED (the crashing input is above; artifacts in $work)"
+    return 1
+  fi
+}
+
 echo "== fuzzing (${fuzz_seconds} s per target)"
 if cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DMMPRINT_BUILD_FUZZ=ON -DMMPRINT_BUILD_TESTS=OFF -DMMPRINT_BUILD_BENCH=OFF >/dev/null &&
    cmake --build build-fuzz --target fuzz_gcode fuzz_config fuzz_joint_plan fuzz_plot fuzz_frame; then
-  for target in gcode config joint_plan plot frame; do
-    work=$(mktemp -d)
-    mkdir "$work/corpus"
-    if [ "$target" = gcode ]; then  # the golden cases and the bad corpus are the seeds
-      cp tests/gcode/*.gcode tests/gcode/bad/*.gcode "$work/corpus/"
-    else
-      cp fuzz/corpus/"$target"/* "$work/corpus/"
-    fi
-    if (cd "$work" && "$OLDPWD/build-fuzz/fuzz/fuzz_$target" -max_total_time="$fuzz_seconds" \
-          -timeout=10 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 corpus) >"$work/log" 2>&1; then
-      echo "fuzz_$target: ok ($(grep -Eo 'Done [0-9]+ runs in [0-9]+ second' "$work/log" | tail -1))"
-      passed=$((passed + 1))
-    else
-      tail -60 "$work/log"
-      echo "fuzz_$target: FAILED (the crashing input is above; artifacts in $work)"
-      failed=$((failed + 1))
-      continue
-    fi
-    rm -rf "$work"
+  # The targets $jobs at a time (each is one process on one core), each for its full time.
+  results=$(mktemp -d)
+  targets=(gcode config joint_plan plot frame)
+  for ((i = 0; i < ${#targets[@]}; i += jobs)); do
+    pids=()
+    for target in "${targets[@]:i:jobs}"; do
+      fuzz_one "$target" >"$results/$target" 2>&1 &
+      pids+=("$!:$target")
+    done
+    for entry in "${pids[@]}"; do
+      if wait "${entry%%:*}"; then passed=$((passed + 1)); else failed=$((failed + 1)); fi
+      cat "$results/${entry#*:}"
+    done
   done
+  rm -rf "$results"
 else
   echo "test: the fuzz build failed" >&2
   failed=$((failed + 1))
