@@ -343,8 +343,7 @@ class PtySimPlant : public LinkPlant {
 class ClosedLoop {
  public:
   ClosedLoop(const Config& config, const PrintRun& run, bool every_period, Plant& plant)
-      : run_(run),
-        every_(every_period),
+      : every_(every_period),
         T_(1.0 / config.control.rate_hz),
         plant_(plant),
         device_(plant.device()),
@@ -527,7 +526,6 @@ class ClosedLoop {
     return static_cast<std::int16_t>(steps);
   }
 
-  const PrintRun& run_;
   bool every_;
   double T_;
   Plant& plant_;
