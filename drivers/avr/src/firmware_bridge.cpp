@@ -257,7 +257,7 @@ struct FirmwareBridge::Impl {
     const bool go = v & kTwint;  // writing 1 clears TWINT and starts what the bits say
     reg = static_cast<std::uint8_t>((v & ~kTwint) | (reg & kTwint));
     if (!(v & kTwen)) {  // off: the bus is released
-      end_transfer();
+      selected = -1;     // the bus released
       twi = TwiState::idle;
       reg = static_cast<std::uint8_t>(reg & ~kTwint);
       set_twsr(kTwiNoState);
@@ -274,7 +274,7 @@ struct FirmwareBridge::Impl {
       return;
     }
     if (v & kTwsto) {
-      end_transfer();
+      selected = -1;  // the bus released
       twi = TwiState::idle;
       reg = static_cast<std::uint8_t>(reg & ~kTwsto);  // the STOP is sent at once
       return;
@@ -335,11 +335,6 @@ struct FirmwareBridge::Impl {
     avr->data[kTwcr] = static_cast<std::uint8_t>(avr->data[kTwcr] | kTwint);
     return 0;
   }
-  void end_transfer() {
-    if (twi != TwiState::idle && selected >= 0) ++figures.bus_transfers;
-    selected = -1;
-  }
-
   // --- a millisecond of the AVR
   void run(std::vector<std::uint8_t>& sink) {
     out = &sink;

@@ -32,13 +32,12 @@
 namespace mmprint::avr {
 
 struct FirmwareFigures {
-  std::string mcu;                  // "atmega328p", "atmega2560"
-  std::uint64_t cycles = 0;         // the AVR's clock cycles since the start
-  std::uint64_t awake_cycles = 0;   // … of them not asleep
-  std::uint64_t commands = 0;       // `set_beta` frames the firmware answered
-  std::uint64_t bus_bytes = 0;      // I2C bytes (addresses included) since the start
-  std::uint64_t bus_transfers = 0;  // I2C transfers (START … STOP)
-  std::uint64_t resets = 0;         // the AVR restarted: reset line or its own watchdog
+  std::string mcu;                 // "atmega328p", "atmega2560"
+  std::uint64_t cycles = 0;        // the AVR's clock cycles since the start
+  std::uint64_t awake_cycles = 0;  // … of them not asleep
+  std::uint64_t commands = 0;      // `set_beta` frames the firmware answered
+  std::uint64_t bus_bytes = 0;     // I2C bytes (addresses included) since the start
+  std::uint64_t resets = 0;        // the AVR restarted: reset line or its own watchdog
   // The turnaround of each answered set_beta [µs]: a histogram, 1 µs wide bins (the last
   // bin holds everything longer).
   std::vector<std::uint32_t> turnaround_us;
