@@ -53,6 +53,19 @@ struct Rig {
   void run(int ms) {
     for (int i = 0; i < ms; ++i) step();
   }
+  // The host's handshake and the boards' settings; true once the bridge has answered.
+  bool connect(int ms = 300) {
+    link.configure({});
+    run(ms);
+    return link.connected();
+  }
+  // `n` commands, one every `every_ms`.
+  void drive(const drivers::MotorCommand& c, int n, int every_ms) {
+    for (int i = 0; i < n; ++i) {
+      link.write(c);
+      run(every_ms);
+    }
+  }
   int target(int board, int motor) const { return bridge.robot().board(board).target_speed(motor); }
   bool all_stopped() const {
     return target(0, 0) == 0 && target(0, 1) == 0 && target(1, 0) == 0 && target(2, 0) == 0 &&
@@ -90,9 +103,7 @@ TEST(FirmwareBridge, AnswersTheHandshakeWithItsVersionAndAllThreeBoards) {
 
 TEST(FirmwareBridge, EveryCommandReachesTheRegistersAndTheEncodersComeBack) {
   Rig<> r;
-  r.link.configure({});
-  r.run(300);
-  ASSERT_TRUE(r.link.connected());
+  ASSERT_TRUE(r.connect());
   // 100 Hz for 3 s, each command once.
   const int n = 300;
   for (int i = 0; i < n; ++i) {
@@ -127,13 +138,8 @@ TEST(FirmwareBridge, EveryCommandReachesTheRegistersAndTheEncodersComeBack) {
 
 TEST(FirmwareBridge, ItsWatchdogStopsEveryMotorWhenTheHostFallsSilent) {
   Rig<> r;
-  r.link.configure({});
-  r.run(300);
-  ASSERT_TRUE(r.link.connected());
-  for (int i = 0; i < 50; ++i) {
-    r.link.write(command({180, 180, 150, 150, 150}));
-    r.run(10);
-  }
+  ASSERT_TRUE(r.connect());
+  r.drive(command({180, 180, 150, 150, 150}), 50, 10);
   ASSERT_FALSE(r.all_stopped());
   r.host_alive = false;  // SIGKILL: not a byte more
   const std::uint32_t silent_at = r.now;
@@ -151,12 +157,8 @@ TEST(FirmwareBridge, ItsWatchdogStopsEveryMotorWhenTheHostFallsSilent) {
 
 TEST(FirmwareBridge, AResetStopsTheMotorsAndTheHostNoticesIt) {
   Rig<> r;
-  r.link.configure({});
-  r.run(300);
-  for (int i = 0; i < 30; ++i) {
-    r.link.write(command({180, 180, 150, 150, 150}));
-    r.run(10);
-  }
+  ASSERT_TRUE(r.connect());
+  r.drive(command({180, 180, 150, 150, 150}), 30, 10);
   ASSERT_FALSE(r.all_stopped());
   r.bridge.reset();
   r.run(5);
@@ -167,14 +169,11 @@ TEST(FirmwareBridge, AResetStopsTheMotorsAndTheHostNoticesIt) {
 }
 
 TEST(FirmwareBridge, KeepsUpWithTheControlRate) {
-  // 200 Hz, the faster of the two rates: every command is answered before the next comes.
+  // 200 Hz, the faster of the two rates: every command applied, and each answer leaves the
+  // bridge before the next command is in (the host gets it later: the line's byte time).
   Rig<> r;
-  r.link.configure({});
-  r.run(300);
-  for (int i = 0; i < 400; ++i) {
-    r.link.write(command({140, 140, 128, 128, 128}));
-    r.run(5);
-  }
+  ASSERT_TRUE(r.connect());
+  r.drive(command({140, 140, 128, 128, 128}), 400, 5);
   r.run(100);
   const avr::FirmwareFigures& f = r.bridge.figures();
   const drivers::LinkHealth h = r.link.health();
@@ -207,9 +206,7 @@ TEST(FirmwareBridge, SurvivesGarbageAndThenServesTheHost) {
   EXPECT_TRUE(r.all_stopped()) << "garbage moved a motor";
   EXPECT_EQ(r.bridge.figures().resets, 0u) << "the firmware restarted (its watchdog?)";
   r.host_alive = true;
-  r.link.configure({});
-  r.run(500);
-  ASSERT_TRUE(r.link.connected());
+  ASSERT_TRUE(r.connect(500));
   r.link.write(command({140, 140, 128, 128, 128}));
   r.run(50);
   EXPECT_EQ(r.target(0, 0), 12);
@@ -225,9 +222,7 @@ struct Extrusion {
 template <class Bridge>
 Extrusion extrude(Rig<Bridge>& r) {
   Extrusion x;
-  r.link.configure({});
-  r.run(300);
-  EXPECT_TRUE(r.link.connected());
+  EXPECT_TRUE(r.connect());
   const int spacing[3] = {7, 13, 10};
   const auto part = [&](std::int16_t steps, int n) {
     const std::int64_t s0 = r.bridge.extruder_steps();
