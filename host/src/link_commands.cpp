@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mmprint/core/error.hpp"
+#include "mmprint/core/units.hpp"
 #include "mmprint/drivers/bridge_link.hpp"
 #include "mmprint/drivers/serial_link.hpp"
 #include "mmprint/host/commands.hpp"
@@ -122,12 +123,11 @@ int run_replay(const ReplayOptions& o) {
     const auto start = clock::now();
     // Each row's bytes hold until the next row; the extruder's steps bring it to the next
     // row's e by then: one row of lookahead.
-    const double steps_per_mm = loaded->print_head.extruder_steps * 1e-3;
     std::array<double, 8> row{}, next{};
     std::uint64_t rows = 0, line = 0;
     bool have = csv.next(row);
     const double t0 = row[0];
-    auto commanded = static_cast<std::int64_t>(std::llround(row[7] * steps_per_mm));  // [steps]
+    ExtruderSteps extruder(loaded->print_head.extruder_steps, units::mm_to_m(row[7]));
     while (have) {
       const bool more = csv.next(next);
       std::this_thread::sleep_until(start + std::chrono::duration<double>(row[0] - t0));
@@ -138,10 +138,7 @@ int run_replay(const ReplayOptions& o) {
           throw InputError(
               {o.csv, csv.line(), 0},
               fmt::format("t = {} s does not come after the row before ({} s)", next[0], row[0]));
-        const auto target = static_cast<std::int64_t>(std::llround(next[7] * steps_per_mm));
-        const std::int64_t steps = std::clamp<std::int64_t>(target - commanded, -32767, 32767);
-        commanded += steps;
-        c.extruder = static_cast<std::int16_t>(steps);
+        c.extruder = extruder.to(units::mm_to_m(next[7]));
       }
       for (int i = 0; i < 5; ++i) {
         const double b = row[2 + static_cast<std::size_t>(i)];

@@ -350,7 +350,7 @@ class ClosedLoop {
         estimate_(config),
         controller_(config, run.thesis_method),
         model_(config.geometry),
-        extruder_steps_(config.print_head.extruder_steps) {
+        extruder_(config.print_head.extruder_steps, 0.0) {
     device_.configure(drivers::BoardSettings{});
     if (auto* link = dynamic_cast<LinkPlant*>(&plant_))
       link->first_reading(tel_);
@@ -466,7 +466,7 @@ class ClosedLoop {
     eta_previous_ = a.eta;
     if (device_.read(tel_)) estimate_.update(tel_);
     drivers::MotorCommand cmd = controller_.step(ref, estimate_);
-    cmd.extruder = extruder_steps_for(b.e);
+    cmd.extruder = extruder_.to(b.e);
     device_.write(cmd);
     rep_.beta_clamped += static_cast<std::uint64_t>(controller_.clamped());
     plant_.end_period(T_);
@@ -516,16 +516,6 @@ class ClosedLoop {
     rep_.final_error = (nozzle - b.nozzle).norm();
   }
 
-  // The extruder's steps for this period: those that bring it to the plan's e at the
-  // period's end (the bridge makes each step once, whenever the commands come).
-  std::int16_t extruder_steps_for(double e_end) {
-    const auto target = static_cast<std::int64_t>(std::llround(e_end * extruder_steps_));
-    const std::int64_t steps =
-        std::clamp<std::int64_t>(target - extruder_commanded_, -32767, 32767);
-    extruder_commanded_ += steps;
-    return static_cast<std::int16_t>(steps);
-  }
-
   bool every_;
   double T_;
   Plant& plant_;
@@ -545,8 +535,7 @@ class ClosedLoop {
   TerminalKeys* keys_ = nullptr;
   std::uint64_t tick_ = 0;
   double e_before_ = 0;
-  double extruder_steps_;                // [1/m]
-  std::int64_t extruder_commanded_ = 0;  // [steps] sent so far
+  ExtruderSteps extruder_;  // the plan's E, from 0
   std::chrono::steady_clock::time_point wall_start_;
 };
 

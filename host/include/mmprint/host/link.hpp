@@ -2,6 +2,9 @@
 // dry-run's bytes streamed to a bridge.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -43,6 +46,27 @@ struct ReplayOptions {
 // Streams the CSV's five bytes per row to the bridge at the rows' times (open loop), with the
 // extruder's rate that follows its e column.
 int run_replay(const ReplayOptions& options);
+
+// The print head's extruder over the link: the steps of each command, from where the plan's
+// E should be when the next command comes — integers, so the bridge's steps follow E to the
+// step, whatever the commands' timing.
+class ExtruderSteps {
+ public:
+  // `steps_per_m`: print_head.extruder_steps; `e_start`: [m] of filament at the start.
+  ExtruderSteps(double steps_per_m, double e_start)
+      : per_m_(steps_per_m), sent_(std::llround(e_start * steps_per_m)) {}
+  // The steps that bring the extruder to `e_next` [m] by the next command.
+  std::int16_t to(double e_next) {
+    const std::int64_t steps =
+        std::clamp<std::int64_t>(std::llround(e_next * per_m_) - sent_, -32767, 32767);
+    sent_ += steps;
+    return static_cast<std::int16_t>(steps);
+  }
+
+ private:
+  double per_m_;
+  std::int64_t sent_;  // [steps]
+};
 
 // Why a bridge did not answer within `seconds`, in words.
 std::string no_bridge_message(const drivers::LinkHealth& health, double seconds);
