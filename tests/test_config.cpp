@@ -78,9 +78,9 @@ TEST(Config, InconsistentValues) {
                 .find("print_head.extruder_steps: 400000 steps/m at motion.max_velocity.e = "
                       "0.12 m/s asks for 48000 steps/s"),
             std::string::npos);
-  EXPECT_EQ(parse_config("print_head:\n  extruder_steps: 160000\n", "p.yaml")
-                .print_head.extruder_steps,
-            160000.0);
+  EXPECT_EQ(
+      parse_config("print_head:\n  extruder_steps: 160000\n", "p.yaml").print_head.extruder_steps,
+      160000.0);
 }
 
 TEST(Config, RobotKeys) {
@@ -134,4 +134,61 @@ TEST(Config, MissingFile) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
   }
+}
+
+TEST(Config, CamerasAndTargetMap) {
+  const Config c = parse_config(
+      "vision:\n"
+      "  cameras:\n"
+      "    left: {source: \"http://127.0.0.1:8081/left.mjpg\", position: [-0.05, 0.1, 0.3]}\n"
+      "    right: {source: \"1\", intrinsics: [600, 601, 320, 240]}\n"
+      "  targets:\n"
+      "    - [0, 1, 0.3, -1.57]\n"
+      "    - [0.2, 1, 0.3, -1.57]\n",
+      "robot.yaml");
+  EXPECT_EQ(c.vision.left.source, "http://127.0.0.1:8081/left.mjpg");
+  EXPECT_EQ(c.vision.right.source, "1");
+  EXPECT_EQ(c.vision.left.position[2], 0.3);
+  EXPECT_EQ(c.vision.right.intrinsics[1], 601.0);
+  ASSERT_EQ(c.vision.targets.size(), 2u);
+  EXPECT_EQ(c.vision.targets[1][0], 0.2);
+  EXPECT_EQ(c.vision.targets[1][3], -1.57);
+  // The text and the rows survive config show (a quote and a backslash in the text too).
+  Config q = c;
+  q.vision.left.source = "C:\\cams\\\"left\".avi";
+  const Config back = parse_config(to_yaml(q), "shown.yaml");
+  EXPECT_EQ(back.vision.left.source, q.vision.left.source);
+  EXPECT_EQ(back.vision.targets, q.vision.targets);
+  EXPECT_EQ(to_yaml(back), to_yaml(q));
+  // The default map: 21 targets every 15 cm on the wall at y = 0.6 m.
+  const Config d = default_config();
+  ASSERT_EQ(d.vision.targets.size(), 21u);
+  EXPECT_EQ(d.vision.targets[20][0], 2.4);
+}
+
+TEST(Config, CamerasAndTargetMapAreChecked) {
+  EXPECT_EQ(error_of("vision:\n  targets:\n    - [0, 1, 0.3]\n"),
+            "robot.yaml:3:7: error: vision.targets[0]: expected a list of 4 numbers [m, m, m, "
+            "rad], got a list of 3");
+  EXPECT_EQ(error_of("vision:\n  targets: 5\n"),
+            "robot.yaml:2:12: error: vision.targets: expected a list of [m, m, m, rad] rows, got "
+            "'5'");
+  EXPECT_NE(error_of("vision:\n  targets:\n    - [0, 1, x, 0]\n")
+                .find("robot.yaml:3:14: error: vision.targets[0]: expected a number, got 'x'"),
+            std::string::npos);
+  EXPECT_EQ(error_of("vision:\n  cameras:\n    left: {source: [1]}\n"),
+            "robot.yaml:3:20: error: vision.cameras.left.source: expected a text, got a list of 1");
+  EXPECT_NE(error_of("vision:\n  targets: []\n")
+                .find("vision.targets: is empty while vision.enabled is 1"),
+            std::string::npos);
+  EXPECT_EQ(error_of("vision:\n  enabled: 0\n  targets: []\n"), "");
+  EXPECT_NE(error_of("vision:\n  cameras:\n    right: {position: [-0.06, 0.1, 0.2]}\n")
+                .find("vision.cameras.right.position: is within 1 mm of the left camera's"),
+            std::string::npos);
+  EXPECT_NE(error_of("vision:\n  cameras:\n    left: {intrinsics: [500, 500, 700, 240]}\n")
+                .find("the principal point (700, 240) px is outside the 640 x 480 image"),
+            std::string::npos);
+  EXPECT_NE(error_of("vision:\n  cameras:\n    left: {resolution: [640.5, 480]}\n")
+                .find("expected an integer"),
+            std::string::npos);
 }

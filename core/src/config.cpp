@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -35,7 +36,18 @@ MotionLimits Config::default_motion_limits() {
   return m;
 }
 
-Config default_config() { return Config{}; }
+Config default_config() {
+  Config c;
+  // The thesis' stereo pair, level, looking to the platform's left (away from the arm) with a
+  // 12-cm baseline along the platform; the targets on a wall 0.6 m to the left of the start,
+  // every 15 cm from x = −0.6 to 2.4 m at the cameras' height, facing the robot.
+  c.vision.left.position[0] = -0.06;
+  c.vision.right.position[0] = 0.06;
+  c.vision.left.position[1] = c.vision.right.position[1] = 0.10;
+  for (int i = 0; i <= 20; ++i)
+    c.vision.targets.push_back({(-600 + 150 * i) / 1000.0, 0.6, 0.2, -1.5707963267948966});
+  return c;
+}
 
 namespace {
 
@@ -48,11 +60,70 @@ struct Field {
   bool lo_open;   // lo itself is not allowed (strictly positive values)
   const char* unit;
   const char* doc;
-  double* (*at)(Config&);             // a double field (null for an integer field)
-  int* (*at_int)(Config&) = nullptr;  // an integer field
+  double* (*at)(Config&);                      // a double field (null for an integer field)
+  int* (*at_int)(Config&) = nullptr;           // an integer field
+  std::string* (*at_text)(Config&) = nullptr;  // a text field (lo, hi: its length)
+  // A list of rows of `count` numbers (the target map), any length from lo_rows to hi_rows.
+  std::vector<std::array<double, 4>>* (*at_rows)(Config&) = nullptr;
+  int lo_rows = 0, hi_rows = 0;
 };
 
 #define MM_AT(expr) [](Config& c) -> double* { return &(expr); }
+#define MM_CAMERA(side, what)                                                                   \
+  {"vision.cameras." #side ".source",                                                           \
+   1,                                                                                           \
+   false,                                                                                       \
+   0,                                                                                           \
+   4096,                                                                                        \
+   false,                                                                                       \
+   "text",                                                                                      \
+   what                                                                                         \
+   ": what cv::VideoCapture opens, a device index (0), a file or a URL; empty: the "            \
+   "simulator's stream",                                                                        \
+   nullptr,                                                                                     \
+   nullptr,                                                                                     \
+   [](Config& c) { return &c.vision.side.source; }},                                            \
+      {"vision.cameras." #side ".position",                                                     \
+       3,                                                                                       \
+       false,                                                                                   \
+       -10.0,                                                                                   \
+       10.0,                                                                                    \
+       false,                                                                                   \
+       "m",                                                                                     \
+       "its optical centre in the platform frame (x forward, y left, z up from the wheel "      \
+       "axis' centre on the floor)",                                                            \
+       MM_AT(c.vision.side.position[0])},                                                       \
+      {"vision.cameras." #side ".direction",                                                    \
+       2,                                                                                       \
+       false,                                                                                   \
+       -6.3,                                                                                    \
+       6.3,                                                                                     \
+       false,                                                                                   \
+       "rad",                                                                                   \
+       "its optical axis in the platform frame: yaw from x towards y, pitch downwards",         \
+       MM_AT(c.vision.side.direction[0])},                                                      \
+      {"vision.cameras." #side ".intrinsics",                                                   \
+       4,                                                                                       \
+       false,                                                                                   \
+       0.0,                                                                                     \
+       1e5,                                                                                     \
+       false,                                                                                   \
+       "px",                                                                                    \
+       "fx, fy, cx, cy (mmprint calibrate-cameras writes them); default: 60 deg across 640 px", \
+       MM_AT(c.vision.side.intrinsics[0])},                                                     \
+      {"vision.cameras." #side ".distortion",                                                   \
+       5,                                                                                       \
+       false,                                                                                   \
+       -100.0,                                                                                  \
+       100.0,                                                                                   \
+       false,                                                                                   \
+       "1",                                                                                     \
+       "k1, k2, p1, p2, k3 of OpenCV's lens model; default: a mild barrel",                     \
+       MM_AT(c.vision.side.distortion[0])},                                                     \
+  {                                                                                             \
+    "vision.cameras." #side ".resolution", 2, true, 16, 16384, false, "px",                     \
+        "width and height of its images", MM_AT(c.vision.side.resolution[0])                    \
+  }
 
 const std::vector<Field>& schema() {
   static const std::vector<Field> fields = {
@@ -318,10 +389,60 @@ const std::vector<Field>& schema() {
        "variance of each wheel's travel per metre rolled (slip, radius errors): the odometry "
        "EKF's process noise; 1e-5 is 3 mm of one sigma per metre",
        MM_AT(c.control.odometry.wheel_noise)},
+      {"sim.camera.fps", 1, false, 0.0, 240.0, true, "Hz",
+       "frames per second of each simulated camera; assumed: a USB camera gives 30 at "
+       "640x480, 15 leaves the host's core time for the rest",
+       MM_AT(c.sim.camera.fps)},
+      {"sim.camera.latency", 1, false, 0.0, 1.0, false, "s",
+       "from a frame's exposure to its arrival at the host (USB transfer, JPEG decoding); "
+       "assumed: 40 ms, typical of a UVC camera's MJPEG stream",
+       MM_AT(c.sim.camera.latency)},
+      {"sim.camera.noise", 1, false, 0.0, 100.0, false, "grey levels",
+       "standard deviation of each pixel's noise (8-bit image); assumed: an indoor scene",
+       MM_AT(c.sim.camera.noise)},
+      {"sim.camera.blur", 1, false, 0.0, 20.0, false, "px",
+       "standard deviation of the Gaussian blur of the optics (focus, motion); assumed",
+       MM_AT(c.sim.camera.blur)},
+      {"sim.camera.exposure", 1, false, 0.0, 10.0, true, "1",
+       "brightness gain of the scene: 1 puts the white cards at 220 grey levels, the discs at 30",
+       MM_AT(c.sim.camera.exposure)},
+      {"sim.camera.clutter", 1, true, 0, 10000, false, "1",
+       "random dark and light shapes on the walls around the targets (posters, sockets, "
+       "shadows) that the detector must not take for targets",
+       nullptr, [](Config& c) -> int* { return &c.sim.camera.clutter; }},
+      // --- the cameras and the targets (vision/) ---
+      {"vision.enabled", 1, true, 0, 1, false, "1",
+       "1: the cameras correct the platform's pose (fused with the wheels' odometry); 0: "
+       "odometry alone, as print --no-vision",
+       nullptr, [](Config& c) -> int* { return &c.vision.enabled; }},
+      {"vision.latency", 1, false, 0.0, 1.0, false, "s",
+       "a frame's age when it arrives: the filter applies it at the instant it was exposed "
+       "and replays the odometry since (measure it: film a clock beside the host's)",
+       MM_AT(c.vision.latency)},
+      {"vision.pixel_noise", 1, false, 0.0, 100.0, true, "px",
+       "standard deviation of a target's sub-pixel centroid (the measurement's covariance "
+       "follows from it through the triangulation)",
+       MM_AT(c.vision.pixel_noise)},
+      {"vision.match_gate", 1, false, 0.0, 1000.0, true, "px",
+       "farthest a target's centroid may lie from where the predicted pose projects it",
+       MM_AT(c.vision.match_gate)},
+      {"vision.target_diameter", 1, false, 0.0, 1.0, true, "m",
+       "diameter of the black discs on their white cards (docs/vision.md)",
+       MM_AT(c.vision.target_diameter)},
+      MM_CAMERA(left,
+                "the left camera of the pair (as the images are seen: the right one is "
+                "to its +x in its own frame)"),
+      MM_CAMERA(right, "the right camera of the pair"),
+      {"vision.targets", 4, false, -1e6, 1e6, false, "m, m, m, rad",
+       "the map: one [x, y, z, yaw] row per target, its disc's centre in the world and the "
+       "heading its face looks towards; default: a row on a wall 0.6 m to the platform's left, "
+       "every 15 cm, at the cameras' height",
+       nullptr, nullptr, nullptr, [](Config& c) { return &c.vision.targets; }, 0, 100000},
       // --- the part and its G-code ---
       {"part.origin", 3, false, -1e6, 1e6, false, "m",
        "where the G-code origin lands in the world (DESIGN.md placement); default: the centre "
-       "of a 200-mm bed (100, 100 mm) under the nozzle's start with the default pose and arm", MM_AT(c.part.origin[0])},
+       "of a 200-mm bed (100, 100 mm) under the nozzle's start with the default pose and arm",
+       MM_AT(c.part.origin[0])},
       {"part.yaw", 1, false, -10.0, 10.0, false, "rad", "rotation of the part about world Z",
        MM_AT(c.part.yaw)},
       {"gcode.arc_tolerance", 1, false, 0.0, 1e-3, true, "m",
@@ -390,6 +511,7 @@ const std::vector<Field>& schema() {
   return fields;
 }
 
+#undef MM_CAMERA
 #undef MM_AT
 
 SourceLocation mark_of(const YAML::Node& n, const std::string& file) {
@@ -405,7 +527,10 @@ std::string describe(const YAML::Node& n) {
   return "nothing";
 }
 
-double read_number(const YAML::Node& n, const Field& f, const std::string& file) {
+// `key`: the name in messages (default: the field's own).
+double read_number(const YAML::Node& n, const Field& f, const std::string& file,
+                   const std::string& key = {}) {
+  const std::string& name = key.empty() ? std::string(f.key) : key;
   double v = 0.0;
   bool ok = n.IsScalar();
   if (ok) {
@@ -420,17 +545,17 @@ double read_number(const YAML::Node& n, const Field& f, const std::string& file)
   }
   if (!ok) {
     throw ConfigError(
-        mark_of(n, file), f.key,
+        mark_of(n, file), name,
         fmt::format("expected {}, got {}", f.integer ? "an integer" : "a number", describe(n)));
   }
   if (!std::isfinite(v))
-    throw ConfigError(mark_of(n, file), f.key, fmt::format("must be finite, got {}", describe(n)));
+    throw ConfigError(mark_of(n, file), name, fmt::format("must be finite, got {}", describe(n)));
   if (f.integer && v != std::floor(v))
-    throw ConfigError(mark_of(n, file), f.key,
+    throw ConfigError(mark_of(n, file), name,
                       fmt::format("expected an integer, got {}", describe(n)));
   const bool below = f.lo_open ? v <= f.lo : v < f.lo;
   if (below || v > f.hi) {
-    throw ConfigError(mark_of(n, file), f.key,
+    throw ConfigError(mark_of(n, file), name,
                       fmt::format("{} [{}] is out of range: must be {} {} and <= {}", n.Scalar(),
                                   f.unit, f.lo_open ? ">" : ">=", f.lo, f.hi));
   }
@@ -530,6 +655,38 @@ Config parse_config_unchecked(std::string_view yaml_text, const std::string& nam
                         "has no value (leave the key out to keep the default)");
     if (f.at_int) {
       *f.at_int(cfg) = static_cast<int>(read_number(n, f, name));
+      continue;
+    }
+    if (f.at_text) {
+      if (!n.IsScalar())
+        throw ConfigError(mark_of(n, name), f.key,
+                          fmt::format("expected a text, got {}", describe(n)));
+      if (n.Scalar().size() > static_cast<std::size_t>(f.hi))
+        throw ConfigError(mark_of(n, name), f.key,
+                          fmt::format("is longer than {} characters", f.hi));
+      *f.at_text(cfg) = n.Scalar();
+      continue;
+    }
+    if (f.at_rows) {
+      if (!n.IsSequence())
+        throw ConfigError(mark_of(n, name), f.key,
+                          fmt::format("expected a list of [{}] rows, got {}", f.unit, describe(n)));
+      if (static_cast<int>(n.size()) < f.lo_rows || static_cast<int>(n.size()) > f.hi_rows)
+        throw ConfigError(
+            mark_of(n, name), f.key,
+            fmt::format("has {} rows: from {} to {} are allowed", n.size(), f.lo_rows, f.hi_rows));
+      auto& rows = *f.at_rows(cfg);
+      rows.assign(n.size(), {});
+      for (std::size_t r = 0; r < n.size(); ++r) {
+        const YAML::Node row = n[r];
+        if (!row.IsSequence() || static_cast<int>(row.size()) != f.count)
+          throw ConfigError(mark_of(row, name), fmt::format("{}[{}]", f.key, r),
+                            fmt::format("expected a list of {} numbers [{}], got {}", f.count,
+                                        f.unit, describe(row)));
+        for (int i = 0; i < f.count; ++i)
+          rows[r][static_cast<std::size_t>(i)] =
+              read_number(row[i], f, name, fmt::format("{}[{}]", f.key, r));
+      }
       continue;
     }
     double* dst = f.at(cfg);
@@ -637,6 +794,27 @@ void validate(const Config& c) {
                      c.print_head.extruder_steps * m.max_velocity_e));
   if (c.gcode.retraction.length + c.gcode.retraction.unretract_extra < 0)
     fail("gcode.retraction.unretract_extra", "would pull back more filament than G10 retracts");
+  for (const CameraConfig* cam : {&c.vision.left, &c.vision.right}) {
+    const bool left = cam == &c.vision.left;
+    const double* k = cam->intrinsics;
+    if (!(k[0] > 0 && k[1] > 0))
+      fail(left ? "vision.cameras.left.intrinsics" : "vision.cameras.right.intrinsics",
+           fmt::format("fx = {}, fy = {} px: the focal lengths must be positive", k[0], k[1]));
+    if (k[2] < 0 || k[2] > cam->resolution[0] || k[3] < 0 || k[3] > cam->resolution[1])
+      fail(left ? "vision.cameras.left.intrinsics" : "vision.cameras.right.intrinsics",
+           fmt::format("the principal point ({}, {}) px is outside the {} x {} image", k[2], k[3],
+                       cam->resolution[0], cam->resolution[1]));
+  }
+  const double dx = c.vision.right.position[0] - c.vision.left.position[0],
+               dy = c.vision.right.position[1] - c.vision.left.position[1],
+               dz = c.vision.right.position[2] - c.vision.left.position[2];
+  if (std::sqrt(dx * dx + dy * dy + dz * dz) < 1e-3)
+    fail("vision.cameras.right.position",
+         "is within 1 mm of the left camera's: a stereo pair needs a baseline");
+  if (c.vision.enabled && c.vision.targets.empty())
+    fail("vision.targets",
+         "is empty while vision.enabled is 1: give the map of the targets, or set "
+         "vision.enabled: 0 (odometry alone)");
 }
 
 namespace {
@@ -677,7 +855,28 @@ std::string to_yaml(const Config& config) {
       open.push_back(path[d]);
     }
     std::string value;
-    if (f.at_int) {
+    if (f.at_rows) {  // block style: a row a line
+      const auto& rows = *f.at_rows(c);
+      const std::string indent(2 * (path.size() - 1), ' ');
+      const std::string head =
+          fmt::format("{}{}:{}", indent, path.back(), rows.empty() ? " []" : "");
+      out += fmt::format("{:<40} # [{}] {}\n", head, f.unit, f.doc);
+      for (const auto& row : rows) {
+        std::string line = indent + "  - [";
+        for (std::size_t i = 0; i < row.size(); ++i)
+          line += (i ? ", " : "") + yaml_number(row[i], false);
+        out += line + "]\n";
+      }
+      continue;
+    }
+    if (f.at_text) {
+      value = "\"";
+      for (const char ch : *f.at_text(c)) {
+        if (ch == '"' || ch == '\\') value += '\\';
+        value += ch;
+      }
+      value += '"';
+    } else if (f.at_int) {
       value = fmt::format("{}", *f.at_int(c));
     } else if (const double* v = f.at(c); f.count == 1) {
       value = yaml_number(*v, f.integer);

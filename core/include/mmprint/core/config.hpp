@@ -56,6 +56,7 @@ struct Config {
   GcodeConfig gcode;
   PrintHeadConfig print_head;
   SimConfig sim;
+  VisionConfig vision;
   MotionLimits motion = default_motion_limits();
 
   static MotionLimits default_motion_limits();

@@ -5,6 +5,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
 
 namespace mmprint {
 
@@ -109,7 +112,7 @@ struct SimMd25Config {
 struct SimPlatformConfig {
   double wheel_radius_error[2] = {0.001, -0.0008};  // [1] left, right: true/nominal − 1
   double track_width_error = 0.002;                 // [1] true/nominal − 1
-  double mass = 4.0;                 // [kg] platform with the arm
+  double mass = 4.0;                                // [kg] platform with the arm
   double inertia = 0.06;             // [kg·m²] about the vertical through the wheel axis
   double rolling_resistance = 0.02;  // [1] rolling-resistance coefficient of the wheels
   double slip = 0.003;               // [1] standard deviation of each wheel's slip ratio
@@ -132,6 +135,17 @@ struct PrintHeadConfig {
                                     // drive gear at 1/16 microstepping; assumed)
 };
 
+// The simulated cameras (drivers/sim_camera): what the images are made of. Geometry and
+// optics are the vision section's (the simulator's cameras are the calibrated ones).
+struct SimCameraConfig {
+  double fps = 15.0;      // [Hz] frames per second of each camera
+  double latency = 0.04;  // [s] from exposure to the frame's arrival at the host
+  double noise = 2.0;     // [grey levels] standard deviation of the pixels' noise
+  double blur = 0.7;      // [px] standard deviation of the optics' (and motion's) blur
+  double exposure = 1.0;  // [1] brightness gain of the scene
+  int clutter = 60;       // [1] random shapes on the walls around the targets
+};
+
 struct SimConfig {
   int seed = 1;   // [1] of every random flaw: a run is deterministic for a given seed
   int ideal = 0;  // [1] 1: no flaw of the robot itself (errors, slip, floor, backlash, drive
@@ -141,16 +155,44 @@ struct SimConfig {
   SimPlatformConfig platform;
   SimJointsConfig joints;
   SimLinkConfig link;
+  SimCameraConfig camera;
+};
+
+// One camera of the platform's stereo pair: where it is, where it looks, its calibration.
+// Platform frame: x forward, y left, z up, origin at the wheel axis' centre on the floor.
+struct CameraConfig {
+  // What cv::VideoCapture opens: a device index ("0"), a file or a URL; "" for the simulator's
+  // own stream (print --sim) — a real robot names its cameras here.
+  std::string source;
+  double position[3] = {0, 0, 0.2};                 // [m] optical centre in the platform frame
+  double direction[2] = {1.5707963267948966, 0.0};  // [rad] optical axis: yaw (from x towards
+                                                    // y), pitch (downwards positive)
+  double intrinsics[4] = {554.26, 554.26, 319.5, 239.5};  // [px] fx, fy, cx, cy
+  double distortion[5] = {-0.12, 0.05, 0.0, 0.0, 0.0};    // [1] k1, k2, p1, p2, k3 (OpenCV's)
+  double resolution[2] = {640, 480};                      // [px] width, height
+};
+
+// The stereo cameras and the targets they see (vision/).
+struct VisionConfig {
+  int enabled = 1;                // [1] 0: odometry alone (as --no-vision)
+  double latency = 0.04;          // [s] a frame's age when it arrives (exposure to host)
+  double pixel_noise = 0.08;      // [px] standard deviation of a target's centroid
+  double match_gate = 20.0;       // [px] farthest a target may be seen from where it is expected
+  double target_diameter = 0.03;  // [m] of the black discs
+  CameraConfig left, right;
+  // The map: one row per target, [x, y, z, yaw] — the disc's centre in the world [m] and the
+  // heading its face looks towards [rad].
+  std::vector<std::array<double, 4>> targets;
 };
 
 // The platform's tracking law (control/platform_law.hpp).
 struct PlatformLawConfig {
-  int law = 1;        // [1] 0: the thesis' eq. 35, 1: Kanayama et al. 1990
-  double k1 = 3.0;    // [1/s] along the driving direction
-  double k2 = 2500;   // [1/m²] lateral
-  double k3 = 100;    // [1/m] heading (k3² = 4·k2: critically damped)
-  double k4 = 50;     // [1/(m·s)] the thesis' k4·sign(e_D)·e_L² term (law 0 only)
-  double k5 = 0.5;    // [1/s] heading gain that does not vanish at standstill (law 1 only)
+  int law = 1;       // [1] 0: the thesis' eq. 35, 1: Kanayama et al. 1990
+  double k1 = 3.0;   // [1/s] along the driving direction
+  double k2 = 2500;  // [1/m²] lateral
+  double k3 = 100;   // [1/m] heading (k3² = 4·k2: critically damped)
+  double k4 = 50;    // [1/(m·s)] the thesis' k4·sign(e_D)·e_L² term (law 0 only)
+  double k5 = 0.5;   // [1/s] heading gain that does not vanish at standstill (law 1 only)
 };
 
 // The arm joints' control law (control/arm_control.hpp).
