@@ -42,6 +42,7 @@ add_subdirectory(kinematics)
 add_subdirectory(planner)
 add_subdirectory(drivers)
 add_subdirectory(firmware)
+add_subdirectory(vision)
 add_subdirectory(control)
 add_subdirectory(host)
 

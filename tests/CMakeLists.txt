@@ -176,3 +176,5 @@ if(MMPRINT_HAVE_SIMAVR AND TARGET firmware)
   # Real time and judged by its accuracy: alone, so that no other test takes its CPU.
   set_tests_properties(link_truth PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()
+mmprint_test(test_vision test_vision.cpp)
+target_link_libraries(test_vision PRIVATE mmprint::vision mmprint::sim_camera opencv_imgproc)

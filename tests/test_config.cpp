@@ -160,10 +160,10 @@ TEST(Config, CamerasAndTargetMap) {
   EXPECT_EQ(back.vision.left.source, q.vision.left.source);
   EXPECT_EQ(back.vision.targets, q.vision.targets);
   EXPECT_EQ(to_yaml(back), to_yaml(q));
-  // The default map: 21 targets every 15 cm on the wall at y = 0.6 m.
+  // The default map: 31 targets every 10 cm on the wall at y = 0.6 m.
   const Config d = default_config();
-  ASSERT_EQ(d.vision.targets.size(), 21u);
-  EXPECT_EQ(d.vision.targets[20][0], 2.4);
+  ASSERT_EQ(d.vision.targets.size(), 31u);
+  EXPECT_EQ(d.vision.targets[30][0], 2.4);
 }
 
 TEST(Config, CamerasAndTargetMapAreChecked) {

@@ -40,12 +40,12 @@ Config default_config() {
   Config c;
   // The thesis' stereo pair, level, looking to the platform's left (away from the arm) with a
   // 12-cm baseline along the platform; the targets on a wall 0.6 m to the left of the start,
-  // every 15 cm from x = −0.6 to 2.4 m at the cameras' height, facing the robot.
+  // every 10 cm from x = −0.6 to 2.4 m at the cameras' height, facing the robot.
   c.vision.left.position[0] = -0.06;
   c.vision.right.position[0] = 0.06;
   c.vision.left.position[1] = c.vision.right.position[1] = 0.10;
-  for (int i = 0; i <= 20; ++i)
-    c.vision.targets.push_back({(-600 + 150 * i) / 1000.0, 0.6, 0.2, -1.5707963267948966});
+  for (int i = 0; i <= 30; ++i)
+    c.vision.targets.push_back({(-600 + 100 * i) / 1000.0, 0.6, 0.2, -1.5707963267948966});
   return c;
 }
 
@@ -436,7 +436,7 @@ const std::vector<Field>& schema() {
       {"vision.targets", 4, false, -1e6, 1e6, false, "m, m, m, rad",
        "the map: one [x, y, z, yaw] row per target, its disc's centre in the world and the "
        "heading its face looks towards; default: a row on a wall 0.6 m to the platform's left, "
-       "every 15 cm, at the cameras' height",
+       "every 10 cm, at the cameras' height",
        nullptr, nullptr, nullptr, [](Config& c) { return &c.vision.targets; }, 0, 100000},
       // --- the part and its G-code ---
       {"part.origin", 3, false, -1e6, 1e6, false, "m",

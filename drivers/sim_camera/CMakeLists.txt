@@ -1,0 +1,6 @@
+# The simulated cameras' images (OpenCV drawing): only what renders or serves them links this.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
+mmprint_library(sim_camera
+  src/camera_renderer.cpp
+  PUBLIC mmprint::vision mmprint::core opencv_core
+  PRIVATE opencv_imgproc)

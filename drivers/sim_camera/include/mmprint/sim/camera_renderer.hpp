@@ -1,0 +1,43 @@
+// The simulated cameras: each frame drawn from the platform's true pose with the calibrated
+// cameras of `vision:` — the targets (black discs on white cards), the wall they hang on and
+// its clutter (sim.camera.clutter shapes, some of them discs of a target's size: decoys the
+// map must tell apart), seen through the lens' distortion, blurred, exposed and noisy
+// (sim.camera.*). Deterministic for a given sim.seed and frame number.
+//
+// Every shape is a polygon of world points projected through cv::projectPoints (the lens
+// model the host undistorts with) and filled with anti-aliased, sub-pixel edges, so that a
+// disc's image has the perspective and the distortion a real one would.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "mmprint/core/config.hpp"
+#include "mmprint/vision/stereo_rig.hpp"
+
+namespace mmprint::sim {
+
+class CameraRenderer {
+ public:
+  explicit CameraRenderer(const Config& config);
+
+  // Camera 0 (left) or 1 (right) at the platform's true pose (x_q, y_q, θ_q); `frame` picks
+  // the noise. `out` becomes an 8-bit grey image of the camera's resolution.
+  void render(int camera, const Eigen::Vector3d& pose, std::uint64_t frame, cv::Mat& out) const;
+
+ private:
+  struct Shape {
+    std::vector<Eigen::Vector3d> outline;  // [m] world, a closed polygon
+    double level;                          // [grey] before exposure
+  };
+  vision::CameraModel cameras_[2];
+  std::vector<Shape> shapes_;  // back to front: the wall, clutter, cards, discs
+  double wall_level_;
+  SimCameraConfig c_;
+  cv::Mat noise_;  // a tile of the pixels' noise, read from a different offset each frame
+  std::uint64_t seed_;
+};
+
+}  // namespace mmprint::sim

@@ -1,0 +1,148 @@
+#include "mmprint/sim/camera_renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+namespace mmprint::sim {
+
+namespace {
+constexpr double kWhite = 220, kBlack = 30, kWall = 150;  // grey levels at exposure 1
+
+// A flat polygon in the plane of a target: centre c, its face looking towards `yaw`, `pts`
+// given as (along the wall, up) offsets.
+std::vector<Eigen::Vector3d> on_wall(const Eigen::Vector3d& c, double yaw,
+                                     const std::vector<Eigen::Vector2d>& pts) {
+  const Eigen::Vector3d along(std::sin(yaw), -std::cos(yaw), 0), up(0, 0, 1);
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(pts.size());
+  for (const auto& p : pts) out.push_back(c + p.x() * along + p.y() * up);
+  return out;
+}
+
+std::vector<Eigen::Vector2d> circle(double r, int n = 64) {
+  std::vector<Eigen::Vector2d> pts;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * std::numbers::pi * i / n;
+    pts.emplace_back(r * std::cos(a), r * std::sin(a));
+  }
+  return pts;
+}
+
+// A rectangle's outline with each side cut in `k` (the lens bends straight edges).
+std::vector<Eigen::Vector2d> rectangle(double w, double h, int k = 8) {
+  const Eigen::Vector2d corner[4] = {
+      {-w / 2, -h / 2}, {w / 2, -h / 2}, {w / 2, h / 2}, {-w / 2, h / 2}};
+  std::vector<Eigen::Vector2d> pts;
+  for (int s = 0; s < 4; ++s)
+    for (int i = 0; i < k; ++i)
+      pts.push_back(corner[s] + (corner[(s + 1) % 4] - corner[s]) * (static_cast<double>(i) / k));
+  return pts;
+}
+}  // namespace
+
+CameraRenderer::CameraRenderer(const Config& config)
+    : cameras_{vision::CameraModel::from_config(config.vision.left),
+               vision::CameraModel::from_config(config.vision.right)},
+      wall_level_(kWall),
+      c_(config.sim.camera),
+      seed_(static_cast<std::uint64_t>(config.sim.seed)) {
+  const VisionConfig& v = config.vision;
+  const double d = v.target_diameter;
+  std::mt19937_64 rng(seed_ * 7919 + 17);
+  std::uniform_real_distribution<double> u(0, 1);
+  // The clutter: on the walls of the targets, between them, never over a card.
+  if (!v.targets.empty()) {
+    for (int i = 0; i < c_.clutter; ++i) {
+      const auto& t = v.targets[static_cast<std::size_t>(rng() % v.targets.size())];
+      const Eigen::Vector3d base(t[0], t[1], t[2]);
+      for (int attempt = 0; attempt < 20; ++attempt) {
+        const double along = (u(rng) - 0.5) * 0.4, up = (u(rng) - 0.5) * 0.5;
+        const bool decoy = u(rng) < 0.25;  // a dark disc of a target's size
+        const double w = decoy ? d : 0.01 + 0.08 * u(rng), h = decoy ? d : 0.01 + 0.08 * u(rng);
+        // Clear of every card (1.5 d square) by a margin.
+        const Eigen::Vector3d at = on_wall(base, t[3], {{along, up}})[0];
+        bool clear = true;
+        for (const auto& o : v.targets) {
+          const Eigen::Vector3d oc(o[0], o[1], o[2]);
+          const double dz = std::abs(at.z() - oc.z()), dh = (at - oc).head<2>().norm();
+          if (dh < 0.75 * d + w / 2 + 0.01 && dz < 0.75 * d + h / 2 + 0.01) clear = false;
+        }
+        if (!clear) continue;
+        // Slightly in front of the wall, so that it draws over it.
+        const Eigen::Vector3d front(std::cos(t[3]) * 1e-4, std::sin(t[3]) * 1e-4, 0);
+        shapes_.push_back({on_wall(at + front, t[3], decoy ? circle(d / 2) : rectangle(w, h)),
+                           decoy ? kBlack + 10 * u(rng) : 20 + 220 * u(rng)});
+        break;
+      }
+    }
+  }
+  for (const auto& t : v.targets) {
+    const Eigen::Vector3d c(t[0], t[1], t[2]);
+    shapes_.push_back({on_wall(c, t[3], rectangle(1.5 * d, 1.5 * d)), kWhite});
+    shapes_.push_back({on_wall(c, t[3], circle(d / 2)), kBlack});
+  }
+  // The noise tile: twice the image each way, so that any offset gives a whole frame.
+  const cv::Size size = cameras_[0].size;
+  noise_.create(2 * size.height, 2 * size.width, CV_16S);
+  cv::RNG cv_rng(seed_ * 104729 + 3);
+  cv_rng.fill(noise_, cv::RNG::NORMAL, 0.0, c_.noise);
+}
+
+void CameraRenderer::render(int camera, const Eigen::Vector3d& pose, std::uint64_t frame,
+                            cv::Mat& out) const {
+  const vision::CameraModel& cam = cameras_[camera];
+  const double e = c_.exposure;
+  cv::Mat img(cam.size, CV_8UC1, cv::Scalar(std::min(255.0, wall_level_ * e)));
+  const double c = std::cos(pose.z()), s = std::sin(pose.z());
+  std::vector<cv::Point3d> pts;
+  std::vector<cv::Point2d> px;
+  std::vector<cv::Point> poly;
+  constexpr int kShift = 4;  // 1/16-pixel vertices
+  for (const Shape& sh : shapes_) {
+    pts.clear();
+    bool visible = true;
+    for (const Eigen::Vector3d& w : sh.outline) {
+      const double dx = w.x() - pose.x(), dy = w.y() - pose.y();
+      const Eigen::Vector3d p(c * dx + s * dy, -s * dx + c * dy, w.z());
+      const Eigen::Vector3d q = cam.to_camera(p);
+      if (q.z() < 0.05) {
+        visible = false;
+        break;
+      }
+      pts.emplace_back(q.x(), q.y(), q.z());
+    }
+    if (!visible) continue;
+    cam.project(pts, px);
+    poly.clear();
+    bool near = false;
+    for (const cv::Point2d& p : px) {
+      near = near ||
+             (p.x > -50 && p.y > -50 && p.x < cam.size.width + 50 && p.y < cam.size.height + 50);
+      // Far outside, the lens model folds back: clip there.
+      poly.emplace_back(
+          static_cast<int>(std::lround(std::clamp(p.x, -4000.0, 4000.0) * (1 << kShift))),
+          static_cast<int>(std::lround(std::clamp(p.y, -4000.0, 4000.0) * (1 << kShift))));
+    }
+    if (!near) continue;
+    cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly},
+                 cv::Scalar(std::min(255.0, sh.level * e)), cv::LINE_AA, kShift);
+  }
+  if (c_.blur > 0) cv::GaussianBlur(img, img, cv::Size(0, 0), c_.blur);
+  if (c_.noise > 0) {
+    // Each frame and camera reads the tile from its own place.
+    std::mt19937_64 pick(seed_ ^ (frame * 2654435761ULL + static_cast<std::uint64_t>(camera) * 97));
+    const int ox = static_cast<int>(pick() % static_cast<std::uint64_t>(cam.size.width));
+    const int oy = static_cast<int>(pick() % static_cast<std::uint64_t>(cam.size.height));
+    cv::Mat wide;
+    img.convertTo(wide, CV_16S);
+    wide += noise_(cv::Rect(ox, oy, cam.size.width, cam.size.height));
+    wide.convertTo(out, CV_8U);
+  } else {
+    out = img;
+  }
+}
+
+}  // namespace mmprint::sim

@@ -1,0 +1,208 @@
+#include "mmprint/vision/stereo_pose.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+namespace mmprint::vision {
+
+namespace {
+constexpr double kChi2Two999 = 13.816;  // χ²(2 dof) at 99.9 %
+constexpr double kChi2One999 = 10.828;  // χ²(1 dof) at 99.9 %
+constexpr double kFacing = 0.34;        // cos 70°: a disc seen more obliquely is not used
+
+Eigen::Matrix2d rot(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Eigen::Matrix2d r;
+  r << c, -s, s, c;
+  return r;
+}
+}  // namespace
+
+StereoLocaliser::StereoLocaliser(const VisionConfig& c)
+    : rig_(c), radius_(0.5 * c.target_diameter), sigma_(c.pixel_noise), gate_(c.match_gate) {
+  for (const auto& t : c.targets) {
+    map_.emplace_back(t[0], t[1], t[2]);
+    yaw_.push_back(t[3]);
+  }
+}
+
+std::vector<StereoLocaliser::Expected> StereoLocaliser::expect(const Eigen::Vector3d& pose) const {
+  const double c = std::cos(pose.z()), s = std::sin(pose.z());
+  std::vector<int> ids;
+  std::vector<cv::Point3d> in_left, in_right;
+  std::vector<double> radius;
+  for (int id = 0; id < targets(); ++id) {
+    const Eigen::Vector3d& m = map_[static_cast<std::size_t>(id)];
+    const double dx = m.x() - pose.x(), dy = m.y() - pose.y();
+    const Eigen::Vector3d p(c * dx + s * dy, -s * dx + c * dy, m.z());  // platform frame
+    const double yaw = yaw_[static_cast<std::size_t>(id)] - pose.z();
+    const Eigen::Vector3d normal(std::cos(yaw), std::sin(yaw), 0);
+    bool ok = true;
+    double r_px = 0;
+    Eigen::Vector3d cam[2];
+    for (int k = 0; k < 2 && ok; ++k) {
+      const CameraModel& model = k == 0 ? rig_.left() : rig_.right();
+      cam[k] = model.to_camera(p);
+      const Eigen::Vector3d to_camera = model.centre - p;
+      ok = cam[k].z() > 0.05 && normal.dot(to_camera) > kFacing * to_camera.norm();
+      r_px = std::max(r_px, model.k(0, 0) * radius_ / cam[k].z());
+    }
+    if (!ok) continue;
+    ids.push_back(id);
+    in_left.emplace_back(cam[0].x(), cam[0].y(), cam[0].z());
+    in_right.emplace_back(cam[1].x(), cam[1].y(), cam[1].z());
+    radius.push_back(r_px);
+  }
+  std::vector<cv::Point2d> pl, pr;
+  rig_.left().project(in_left, pl);
+  rig_.right().project(in_right, pr);
+  std::vector<Expected> out;
+  const auto inside = [](const cv::Point2d& q, const cv::Size& size, double margin) {
+    return q.x >= margin && q.y >= margin && q.x <= size.width - 1 - margin &&
+           q.y <= size.height - 1 - margin;
+  };
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    const double margin = 1.6 * radius[i] + 3;
+    if (inside(pl[i], rig_.left().size, margin) && inside(pr[i], rig_.right().size, margin))
+      out.push_back({ids[i], pl[i], pr[i], radius[i]});
+  }
+  return out;
+}
+
+bool StereoLocaliser::triangulate(Sighting& s) const {
+  std::vector<cv::Point2d> raw{s.left}, rect;
+  rig_.rectify_left(raw, rect);
+  s.left_rect = rect[0];
+  raw[0] = s.right;
+  rig_.rectify_right(raw, rect);
+  s.right_rect = rect[0];
+  return rig_.triangulate(s.left_rect, s.right_rect, sigma_, s.point, s.covariance);
+}
+
+std::optional<PoseFix> StereoLocaliser::fit(std::vector<Sighting> seen,
+                                            const Eigen::Vector3d& initial,
+                                            std::string* why) const {
+  const auto fail = [&](std::string m) -> std::optional<PoseFix> {
+    if (why) *why = std::move(m);
+    return std::nullopt;
+  };
+  PoseFix fix;
+  for (;;) {
+    if (seen.size() < 2)
+      return fail(fmt::format("{} target{} agreeing: two are needed for a heading", seen.size(),
+                              seen.size() == 1 ? "" : "s"));
+    Eigen::Vector3d x = initial;
+    Eigen::Matrix3d h;
+    std::vector<double> chi2(seen.size());
+    for (int iter = 0; iter < 8; ++iter) {
+      const Eigen::Matrix2d r = rot(x.z());
+      Eigen::Matrix2d dr;
+      dr << -r(1, 0), -r(0, 0), r(0, 0), -r(1, 0);  // dR/dθ
+      h.setZero();
+      Eigen::Vector3d g = Eigen::Vector3d::Zero();
+      double total = 0;
+      for (std::size_t i = 0; i < seen.size(); ++i) {
+        const Sighting& s = seen[i];
+        const Eigen::Vector2d p = s.point.head<2>();
+        const Eigen::Vector2d m = map_[static_cast<std::size_t>(s.id)].head<2>();
+        const Eigen::Vector2d res = m - x.head<2>() - r * p;
+        const Eigen::Matrix2d w =
+            (r * s.covariance.topLeftCorner<2, 2>() * r.transpose()).inverse();
+        Eigen::Matrix<double, 2, 3> j;
+        j.leftCols<2>() = -Eigen::Matrix2d::Identity();
+        j.col(2) = -dr * p;
+        h += j.transpose() * w * j;
+        g += j.transpose() * w * res;
+        chi2[i] = res.dot(w * res);
+        total += chi2[i];
+      }
+      fix.chi2 = total;
+      const Eigen::Vector3d step = -h.ldlt().solve(g);
+      x += step;
+      if (step.head<2>().norm() < 1e-10 && std::abs(step.z()) < 1e-10) break;
+    }
+    // The residuals at the solution.
+    {
+      const Eigen::Matrix2d r = rot(x.z());
+      fix.chi2 = 0;
+      for (std::size_t i = 0; i < seen.size(); ++i) {
+        const Sighting& s = seen[i];
+        const Eigen::Vector2d res =
+            map_[static_cast<std::size_t>(s.id)].head<2>() - x.head<2>() - r * s.point.head<2>();
+        const Eigen::Matrix2d w =
+            (r * s.covariance.topLeftCorner<2, 2>() * r.transpose()).inverse();
+        chi2[i] = res.dot(w * res);
+        fix.chi2 += chi2[i];
+      }
+    }
+    if (seen.size() == 2) {
+      if (!(fix.chi2 <= kChi2One999))
+        return fail(fmt::format("the two targets disagree with their mapped spacing (χ² {:.1f})",
+                                fix.chi2));
+    } else {
+      const auto worst = std::max_element(chi2.begin(), chi2.end());
+      if (!(*worst <= kChi2Two999)) {
+        seen.erase(seen.begin() + (worst - chi2.begin()));
+        ++fix.rejected;
+        continue;
+      }
+    }
+    fix.pose = x;
+    fix.pose.z() = std::remainder(x.z(), 2 * 3.141592653589793);
+    fix.covariance = h.inverse();
+    for (const Sighting& s : seen) fix.targets.push_back(s.id);
+    return fix;
+  }
+}
+
+std::optional<PoseFix> StereoLocaliser::locate(const cv::Mat& left, const cv::Mat& right,
+                                               const Eigen::Vector3d& predicted,
+                                               PairReport* report) const {
+  PairReport local;
+  PairReport& rep = report ? *report : local;
+  rep = {};
+  const std::vector<Expected> expected = expect(predicted);
+  rep.expected = static_cast<int>(expected.size());
+  std::vector<Sighting> seen;
+  std::vector<cv::Point2d> raw_l, raw_r;
+  for (const Expected& e : expected) {
+    const auto l = find_disc(left, e.left, e.radius, gate_);
+    if (!l) continue;
+    const auto r = find_disc(right, e.right, e.radius, gate_);
+    if (!r) continue;
+    Sighting s;
+    s.id = e.id;
+    s.left = l->centre;
+    s.right = r->centre;
+    seen.push_back(s);
+    raw_l.push_back(s.left);
+    raw_r.push_back(s.right);
+  }
+  std::vector<cv::Point2d> rl, rr;
+  rig_.rectify_left(raw_l, rl);
+  rig_.rectify_right(raw_r, rr);
+  const double row_tolerance = std::max(1.0, 5 * sigma_);
+  std::vector<Sighting> good;
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    Sighting& s = seen[i];
+    s.left_rect = rl[i];
+    s.right_rect = rr[i];
+    if (std::abs(s.left_rect.y - s.right_rect.y) > row_tolerance) continue;
+    if (!rig_.triangulate(s.left_rect, s.right_rect, sigma_, s.point, s.covariance)) continue;
+    // On a flat floor the platform frame's z is the world's: the target's height is known.
+    const double z_sigma = std::sqrt(s.covariance(2, 2));
+    if (std::abs(s.point.z() - map_[static_cast<std::size_t>(s.id)].z()) >
+        std::max(5 * z_sigma, 0.005))
+      continue;
+    good.push_back(s);
+  }
+  rep.found = static_cast<int>(good.size());
+  rep.sightings = good;
+  return fit(std::move(good), predicted, &rep.why);
+}
+
+}  // namespace mmprint::vision
