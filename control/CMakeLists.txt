@@ -4,5 +4,6 @@ mmprint_library(control
   src/feedforward.cpp
   src/motor_model.cpp
   src/odometry_ekf.cpp
+  src/pose_fusion.cpp
   src/platform_law.cpp
   PUBLIC mmprint::core mmprint::kinematics mmprint::drivers Eigen3::Eigen)

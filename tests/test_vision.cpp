@@ -238,7 +238,7 @@ TEST(Vision, TheThesisEquations19To26GiveThePoseFromTwoTargets) {
   // Noise-free centroids: eq. 18–26 return the true pose, whatever the heading's sign.
   const Config c = default_config();
   const vision::StereoLocaliser loc(c.vision);
-  for (const Eigen::Vector3d truth :
+  for (const Eigen::Vector3d& truth :
        {Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Vector3d(0.52, 0.04, 0.08),
         Eigen::Vector3d(1.3, -0.05, -0.11)}) {
     const auto expected = loc.expect(truth);

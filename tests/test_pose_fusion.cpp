@@ -1,0 +1,139 @@
+// The odometry EKF with delayed vision poses: a measurement applied late, at its instant with
+// the odometry replayed, leaves the filter exactly where applying it on time would have.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "mmprint/control/pose_fusion.hpp"
+
+using mmprint::control::OdometryEkf;
+using mmprint::control::PoseFusion;
+
+namespace {
+constexpr double kTrack = 0.25, kNoise = 1e-5, kDt = 0.01;
+
+// The wheels' travel in period i of a curving drive.
+void wheels(int i, double& l, double& r) {
+  l = 0.002 + 0.0005 * std::sin(0.05 * i);
+  r = 0.0021 + 0.0004 * std::cos(0.03 * i);
+}
+
+const Eigen::Matrix3d kR = Eigen::Vector3d(1e-6, 2e-6, 4e-6).asDiagonal();
+
+// Where odometry alone puts the platform after `steps` whole periods and a fraction more,
+// moved by an offset inside the gate: what a camera would measure.
+Eigen::Vector3d measured_near(int steps, double fraction, const Eigen::Vector3d& offset) {
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  for (int i = 0; i < steps; ++i) {
+    double l, r;
+    wheels(i, l, r);
+    x = OdometryEkf::motion(x, l, r, kTrack);
+  }
+  double l, r;
+  wheels(steps, l, r);
+  return OdometryEkf::motion(x, fraction * l, fraction * r, kTrack) + offset;
+}
+}  // namespace
+
+TEST(PoseFusion, ALateMeasurementEqualsOneOnTime) {
+  const Eigen::Vector3d z = measured_near(100, 0, {0.002, -0.001, 0.003});  // at 1.0 s
+  // On time: the measurement at the reading of t = 1.0 s, then on to 1.5 s.
+  OdometryEkf on_time(kTrack, kNoise);
+  on_time.reset(Eigen::Vector3d::Zero());
+  for (int i = 0; i < 150; ++i) {
+    double l, r;
+    wheels(i, l, r);
+    on_time.predict(l, r);
+    if (i == 99) {
+      ASSERT_TRUE(on_time.update(z, kR));
+    }
+  }
+  // Late: the same measurement, stamped 1.0 s, arrives at 1.5 s.
+  PoseFusion late(kTrack, kNoise);
+  late.reset(0, Eigen::Vector3d::Zero());
+  for (int i = 0; i < 150; ++i) {
+    double l, r;
+    wheels(i, l, r);
+    late.predict((i + 1) * kDt, l, r);
+  }
+  ASSERT_EQ(late.correct(1.0, z, kR), PoseFusion::Outcome::applied);
+  EXPECT_LT((late.pose() - on_time.pose()).norm(), 1e-12);
+  EXPECT_LT((late.covariance() - on_time.covariance()).norm(), 1e-15);
+  // It moved the estimate (the test would pass for a filter that ignored it otherwise).
+  PoseFusion none(kTrack, kNoise);
+  none.reset(0, Eigen::Vector3d::Zero());
+  for (int i = 0; i < 150; ++i) {
+    double l, r;
+    wheels(i, l, r);
+    none.predict((i + 1) * kDt, l, r);
+  }
+  EXPECT_GT((late.pose() - none.pose()).norm(), 1e-3);
+}
+
+TEST(PoseFusion, AMeasurementBetweenReadingsSplitsTheStep) {
+  // At 0.503 s: 30 % into the step from 0.50 to 0.51 — as if the odometry had been read then.
+  const Eigen::Vector3d z = measured_near(50, 0.3, {0.001, 0.002, -0.002});
+  OdometryEkf split(kTrack, kNoise);
+  split.reset(Eigen::Vector3d::Zero());
+  for (int i = 0; i < 80; ++i) {
+    double l, r;
+    wheels(i, l, r);
+    if (i == 50) {
+      split.predict(0.3 * l, 0.3 * r);
+      ASSERT_TRUE(split.update(z, kR));
+      split.predict(0.7 * l, 0.7 * r);
+    } else {
+      split.predict(l, r);
+    }
+  }
+  PoseFusion f(kTrack, kNoise);
+  f.reset(0, Eigen::Vector3d::Zero());
+  for (int i = 0; i < 80; ++i) {
+    double l, r;
+    wheels(i, l, r);
+    f.predict((i + 1) * kDt, l, r);
+  }
+  ASSERT_EQ(f.correct(0.503, z, kR), PoseFusion::Outcome::applied);
+  EXPECT_LT((f.pose() - split.pose()).norm(), 1e-12);
+  // A second, later measurement inside the same step keeps the first.
+  const Eigen::Vector3d z2 = measured_near(50, 0.7, {-0.001, 0.001, 0.001});
+  split.reset(Eigen::Vector3d::Zero());
+  for (int i = 0; i < 80; ++i) {
+    double l, r;
+    wheels(i, l, r);
+    if (i == 50) {
+      split.predict(0.3 * l, 0.3 * r);
+      ASSERT_TRUE(split.update(z, kR));
+      split.predict(0.4 * l, 0.4 * r);
+      ASSERT_TRUE(split.update(z2, kR));
+      split.predict(0.3 * l, 0.3 * r);
+    } else {
+      split.predict(l, r);
+    }
+  }
+  ASSERT_EQ(f.correct(0.507, z2, kR), PoseFusion::Outcome::applied);
+  EXPECT_LT((f.pose() - split.pose()).norm(), 1e-12);
+}
+
+TEST(PoseFusion, OutliersAndStaleOrFutureMeasurementsChangeNothing) {
+  PoseFusion f(kTrack, kNoise, 0.5);
+  f.reset(0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity() * 1e-6);
+  for (int i = 0; i < 100; ++i) {
+    double l, r;
+    wheels(i, l, r);
+    f.predict((i + 1) * kDt, l, r);
+  }
+  const Eigen::Vector3d before = f.pose();
+  // 5 cm off with millimetre covariances: gated.
+  EXPECT_EQ(f.correct(0.9, before + Eigen::Vector3d(0.05, 0, 0), kR), PoseFusion::Outcome::gated);
+  EXPECT_GT(f.last_mahalanobis2(), OdometryEkf::kGate999);
+  // Older than the half-second horizon; later than the last reading.
+  EXPECT_EQ(f.correct(0.3, before, kR), PoseFusion::Outcome::too_old);
+  EXPECT_EQ(f.correct(1.2, before, kR), PoseFusion::Outcome::too_new);
+  EXPECT_EQ(f.pose(), before);
+  EXPECT_EQ(f.counts().gated, 1u);
+  EXPECT_EQ(f.counts().too_old, 1u);
+  EXPECT_EQ(f.counts().too_new, 1u);
+  EXPECT_EQ(f.counts().applied, 0u);
+}
