@@ -8,11 +8,13 @@ namespace mmprint::control {
 namespace {
 constexpr double kTwoPi = 6.283185307179586;
 std::int32_t counts_since(std::int32_t now, std::int32_t then) {
-  return static_cast<std::int32_t>(static_cast<std::uint32_t>(now) - static_cast<std::uint32_t>(then));
+  return static_cast<std::int32_t>(static_cast<std::uint32_t>(now) -
+                                   static_cast<std::uint32_t>(then));
 }
 }  // namespace
 
-StateEstimator::StateEstimator(const Config& c) : ekf_(OdometryEkf::from_config(c)) {
+StateEstimator::StateEstimator(const Config& c)
+    : ekf_(c.platform.track_width, c.control.odometry.wheel_noise) {
   const double n = c.motor.encoder_counts;
   per_count_[0] = per_count_[1] = kTwoPi * c.platform.wheel_radius / n;
   per_count_[2] = kTwoPi / (n * c.drive.worm_ratio);
@@ -25,7 +27,7 @@ void StateEstimator::reset(const kinematics::Q& q0, const drivers::Telemetry& t)
   q0_ = q0;
   start_ = last_ = t.encoders;
   last_time_ = t.time;
-  ekf_.reset(q0.head<3>());
+  ekf_.reset(t.time, q0.head<3>());
   arm_ = q0.tail<3>();
   arm_rates_.setZero();
 }
@@ -33,7 +35,7 @@ void StateEstimator::reset(const kinematics::Q& q0, const drivers::Telemetry& t)
 void StateEstimator::update(const drivers::Telemetry& t) {
   const double dt = t.time - last_time_;
   if (!(dt > 0)) return;
-  ekf_.predict(counts_since(t.encoders[0], last_[0]) * per_count_[0],
+  ekf_.predict(t.time, counts_since(t.encoders[0], last_[0]) * per_count_[0],
                counts_since(t.encoders[1], last_[1]) * per_count_[1]);
   Eigen::Vector3d arm;
   for (int j = 0; j < 3; ++j) {
@@ -46,6 +48,10 @@ void StateEstimator::update(const drivers::Telemetry& t) {
   arm_ = arm;
   last_ = t.encoders;
   last_time_ = t.time;
+}
+
+PoseFusion::Outcome StateEstimator::vision(const TimedPose& m) {
+  return ekf_.correct(m.time, m.pose, m.covariance);
 }
 
 kinematics::Q StateEstimator::q() const {

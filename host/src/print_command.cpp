@@ -357,6 +357,7 @@ class ClosedLoop {
     else
       device_.read(tel_);
     estimate_.reset(control::Feedforward::initial_q(config), tel_);
+    if (run.vision) vision_ = run.vision(plant.truth());
     if (!run.truth_log.empty())
       truth_.emplace(run.truth_log, "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e");
     if (!run.log.empty())
@@ -413,6 +414,15 @@ class ClosedLoop {
     rep_.p95 = err_.p95();
     rep_.max = err_.max();
     rep_.extruding_samples = err_.count();
+    if (pose_n_ > 0) {
+      rep_.pose_rms = std::sqrt(pose_sum2_ / static_cast<double>(pose_n_));
+      rep_.heading_rms = std::sqrt(heading_sum2_ / static_cast<double>(pose_n_));
+    }
+    if (vision_) {
+      rep_.vision = vision_->summary();
+      rep_.vision_applied = estimate_.fusion().counts().applied;
+      rep_.vision_gated = estimate_.fusion().counts().gated;
+    }
     rep_.wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
     if (truth_) truth_->commit();
@@ -465,6 +475,11 @@ class ClosedLoop {
     ref.nozzle_ahead = c.nozzle;
     eta_previous_ = a.eta;
     if (device_.read(tel_)) estimate_.update(tel_);
+    if (vision_) {
+      poses_.clear();
+      vision_->poll(plant_.time(), estimate_.q().head<3>(), poses_);
+      for (const TimedPose& m : poses_) estimate_.vision(m);
+    }
     drivers::MotorCommand cmd = controller_.step(ref, estimate_);
     cmd.extruder = extruder_.to(b.e);
     device_.write(cmd);
@@ -476,6 +491,15 @@ class ClosedLoop {
     // its command exactly), the measured one (FK of the estimate) on a real robot.
     const sim::Robot* robot = plant_.truth();
     const Eigen::Vector3d nozzle = robot ? robot->nozzle() : model_.nozzle(estimate_.q());
+    if (robot) {  // the estimate against the truth
+      const kinematics::Q qh = estimate_.q();
+      const double e = (qh.head<2>() - robot->q().head<2>()).norm();
+      const double h = std::remainder(qh[2] - robot->q()[2], 2 * 3.141592653589793);
+      pose_sum2_ += e * e;
+      heading_sum2_ += h * h;
+      ++pose_n_;
+      rep_.pose_max = std::max(rep_.pose_max, e);
+    }
     if (every_ || a.e > e_before_ + 1e-12) err_.add((nozzle - b.nozzle).norm());
     e_before_ = a.e;
     if (truth_ && robot) {
@@ -537,6 +561,10 @@ class ClosedLoop {
   double e_before_ = 0;
   ExtruderSteps extruder_;  // the plan's E, from 0
   std::chrono::steady_clock::time_point wall_start_;
+  std::unique_ptr<PoseSource> vision_;
+  std::vector<TimedPose> poses_;
+  double pose_sum2_ = 0, heading_sum2_ = 0;
+  std::uint64_t pose_n_ = 0;
 };
 
 PrintReport print_gcode(gcode::Reader& reader, const Config& config, const PrintRun& run,

@@ -1,6 +1,6 @@
 // The closed loop's two halves on the host: the state estimate from the encoders (the arm's
-// joints directly, the platform through the odometry EKF) and the controller that turns the
-// planned joint trajectory and that estimate into the five speed bytes.
+// joints directly, the platform through the odometry EKF, corrected by the cameras' poses) and the
+// controller that turns the planned joint trajectory and that estimate into the five speed bytes.
 //
 // Encoder counts to joints (nominal geometry — the robot's own errors are what the loop and,
 // later, the cameras correct): a wheel rolls 2π·r/N per count, the revolute joint turns
@@ -36,8 +36,9 @@
 
 #include "mmprint/control/arm_control.hpp"
 #include "mmprint/control/motor_model.hpp"
-#include "mmprint/control/odometry_ekf.hpp"
 #include "mmprint/control/platform_law.hpp"
+#include "mmprint/control/pose_fusion.hpp"
+#include "mmprint/core/pose_source.hpp"
 #include "mmprint/drivers/device.hpp"
 #include "mmprint/kinematics/robot_model.hpp"
 
@@ -51,14 +52,17 @@ class StateEstimator {
   void reset(const kinematics::Q& q0, const drivers::Telemetry& telemetry);
   void update(const drivers::Telemetry& telemetry);
 
-  kinematics::Q q() const;                                 // platform from the EKF, arm from counts
+  kinematics::Q q() const;  // platform from the EKF, arm from counts
   const Eigen::Vector3d& arm_rates() const { return arm_rates_; }
+  // A pose from the cameras, applied at its instant (pose_fusion.hpp).
+  PoseFusion::Outcome vision(const TimedPose& measured);
+  const PoseFusion& fusion() const { return ekf_; }
 
  private:
   double per_count_[drivers::kMotors];  // [m, m, rad, m, m] per count
   double backlash_[3];                  // [rad, m, m] drive.backlash
   double filter_time_ = 0.03;           // [s]
-  OdometryEkf ekf_;
+  PoseFusion ekf_;
   kinematics::Q q0_ = kinematics::Q::Zero();
   std::array<std::int32_t, drivers::kMotors> start_{}, last_{};
   double last_time_ = 0;
@@ -69,9 +73,9 @@ struct JointReference {
   kinematics::Q q = kinematics::Q::Zero();        // planned q_d
   kinematics::Eta eta = kinematics::Eta::Zero();  // planned η_d over this period
   kinematics::Eta eta_previous = kinematics::Eta::Zero();
-  Eigen::Vector3d nozzle = Eigen::Vector3d::Zero();       // [m] planned x_d now
-  Eigen::Vector3d nozzle_next = Eigen::Vector3d::Zero();  // and one period later
-  Eigen::Vector3d nozzle_ahead = Eigen::Vector3d::Zero(); // and two
+  Eigen::Vector3d nozzle = Eigen::Vector3d::Zero();        // [m] planned x_d now
+  Eigen::Vector3d nozzle_next = Eigen::Vector3d::Zero();   // and one period later
+  Eigen::Vector3d nozzle_ahead = Eigen::Vector3d::Zero();  // and two
 };
 
 class Controller {
@@ -80,7 +84,7 @@ class Controller {
 
   drivers::MotorCommand step(const JointReference& reference, const StateEstimator& estimate);
   const kinematics::Eta& commanded() const { return eta_; }  // the last η asked for
-  int clamped() const { return clamped_; }                  // bytes clamped in the last step
+  int clamped() const { return clamped_; }                   // bytes clamped in the last step
 
  private:
   Eigen::Vector3d arm_for(const Eigen::Vector3d& nozzle, const Eigen::Vector3d& pose,

@@ -3,11 +3,18 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 
 #include "mmprint/core/config.hpp"
+#include "mmprint/core/pose_source.hpp"
 #include "mmprint/gcode/reader.hpp"
 #include "mmprint/planner/joint_trajectory.hpp"
+
+namespace mmprint::sim {
+class Robot;
+}
 
 namespace mmprint::host {
 
@@ -40,6 +47,9 @@ struct PrintRun {
   // The terminal's keys (if standard input is one): p or space pauses and resumes, x stops
   // every motor at once. SIGUSR1 pauses and resumes in any case.
   bool keys = false;
+  // The cameras: made for the plant (its true robot given when simulated, else null); none
+  // for odometry alone.
+  std::function<std::unique_ptr<PoseSource>(const sim::Robot* truth)> vision;
 };
 
 struct PrintReport {
@@ -53,6 +63,11 @@ struct PrintReport {
   bool interrupted = false;  // stopped early: Ctrl-C, or `failure`
   std::string failure;       // why the robot could not go on ("" if it could)
   std::string link;          // the bridge link's figures ("" without one)
+  // The platform's estimate against the true pose (simulator only), every period.
+  double pose_rms = 0, pose_max = 0;  // [m] position
+  double heading_rms = 0;             // [rad]
+  std::string vision;                 // the cameras' figures ("" without them)
+  std::uint64_t vision_applied = 0, vision_gated = 0;
 };
 
 // The whole print on the simulator (in process); the logs written when named.
