@@ -2,5 +2,6 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
 mmprint_library(sim_camera
   src/camera_renderer.cpp
-  PUBLIC mmprint::vision mmprint::core opencv_core
+  src/sim_frames.cpp
+  PUBLIC mmprint::vision mmprint::sim mmprint::core opencv_core
   PRIVATE opencv_imgproc)
