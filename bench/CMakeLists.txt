@@ -38,3 +38,14 @@ target_compile_definitions(sim_figures PRIVATE MMPRINT_SOURCE_DIR="${PROJECT_SOU
 # The bridge link's budget over a pseudo-terminal: bytes per cycle, utilisation, round trips.
 add_executable(link_budget link_budget.cpp)
 target_link_libraries(link_budget PRIVATE mmprint::host mmprint::sim mmprint::drivers fmt::fmt)
+
+# The cameras' figures on the simulated robot (issue 7): with and without vision, the thesis'
+# scheme on the same frames.
+add_executable(vision_figures vision_figures.cpp)
+target_link_libraries(vision_figures PRIVATE mmprint::host mmprint::sim_camera opencv_imgcodecs
+                                             fmt::fmt)
+target_compile_definitions(vision_figures PRIVATE MMPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The vision pipeline per stereo pair (issue 7: ≤ 5 ms at 640×480 on one core).
+add_executable(bench_vision bench_vision.cpp)
+target_link_libraries(bench_vision PRIVATE mmprint::vision mmprint::sim_camera benchmark::benchmark)

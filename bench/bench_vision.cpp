@@ -1,0 +1,88 @@
+// The vision pipeline's cost per stereo pair at 640×480 (issue 7: ≤ 5 ms on one core):
+// detection in both images around the predicted targets, rectification, eq. 18/20, the
+// pose fit — on pairs the simulator rendered at poses along the default map. For scale, the
+// whole-image search (acquisition, no prediction) and the simulator's own rendering.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "mmprint/core/config.hpp"
+#include "mmprint/sim/camera_renderer.hpp"
+#include "mmprint/vision/stereo_pose.hpp"
+
+namespace {
+
+using namespace mmprint;
+
+struct Pairs {
+  std::vector<cv::Mat> left, right;
+  std::vector<Eigen::Vector3d> truth;
+};
+
+const Pairs& pairs() {
+  static const Pairs p = [] {
+    Pairs out;
+    const Config c = default_config();
+    const sim::CameraRenderer r(c);
+    for (int i = 0; i < 16; ++i) {
+      const Eigen::Vector3d pose(-0.2 + 0.15 * i, 0.01 * (i % 3), 0.02 * ((i % 5) - 2));
+      cv::Mat l, rr;
+      r.render(0, pose, static_cast<std::uint64_t>(i), l);
+      r.render(1, pose, static_cast<std::uint64_t>(i), rr);
+      out.left.push_back(l);
+      out.right.push_back(rr);
+      out.truth.push_back(pose);
+    }
+    return out;
+  }();
+  return p;
+}
+
+void BM_LocatePair(benchmark::State& state) {
+  const vision::StereoLocaliser loc(default_config().vision);
+  const Pairs& p = pairs();
+  std::size_t i = 0, fixes = 0, targets = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % p.left.size();
+    const auto fix =
+        loc.locate(p.left[k], p.right[k], p.truth[k] + Eigen::Vector3d(0.003, -0.002, 0.01));
+    if (fix) {
+      ++fixes;
+      targets += fix->targets.size();
+    }
+    benchmark::DoNotOptimize(fix);
+  }
+  state.counters["targets/pair"] =
+      static_cast<double>(targets) / static_cast<double>(std::max<std::size_t>(1, fixes));
+  state.counters["fixes"] = static_cast<double>(fixes) / static_cast<double>(i);
+}
+BENCHMARK(BM_LocatePair)->Unit(benchmark::kMillisecond);
+
+void BM_FindDiscsWholeImage(benchmark::State& state) {
+  const Pairs& p = pairs();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % p.left.size();
+    benchmark::DoNotOptimize(vision::find_discs(p.left[k]));
+    benchmark::DoNotOptimize(vision::find_discs(p.right[k]));
+  }
+}
+BENCHMARK(BM_FindDiscsWholeImage)->Unit(benchmark::kMillisecond);
+
+void BM_RenderPair(benchmark::State& state) {
+  const Config c = default_config();
+  const sim::CameraRenderer r(c);
+  cv::Mat l, rr;
+  std::uint64_t frame = 0;
+  for (auto _ : state) {
+    const Eigen::Vector3d pose(0.001 * static_cast<double>(frame % 1000), 0.01, 0.02);
+    r.render(0, pose, frame, l);
+    r.render(1, pose, frame, rr);
+    ++frame;
+  }
+}
+BENCHMARK(BM_RenderPair)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
