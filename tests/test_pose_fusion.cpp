@@ -117,7 +117,7 @@ TEST(PoseFusion, AMeasurementBetweenReadingsSplitsTheStep) {
 }
 
 TEST(PoseFusion, OutliersAndStaleOrFutureMeasurementsChangeNothing) {
-  PoseFusion f(kTrack, kNoise, 0.5);
+  PoseFusion f(kTrack, kNoise, 0.0, 0.5);
   f.reset(0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity() * 1e-6);
   for (int i = 0; i < 100; ++i) {
     double l, r;
@@ -136,4 +136,21 @@ TEST(PoseFusion, OutliersAndStaleOrFutureMeasurementsChangeNothing) {
   EXPECT_EQ(f.counts().too_old, 1u);
   EXPECT_EQ(f.counts().too_new, 1u);
   EXPECT_EQ(f.counts().applied, 0u);
+}
+
+TEST(OdometryEkf, CountsAddTheirResolutionToTheProcessNoise) {
+  // One count of travel on each wheel from a certain pose: the covariance is G·Q·Gᵀ with
+  // Q = k·u + u²/12 per wheel; half a count adds half the quantum; standing adds nothing.
+  const double u = 0.00087;  // [m] one count of a 50-mm wheel at 360 counts a turn
+  for (const double travel : {u, 0.5 * u, 0.0}) {
+    OdometryEkf f(kTrack, kNoise, u);
+    f.reset(Eigen::Vector3d(0.1, 0.2, 0.3));
+    f.predict(travel, travel);
+    Eigen::Matrix3d fm;
+    Eigen::Matrix<double, 3, 2> g;
+    OdometryEkf::jacobians(Eigen::Vector3d(0.1, 0.2, 0.3), travel, travel, kTrack, fm, g);
+    const double q = kNoise * travel + u * u / 12 * (travel / u);
+    const Eigen::Matrix3d expected = g * (q * Eigen::Matrix2d::Identity()) * g.transpose();
+    EXPECT_LT((f.covariance() - expected).norm(), 1e-18) << travel;
+  }
 }

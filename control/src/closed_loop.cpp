@@ -14,7 +14,8 @@ std::int32_t counts_since(std::int32_t now, std::int32_t then) {
 }  // namespace
 
 StateEstimator::StateEstimator(const Config& c)
-    : ekf_(c.platform.track_width, c.control.odometry.wheel_noise) {
+    : ekf_(c.platform.track_width, c.control.odometry.wheel_noise,
+           kTwoPi * c.platform.wheel_radius / c.motor.encoder_counts) {
   const double n = c.motor.encoder_counts;
   per_count_[0] = per_count_[1] = kTwoPi * c.platform.wheel_radius / n;
   per_count_[2] = kTwoPi / (n * c.drive.worm_ratio);

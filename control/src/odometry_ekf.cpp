@@ -1,6 +1,7 @@
 #include "mmprint/control/odometry_ekf.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -39,7 +40,11 @@ void OdometryEkf::predict(double l, double r) {
   Eigen::Matrix3d f;
   Eigen::Matrix<double, 3, 2> g;
   jacobians(x_, l, r, b_, f, g);
-  const Eigen::Vector2d q(k_ * std::abs(l), k_ * std::abs(r));
+  // The counts' own resolution: a travel read from counts is off by up to a count either way,
+  // variance u²/12 a reading when the wheel turns a count or more, in proportion below.
+  const auto quantum = [this](double d) { return u2_12_ * std::min(1.0, std::abs(d) / u_); };
+  const Eigen::Vector2d q(k_ * std::abs(l) + (u_ > 0 ? quantum(l) : 0.0),
+                          k_ * std::abs(r) + (u_ > 0 ? quantum(r) : 0.0));
   x_ = motion(x_, l, r, b_);
   p_ = f * p_ * f.transpose() + g * q.asDiagonal() * g.transpose();
 }

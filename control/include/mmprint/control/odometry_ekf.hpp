@@ -4,7 +4,10 @@
 // Predict, for the wheels' travel (l, r) since the last call (from encoder counts and the
 // nominal wheel radius), with s = (l + r)/2, Δθ = (r − l)/b, θ_m = θ + Δθ/2:
 //   x' = x + s·cos θ_m,   y' = y + s·sin θ_m,   θ' = θ + Δθ
-//   P' = F·P·Fᵀ + G·Q·Gᵀ,   Q = diag(k·|l|, k·|r|)   (k: control.odometry.wheel_noise)
+//   P' = F·P·Fᵀ + G·Q·Gᵀ,   Q = diag(k·|l| + c(l), k·|r| + c(r))   (k:
+//   control.odometry.wheel_noise)
+// with c(d) = u²/12·min(1, |d|/u) the counts' resolution u (a travel read from counts is off by
+// up to one count: the heading between two wheels moves in steps of u/b).
 // F = ∂(x', y', θ')/∂(x, y, θ) and G = ∂(x', y', θ')/∂(l, r) in closed form (tested against
 // finite differences). The variance thus grows with the distance each wheel rolls, as slip
 // and radius errors do (Borenstein's odometry error model).
@@ -25,13 +28,17 @@ class OdometryEkf {
  public:
   static constexpr double kGate999 = 16.266;  // χ²(3 dof) at 99.9 %
 
-  OdometryEkf(double track_width, double wheel_noise) : b_(track_width), k_(wheel_noise) {}
+  // `count`: the rim travel of one encoder count [m] (0: counts of no size).
+  OdometryEkf(double track_width, double wheel_noise, double count = 0)
+      : b_(track_width), k_(wheel_noise), u_(count), u2_12_(count * count / 12) {}
   static OdometryEkf from_config(const Config& config);
 
-  void reset(const Eigen::Vector3d& pose, const Eigen::Matrix3d& covariance = Eigen::Matrix3d::Zero());
+  void reset(const Eigen::Vector3d& pose,
+             const Eigen::Matrix3d& covariance = Eigen::Matrix3d::Zero());
   void predict(double left, double right);  // [m] each wheel's travel since the last call
   // Returns false (and changes nothing) when the measurement fails the gate.
-  bool update(const Eigen::Vector3d& measured, const Eigen::Matrix3d& noise, double gate = kGate999);
+  bool update(const Eigen::Vector3d& measured, const Eigen::Matrix3d& noise,
+              double gate = kGate999);
 
   const Eigen::Vector3d& pose() const { return x_; }
   const Eigen::Matrix3d& covariance() const { return p_; }
@@ -43,7 +50,7 @@ class OdometryEkf {
                         Eigen::Matrix3d& f, Eigen::Matrix<double, 3, 2>& g);
 
  private:
-  double b_, k_;
+  double b_, k_, u_, u2_12_;
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d p_ = Eigen::Matrix3d::Zero();
   double d2_ = 0;
