@@ -160,9 +160,9 @@ TEST(Config, CamerasAndTargetMap) {
   EXPECT_EQ(back.vision.left.source, q.vision.left.source);
   EXPECT_EQ(back.vision.targets, q.vision.targets);
   EXPECT_EQ(to_yaml(back), to_yaml(q));
-  // The default map: 31 targets every 10 cm on the wall at y = 0.6 m.
+  // The default map: a room, every 10 cm; the left wall (y = 0.6 m) first.
   const Config d = default_config();
-  ASSERT_EQ(d.vision.targets.size(), 31u);
+  ASSERT_EQ(d.vision.targets.size(), 31u + 19u + 39u + 19u);
   EXPECT_EQ(d.vision.targets[30][0], 2.4);
 }
 

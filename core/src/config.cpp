@@ -39,13 +39,22 @@ MotionLimits Config::default_motion_limits() {
 Config default_config() {
   Config c;
   // The thesis' stereo pair, level, looking to the platform's left (away from the arm) with a
-  // 12-cm baseline along the platform; the targets on a wall 0.6 m to the left of the start,
-  // every 10 cm from x = −0.6 to 2.4 m at the cameras' height, facing the robot.
+  // 12-cm baseline along the platform. The targets: a room around the start, every 10 cm at
+  // the cameras' height, facing in — the wall 0.6 m to the left (x from −0.6 to 2.4 m), the
+  // one behind (x = −1.0 m), the one to the right (y = −1.4 m) and the one ahead (x = 3.0 m):
+  // whichever way the platform turns, some are in view.
   c.vision.left.position[0] = -0.06;
   c.vision.right.position[0] = 0.06;
   c.vision.left.position[1] = c.vision.right.position[1] = 0.10;
-  for (int i = 0; i <= 30; ++i)
-    c.vision.targets.push_back({(-600 + 100 * i) / 1000.0, 0.6, 0.2, -1.5707963267948966});
+  constexpr double kHalfTurn = 3.141592653589793;
+  for (int i = 0; i <= 30; ++i)  // left
+    c.vision.targets.push_back({(-600 + 100 * i) / 1000.0, 0.6, 0.2, -kHalfTurn / 2});
+  for (int i = 0; i <= 18; ++i)  // behind
+    c.vision.targets.push_back({-1.0, (-1200 + 100 * i) / 1000.0, 0.2, 0.0});
+  for (int i = 0; i <= 38; ++i)  // right
+    c.vision.targets.push_back({(-800 + 100 * i) / 1000.0, -1.4, 0.2, kHalfTurn / 2});
+  for (int i = 0; i <= 18; ++i)  // ahead
+    c.vision.targets.push_back({3.0, (-1200 + 100 * i) / 1000.0, 0.2, kHalfTurn});
   return c;
 }
 
@@ -435,8 +444,8 @@ const std::vector<Field>& schema() {
       MM_CAMERA(right, "the right camera of the pair"),
       {"vision.targets", 4, false, -1e6, 1e6, false, "m, m, m, rad",
        "the map: one [x, y, z, yaw] row per target, its disc's centre in the world and the "
-       "heading its face looks towards; default: a row on a wall 0.6 m to the platform's left, "
-       "every 10 cm, at the cameras' height",
+       "heading its face looks towards; default: the four walls of a room around the start, "
+       "every 10 cm at the cameras' height (docs/vision.md)",
        nullptr, nullptr, nullptr, [](Config& c) { return &c.vision.targets; }, 0, 100000},
       // --- the part and its G-code ---
       {"part.origin", 3, false, -1e6, 1e6, false, "m",
