@@ -74,15 +74,21 @@ CameraRenderer::CameraRenderer(const Config& config)
         // Slightly in front of the wall, so that it draws over it.
         const Eigen::Vector3d front(std::cos(t[3]) * 1e-4, std::sin(t[3]) * 1e-4, 0);
         shapes_.push_back({on_wall(at + front, t[3], decoy ? circle(d / 2) : rectangle(w, h)),
-                           decoy ? kBlack + 10 * u(rng) : 20 + 220 * u(rng)});
+                           decoy ? kBlack + 10 * u(rng) : 20 + 220 * u(rng), {}, 0});
         break;
       }
     }
   }
   for (const auto& t : v.targets) {
     const Eigen::Vector3d c(t[0], t[1], t[2]);
-    shapes_.push_back({on_wall(c, t[3], rectangle(1.5 * d, 1.5 * d)), kWhite});
-    shapes_.push_back({on_wall(c, t[3], circle(d / 2)), kBlack});
+    shapes_.push_back({on_wall(c, t[3], rectangle(1.5 * d, 1.5 * d)), kWhite, {}, 0});
+    shapes_.push_back({on_wall(c, t[3], circle(d / 2)), kBlack, {}, 0});
+  }
+  for (Shape& sh : shapes_) {  // each shape's bounding sphere, for the culling
+    sh.centre.setZero();
+    for (const auto& p : sh.outline) sh.centre += p;
+    sh.centre /= static_cast<double>(sh.outline.size());
+    for (const auto& p : sh.outline) sh.radius = std::max(sh.radius, (p - sh.centre).norm());
   }
   // The noise tile: twice the image each way, so that any offset gives a whole frame.
   const cv::Size size = cameras_[0].size;
@@ -91,17 +97,31 @@ CameraRenderer::CameraRenderer(const Config& config)
   cv_rng.fill(noise_, cv::RNG::NORMAL, 0.0, c_.noise);
 }
 
-void CameraRenderer::render(int camera, const Eigen::Vector3d& pose, std::uint64_t frame,
-                            cv::Mat& out) const {
+void CameraRenderer::draw(int camera, const Eigen::Vector3d& pose, cv::Mat& img) const {
   const vision::CameraModel& cam = cameras_[camera];
   const double e = c_.exposure;
-  cv::Mat img(cam.size, CV_8UC1, cv::Scalar(std::min(255.0, wall_level_ * e)));
+  img.create(cam.size, CV_8UC1);
+  img.setTo(cv::Scalar(std::min(255.0, wall_level_ * e)));
   const double c = std::cos(pose.z()), s = std::sin(pose.z());
   std::vector<cv::Point3d> pts;
   std::vector<cv::Point2d> px;
   std::vector<cv::Point> poly;
   constexpr int kShift = 4;  // 1/16-pixel vertices
+  // The lens model's field, with a margin for the distortion: a shape whose bounding sphere
+  // lies outside it (or behind) is not projected at all.
+  const double fx = cam.k(0, 0), fy = cam.k(1, 1), cx = cam.k(0, 2), cy = cam.k(1, 2);
   for (const Shape& sh : shapes_) {
+    {
+      const double dx = sh.centre.x() - pose.x(), dy = sh.centre.y() - pose.y();
+      const Eigen::Vector3d q =
+          cam.to_camera(Eigen::Vector3d(c * dx + s * dy, -s * dx + c * dy, sh.centre.z()));
+      if (q.z() < 0.05 + sh.radius) continue;
+      const double u = cx + fx * q.x() / q.z(), v = cy + fy * q.y() / q.z();
+      const double margin = 1.3 * fx * sh.radius / q.z() + 0.25 * cam.size.width;
+      if (u < -margin || v < -margin || u > cam.size.width + margin ||
+          v > cam.size.height + margin)
+        continue;
+    }
     pts.clear();
     bool visible = true;
     for (const Eigen::Vector3d& w : sh.outline) {
@@ -130,18 +150,59 @@ void CameraRenderer::render(int camera, const Eigen::Vector3d& pose, std::uint64
     cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly},
                  cv::Scalar(std::min(255.0, sh.level * e)), cv::LINE_AA, kShift);
   }
+}
+
+cv::Rect CameraRenderer::noise_offset(int camera, std::uint64_t frame) const {
+  // Each frame and camera reads the tile from its own place.
+  const cv::Size size = cameras_[camera].size;
+  std::mt19937_64 pick(seed_ ^ (frame * 2654435761ULL + static_cast<std::uint64_t>(camera) * 97));
+  const int ox = static_cast<int>(pick() % static_cast<std::uint64_t>(size.width));
+  const int oy = static_cast<int>(pick() % static_cast<std::uint64_t>(size.height));
+  return {ox, oy, size.width, size.height};
+}
+
+void CameraRenderer::render(int camera, const Eigen::Vector3d& pose, std::uint64_t frame,
+                            cv::Mat& out) const {
+  cv::Mat img;
+  draw(camera, pose, img);
   if (c_.blur > 0) cv::GaussianBlur(img, img, cv::Size(0, 0), c_.blur);
   if (c_.noise > 0) {
-    // Each frame and camera reads the tile from its own place.
-    std::mt19937_64 pick(seed_ ^ (frame * 2654435761ULL + static_cast<std::uint64_t>(camera) * 97));
-    const int ox = static_cast<int>(pick() % static_cast<std::uint64_t>(cam.size.width));
-    const int oy = static_cast<int>(pick() % static_cast<std::uint64_t>(cam.size.height));
     cv::Mat wide;
     img.convertTo(wide, CV_16S);
-    wide += noise_(cv::Rect(ox, oy, cam.size.width, cam.size.height));
+    wide += noise_(noise_offset(camera, frame));
     wide.convertTo(out, CV_8U);
   } else {
     out = img;
+  }
+}
+
+void CameraRenderer::render(int camera, const Eigen::Vector3d& pose, std::uint64_t frame,
+                            cv::Mat& out, const std::vector<cv::Rect>& regions) const {
+  cv::Mat img;
+  draw(camera, pose, img);
+  out = img.clone();
+  const cv::Rect all(0, 0, img.cols, img.rows);
+  const cv::Rect tile = noise_offset(camera, frame);
+  const int pad = static_cast<int>(std::ceil(4 * c_.blur)) + 1;  // the blur's reach
+  cv::Mat blurred, wide;
+  for (const cv::Rect& r0 : regions) {
+    const cv::Rect r = r0 & all;
+    if (r.empty()) continue;
+    // Blurred from the scene around it (the kernel reaches past the region's edge), so that
+    // the region is what the whole frame's blur gives there.
+    const cv::Rect outer = cv::Rect(r.x - pad, r.y - pad, r.width + 2 * pad, r.height + 2 * pad) & all;
+    if (c_.blur > 0)
+      cv::GaussianBlur(img(outer), blurred, cv::Size(0, 0), c_.blur);
+    else
+      blurred = img(outer).clone();
+    const cv::Rect inner(r.x - outer.x, r.y - outer.y, r.width, r.height);
+    if (c_.noise > 0) {
+      blurred(inner).convertTo(wide, CV_16S);
+      wide += noise_(cv::Rect(tile.x + r.x, tile.y + r.y, r.width, r.height));
+      wide.convertTo(out(r), CV_8U);
+    } else {
+      blurred(inner).copyTo(out(r));
+    }
   }
 }
 

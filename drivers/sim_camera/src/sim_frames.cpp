@@ -2,8 +2,11 @@
 
 namespace mmprint::sim {
 
-SimFrames::SimFrames(const Config& c, std::function<Eigen::Vector3d()> truth)
+SimFrames::SimFrames(const Config& c, std::function<Eigen::Vector3d()> truth, bool regions_only)
     : renderer_(c),
+      expect_(c.vision),
+      regions_only_(regions_only),
+      gate_(c.vision.match_gate),
       truth_(std::move(truth)),
       period_(1.0 / c.sim.camera.fps),
       latency_(c.sim.camera.latency),
@@ -15,8 +18,24 @@ bool SimFrames::next(double now, vision::FramePair& out) {
     InFlight f;
     f.arrival = now + latency_;
     const Eigen::Vector3d pose = truth_();
-    renderer_.render(0, pose, frame_, f.pair.left);
-    renderer_.render(1, pose, frame_, f.pair.right);
+    if (regions_only_) {
+      // Around each target in view, as far as a search from an estimate within the gate reads.
+      std::vector<cv::Rect> left, right;
+      for (const auto& e : expect_.expect(pose)) {
+        const double half = 2 * gate_ + 1.6 * e.radius + 8;
+        const auto box = [half](cv::Point2d c) {
+          return cv::Rect(static_cast<int>(c.x - half), static_cast<int>(c.y - half),
+                          static_cast<int>(2 * half), static_cast<int>(2 * half));
+        };
+        left.push_back(box(e.left));
+        right.push_back(box(e.right));
+      }
+      renderer_.render(0, pose, frame_, f.pair.left, left);
+      renderer_.render(1, pose, frame_, f.pair.right, right);
+    } else {
+      renderer_.render(0, pose, frame_, f.pair.left);
+      renderer_.render(1, pose, frame_, f.pair.right);
+    }
     f.pair.truth = pose;
     ++frame_;
     in_flight_.push_back(std::move(f));
@@ -38,11 +57,14 @@ bool SimFrames::next(double now, vision::FramePair& out) {
 namespace mmprint::sim {
 
 std::unique_ptr<vision::CameraPoseSource> make_sim_cameras(const Config& config,
-                                                           const Robot& truth) {
-  auto frames = std::make_unique<SimFrames>(config, [&truth] {
-    const TrueQ& q = truth.q();
-    return Eigen::Vector3d(q[0], q[1], q[2]);
-  });
+                                                           const Robot& truth, bool regions_only) {
+  auto frames = std::make_unique<SimFrames>(
+      config,
+      [&truth] {
+        const TrueQ& q = truth.q();
+        return Eigen::Vector3d(q[0], q[1], q[2]);
+      },
+      regions_only);
   return std::make_unique<vision::CameraPoseSource>(config.vision, std::move(frames));
 }
 

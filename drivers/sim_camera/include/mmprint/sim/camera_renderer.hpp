@@ -26,12 +26,21 @@ class CameraRenderer {
   // Camera 0 (left) or 1 (right) at the platform's true pose (x_q, y_q, θ_q); `frame` picks
   // the noise. `out` becomes an 8-bit grey image of the camera's resolution.
   void render(int camera, const Eigen::Vector3d& pose, std::uint64_t frame, cv::Mat& out) const;
+  // The same, but the optics (blur) and the sensor (noise) only inside `regions` — all that a
+  // tracking search reads, at a tenth of the cost; elsewhere the scene is left unblurred and
+  // noiseless (not for pictures).
+  void render(int camera, const Eigen::Vector3d& pose, std::uint64_t frame, cv::Mat& out,
+              const std::vector<cv::Rect>& regions) const;
 
  private:
   struct Shape {
     std::vector<Eigen::Vector3d> outline;  // [m] world, a closed polygon
     double level;                          // [grey] before exposure
+    Eigen::Vector3d centre;                // [m] of its bounding sphere
+    double radius;                         // [m]
   };
+  void draw(int camera, const Eigen::Vector3d& pose, cv::Mat& img) const;
+  cv::Rect noise_offset(int camera, std::uint64_t frame) const;
   vision::CameraModel cameras_[2];
   std::vector<Shape> shapes_;  // back to front: the wall, clutter, cards, discs
   double wall_level_;

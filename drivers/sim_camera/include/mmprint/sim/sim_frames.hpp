@@ -15,7 +15,10 @@ namespace mmprint::sim {
 class SimFrames : public vision::FrameSource {
  public:
   // `truth`: the platform's true pose (x_q, y_q, θ_q) now, in the simulator's clock `now`.
-  SimFrames(const Config& config, std::function<Eigen::Vector3d()> truth);
+  // `regions_only`: blur and noise only where the targets are (CameraRenderer's second
+  // render): what the tracking search reads, for --fast.
+  SimFrames(const Config& config, std::function<Eigen::Vector3d()> truth,
+            bool regions_only = false);
   bool next(double now, vision::FramePair& out) override;
 
  private:
@@ -24,6 +27,9 @@ class SimFrames : public vision::FrameSource {
     vision::FramePair pair;
   };
   CameraRenderer renderer_;
+  vision::StereoLocaliser expect_;  // where the targets are, for the regions
+  bool regions_only_;
+  double gate_;
   std::function<Eigen::Vector3d()> truth_;
   double period_, latency_, host_latency_;
   double next_exposure_ = 0;
@@ -37,5 +43,6 @@ namespace mmprint::sim {
 class Robot;
 // The simulated robot's cameras as the print's pose source.
 std::unique_ptr<vision::CameraPoseSource> make_sim_cameras(const Config& config,
-                                                           const Robot& truth);
+                                                           const Robot& truth,
+                                                           bool regions_only = false);
 }  // namespace mmprint::sim
