@@ -197,9 +197,9 @@ TEST(Vision, PoseFromRenderedPairsAgreesWithTheTruthAndItsCovariance) {
   EXPECT_LT(rms_xy, 1.0e-3) << "position RMS";
   EXPECT_LT(rms_th, 2.0e-3) << "heading RMS";
   // The covariance is honest: the mean normalised error is about its 3 degrees of freedom
-  // (the centroids' true noise is not exactly vision.pixel_noise: a factor of 3 either way).
-  EXPECT_GT(nees / n, 1.0);
-  EXPECT_LT(nees / n, 9.0);
+  // (the centroids' true noise is not exactly vision.pixel_noise: within a factor of 2).
+  EXPECT_GT(nees / n, 3.0 / 4) << "covariance too pessimistic";
+  EXPECT_LT(nees / n, 3.0 * 4) << "covariance too optimistic";
 }
 
 TEST(Vision, AWrongSightingIsRejected) {
@@ -266,4 +266,36 @@ TEST(Vision, ScalarKalmanIsTheRunningMeanWithoutProcessNoise) {
     sum += z[i];
     EXPECT_NEAR(k.update(z[i]), sum / (i + 1), 1e-12);
   }
+}
+
+TEST(Vision, RegionRenderingEqualsTheWholeFrameInsideItsRegions) {
+  // --fast renders the optics and the sensor only where the search reads: there, the same
+  // pixels as the whole frame's (to a grey level); the pose from either the same to microns.
+  const Config c = default_config();
+  const sim::CameraRenderer renderer(c);
+  const vision::StereoLocaliser loc(c.vision);
+  const Eigen::Vector3d truth(0.42, 0.01, 0.04);
+  cv::Mat whole[2], part[2];
+  std::vector<cv::Rect> regions[2];
+  for (const auto& e : loc.expect(truth)) {
+    regions[0].emplace_back(static_cast<int>(e.left.x) - 40, static_cast<int>(e.left.y) - 40, 80, 80);
+    regions[1].emplace_back(static_cast<int>(e.right.x) - 40, static_cast<int>(e.right.y) - 40, 80, 80);
+  }
+  ASSERT_GE(regions[0].size(), 3u);
+  for (int k = 0; k < 2; ++k) {
+    renderer.render(k, truth, 7, whole[k]);
+    renderer.render(k, truth, 7, part[k], regions[static_cast<std::size_t>(k)]);
+    for (const cv::Rect& r0 : regions[static_cast<std::size_t>(k)]) {
+      const cv::Rect r = r0 & cv::Rect(0, 0, whole[k].cols, whole[k].rows);
+      // OpenCV's 8-bit blur rounds its sums by vector lanes: a window may differ by a level.
+      EXPECT_LE(cv::norm(whole[k](r), part[k](r), cv::NORM_INF), 1.0);
+    }
+    EXPECT_GT(cv::norm(whole[k], part[k], cv::NORM_INF), 0.0);  // elsewhere: not rendered alike
+  }
+  const Eigen::Vector3d predicted = truth + Eigen::Vector3d(0.002, -0.002, 0.005);
+  const auto a = loc.locate(whole[0], whole[1], predicted);
+  const auto b = loc.locate(part[0], part[1], predicted);
+  ASSERT_TRUE(a && b);
+  EXPECT_LT((a->pose.head<2>() - b->pose.head<2>()).norm(), 5e-6);
+  EXPECT_LT(std::abs(a->pose.z() - b->pose.z()), 1e-5);
 }

@@ -430,7 +430,8 @@ const std::vector<Field>& schema() {
        MM_AT(c.vision.latency)},
       {"vision.pixel_noise", 1, false, 0.0, 100.0, true, "px",
        "standard deviation of a target's sub-pixel centroid (the measurement's covariance "
-       "follows from it through the triangulation)",
+       "follows from it through the triangulation); 0.025 px: what a 30-mm disc at half a "
+       "metre gives, measured on the simulator's frames (blur 0.7 px, noise 2 levels)",
        MM_AT(c.vision.pixel_noise)},
       {"vision.match_gate", 1, false, 0.0, 1000.0, true, "px",
        "farthest a target's centroid may lie from where the predicted pose projects it",

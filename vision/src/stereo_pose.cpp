@@ -13,6 +13,7 @@ namespace {
 constexpr double kChi2Two999 = 13.816;  // χ²(2 dof) at 99.9 %
 constexpr double kChi2One999 = 10.828;  // χ²(1 dof) at 99.9 %
 constexpr double kFacing = 0.34;        // cos 70°: a disc seen more obliquely is not used
+constexpr int kOutline = 32;            // points on a disc's rim for its image's centroid
 
 Eigen::Matrix2d rot(double a) {
   const double c = std::cos(a), s = std::sin(a);
@@ -53,22 +54,47 @@ std::vector<StereoLocaliser::Expected> StereoLocaliser::expect(const Eigen::Vect
     }
     if (!ok) continue;
     ids.push_back(id);
-    in_left.emplace_back(cam[0].x(), cam[0].y(), cam[0].z());
-    in_right.emplace_back(cam[1].x(), cam[1].y(), cam[1].z());
+    // The centre, then the outline (kOutline points on the disc's rim, in its wall's plane).
+    const Eigen::Vector3d along(std::sin(yaw), -std::cos(yaw), 0), up(0, 0, 1);
+    for (int k = 0; k < 2; ++k) {
+      const CameraModel& model = k == 0 ? rig_.left() : rig_.right();
+      auto& pts = k == 0 ? in_left : in_right;
+      pts.emplace_back(cam[k].x(), cam[k].y(), cam[k].z());
+      for (int j = 0; j < kOutline; ++j) {
+        const double a = 2 * 3.141592653589793 * j / kOutline;
+        const Eigen::Vector3d q =
+            model.to_camera(p + radius_ * (std::cos(a) * along + std::sin(a) * up));
+        pts.emplace_back(q.x(), q.y(), std::max(q.z(), 1e-3));
+      }
+    }
     radius.push_back(r_px);
   }
   std::vector<cv::Point2d> pl, pr;
   rig_.left().project(in_left, pl);
   rig_.right().project(in_right, pr);
+  // The area centroid of a closed polygon (the shoelace formula) less the centre's image.
+  const auto bias = [](const std::vector<cv::Point2d>& px, std::size_t at) {
+    const cv::Point2d c = px[at];
+    double a2 = 0, cx = 0, cy = 0;
+    for (int j = 0; j < kOutline; ++j) {
+      const cv::Point2d p = px[at + 1 + j] - c, q = px[at + 1 + (j + 1) % kOutline] - c;
+      const double cross = p.x * q.y - q.x * p.y;
+      a2 += cross;
+      cx += (p.x + q.x) * cross;
+      cy += (p.y + q.y) * cross;
+    }
+    return std::abs(a2) > 1e-12 ? cv::Point2d(cx / (3 * a2), cy / (3 * a2)) : cv::Point2d(0, 0);
+  };
   std::vector<Expected> out;
   const auto inside = [](const cv::Point2d& q, const cv::Size& size, double margin) {
     return q.x >= margin && q.y >= margin && q.x <= size.width - 1 - margin &&
            q.y <= size.height - 1 - margin;
   };
   for (std::size_t i = 0; i < ids.size(); ++i) {
+    const std::size_t at = i * (kOutline + 1);
     const double margin = 1.6 * radius[i] + 3;
-    if (inside(pl[i], rig_.left().size, margin) && inside(pr[i], rig_.right().size, margin))
-      out.push_back({ids[i], pl[i], pr[i], radius[i]});
+    if (inside(pl[at], rig_.left().size, margin) && inside(pr[at], rig_.right().size, margin))
+      out.push_back({ids[i], pl[at], pr[at], radius[i], bias(pl, at), bias(pr, at)});
   }
   return out;
 }
@@ -176,8 +202,8 @@ std::optional<PoseFix> StereoLocaliser::locate(const cv::Mat& left, const cv::Ma
     if (!r) continue;
     Sighting s;
     s.id = e.id;
-    s.left = l->centre;
-    s.right = r->centre;
+    s.left = l->centre - e.left_bias;
+    s.right = r->centre - e.right_bias;
     seen.push_back(s);
     raw_l.push_back(s.left);
     raw_r.push_back(s.right);

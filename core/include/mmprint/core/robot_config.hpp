@@ -176,7 +176,7 @@ struct CameraConfig {
 struct VisionConfig {
   int enabled = 1;                // [1] 0: odometry alone (as --no-vision)
   double latency = 0.04;          // [s] a frame's age when it arrives (exposure to host)
-  double pixel_noise = 0.08;      // [px] standard deviation of a target's centroid
+  double pixel_noise = 0.025;     // [px] standard deviation of a target's centroid
   double match_gate = 20.0;       // [px] farthest a target may be seen from where it is expected
   double target_diameter = 0.03;  // [m] of the black discs
   CameraConfig left, right;

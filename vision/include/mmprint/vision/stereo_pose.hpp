@@ -4,7 +4,10 @@
 //    images; those in front of both cameras, inside both images and facing them are looked
 //    for (the map is the data association: targets need no codes).
 // 2. Find: the disc nearest each expected place within vision.match_gate (disc_detector.hpp),
-//    in each image; both centroids rectified (undistorted onto the pair's common rows).
+//    in each image; from each centroid, the offset of a disc's image centroid from its
+//    centre's image at the predicted pose (perspective and lens: the projected outline's
+//    area centroid less the projected centre) is taken off; both then rectified (undistorted
+//    onto the pair's common rows).
 // 3. Triangulate: eq. 18 and 20 give each target's position on the platform, with its
 //    covariance from the centroids' noise (vision.pixel_noise); a pair whose rows differ by
 //    more than 4 σ is not one target and is dropped.
@@ -61,8 +64,12 @@ class StereoLocaliser {
 
   struct Expected {
     int id;
-    cv::Point2d left, right;  // [px] raw
+    cv::Point2d left, right;  // [px] raw: the projected centre
     double radius;            // [px] the disc's expected radius
+    // [px] where the centroid of the disc's image lies from its projected centre: seen
+    // obliquely and through the lens, a disc's image is not centred on its centre's image
+    // (0.2 px and more at 45°) — taken off the measured centroids.
+    cv::Point2d left_bias, right_bias;
   };
   // The targets the pose (x_q, y_q, θ_q) puts in view of both cameras.
   std::vector<Expected> expect(const Eigen::Vector3d& pose) const;
