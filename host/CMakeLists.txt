@@ -22,6 +22,7 @@ mmprint_library(host
   src/signals.cpp
   src/text.cpp
   src/trajectory_csv.cpp
+  src/vision_hook.cpp
   PUBLIC mmprint::core mmprint::gcode mmprint::planner mmprint::drivers
   PRIVATE mmprint::control mmprint::sim fmt::fmt yaml-cpp)
 target_link_libraries(mmprint_host PRIVATE opencv_core opencv_imgproc PNG::PNG)
@@ -45,3 +46,13 @@ target_link_libraries(mmprint-plot PRIVATE mmprint::host fmt::fmt)
 set_target_properties(mmprint-plot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 mmprint_warnings(mmprint-plot)
 add_dependencies(mmprint mmprint-plot)  # built together: `mmprint plot` runs it
+
+# mmprint with the cameras (OpenCV's imgproc and calib3d: vision/, drivers/sim_camera):
+# `mmprint print` runs it when a print uses them, so that no other command loads OpenCV.
+add_executable(mmprint-vision main.cpp)
+target_link_libraries(mmprint-vision PRIVATE mmprint::host mmprint::sim_camera fmt::fmt CLI11::CLI11)
+target_compile_definitions(mmprint-vision PRIVATE MMPRINT_VERSION="${PROJECT_VERSION}"
+                                                  MMPRINT_WITH_CAMERAS=1)
+set_target_properties(mmprint-vision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+mmprint_warnings(mmprint-vision)
+add_dependencies(mmprint mmprint-vision)  # built together: `mmprint print` runs it

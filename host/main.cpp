@@ -9,6 +9,12 @@
 #include "mmprint/host/link.hpp"
 #include "mmprint/host/plot.hpp"
 #include "mmprint/host/print.hpp"
+#include "mmprint/host/vision_hook.hpp"
+#ifdef MMPRINT_WITH_CAMERAS
+#include <opencv2/core/utility.hpp>
+
+#include "mmprint/sim/sim_frames.hpp"
+#endif
 
 #ifndef MMPRINT_VERSION
 #define MMPRINT_VERSION "0.0.0"
@@ -24,6 +30,17 @@ constexpr const char* kExitCodes =
 
 int main(int argc, char** argv) {
   using namespace mmprint::host;
+  remember_command_line(argc, argv);
+#ifdef MMPRINT_WITH_CAMERAS  // mmprint-vision: the same program with the cameras
+  // A frame's work is a few small windows: OpenCV's thread pool would cost more than it
+  // saves (measured: a quarter of the print's time in TBB and the scheduler), and the print
+  // runs on one core.
+  cv::setNumThreads(0);
+  install_simulated_cameras(
+      [](const mmprint::Config& c, const mmprint::sim::Robot& truth, bool fast) {
+        return std::unique_ptr<mmprint::PoseSource>(mmprint::sim::make_sim_cameras(c, truth, fast));
+      });
+#endif
   CLI::App app{
       "mmprint — host program of a mobile 3D printer: a differential-drive platform "
       "carrying a three-joint arm that holds the print head.",
@@ -116,6 +133,8 @@ int main(int argc, char** argv) {
                    "comparison")
       ->check(CLI::IsMember({"mmprint", "thesis"}))
       ->type_name("NAME");
+  print_cmd->add_flag("--no-vision", print.no_vision,
+                      "Odometry alone: no cameras, whatever vision.enabled says");
   print_cmd->add_flag("-q,--quiet", print.quiet, "No progress display");
   print_cmd->footer(kExitCodes);
 

@@ -293,3 +293,34 @@ TEST(Cli, ThesisExperimentOnTheSimulatorAndItsFigures) {
   EXPECT_NE(r.out.find("theta_q  measured - true"), std::string::npos) << r.out;
   EXPECT_EQ(read_file(png.string()).substr(1, 3), "PNG");
 }
+
+TEST(Cli, PrintOnTheSimulatorSeesWithItsCameras) {
+  // The default configuration has the cameras and the map: print --sim uses them (in
+  // mmprint-vision, which mmprint hands over to), unless --no-vision. A 40-mm square that
+  // drives the platform (20 s: 300 frame pairs).
+  const fs::path square = temp("square40.gcode");
+  std::ofstream(square) << "G21\nG90\nM83\nG1 Z0.3 F600\nG1 X80 Y80 F3000\n"
+                           "G1 X120 Y80 E2 F1800\nG1 X120 Y120 E2\nG1 X80 Y120 E2\nG1 X80 Y80 E2\n";
+  const std::string part = square.string();
+  Result r = sh("print -q --sim --fast " + part);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("cameras"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("poses from"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("poses fused"), std::string::npos) << r.out;
+  r = sh("print -q --sim --fast --no-vision " + part);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.find("poses fused"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("odometry alone"), std::string::npos) << r.out;
+  // vision.enabled: 0 in the configuration does the same.
+  const fs::path cfg = temp("no_vision.yaml");
+  std::ofstream(cfg) << "vision:\n  enabled: 0\n";
+  r = sh("print -q --sim --fast --config " + cfg.string() + " " + part);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("odometry alone"), std::string::npos) << r.out;
+  // Real cameras named for a real robot: not built yet, said before anything moves.
+  const fs::path real = temp("real_cameras.yaml");
+  std::ofstream(real) << "vision:\n  cameras:\n    left: {source: \"0\"}\n    right: {source: \"1\"}\n";
+  r = sh("print -q --config " + real.string() + " --port /dev/null " + part);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("capturing real cameras is not built yet"), std::string::npos) << r.err;
+}

@@ -31,6 +31,7 @@
 #include "mmprint/host/progress.hpp"
 #include "mmprint/host/text.hpp"
 #include "mmprint/host/trajectory_csv.hpp"
+#include "mmprint/host/vision_hook.hpp"
 #include "mmprint/planner/trajectory.hpp"
 #include "mmprint/protocol/messages.hpp"
 #include "mmprint/sim/bridge_sim.hpp"
@@ -474,11 +475,17 @@ class ClosedLoop {
     ref.nozzle_next = b.nozzle;
     ref.nozzle_ahead = c.nozzle;
     eta_previous_ = a.eta;
-    if (device_.read(tel_)) estimate_.update(tel_);
+    if (device_.read(tel_)) {
+      estimate_.update(tel_);
+      device_clock_ = tel_.time - plant_.time();  // the encoders' clock against the plant's
+    }
     if (vision_) {
       poses_.clear();
       vision_->poll(plant_.time(), estimate_.q().head<3>(), poses_);
-      for (const TimedPose& m : poses_) estimate_.vision(m);
+      for (TimedPose& m : poses_) {
+        m.time += device_clock_;  // the exposure in the clock of the odometry
+        estimate_.vision(m);
+      }
     }
     drivers::MotorCommand cmd = controller_.step(ref, estimate_);
     cmd.extruder = extruder_.to(b.e);
@@ -563,6 +570,7 @@ class ClosedLoop {
   std::chrono::steady_clock::time_point wall_start_;
   std::unique_ptr<PoseSource> vision_;
   std::vector<TimedPose> poses_;
+  double device_clock_ = 0;  // [s] the telemetry's time less the plant's
   double pose_sum2_ = 0, heading_sum2_ = 0;
   std::uint64_t pose_n_ = 0;
 };
@@ -704,10 +712,23 @@ int run_print(const PrintOptions& o) {
                     o.fast                 ? "--fast"
                     : !o.truth_log.empty() ? "--truth-log"
                                            : "--firmware"));
+  // The cameras: on the simulator, its own (rendered from the true pose, in mmprint-vision);
+  // a real robot's through their sources (not yet: the capture is issue 7's next step).
+  const bool cameras = config.vision.enabled && !o.no_vision;
+  if (cameras && o.sim && !simulated_cameras()) return run_with_cameras();
+  if (cameras && !o.sim &&
+      (!config.vision.left.source.empty() || !config.vision.right.source.empty()))
+    return usage(
+        "vision.cameras: capturing real cameras is not built yet: print with --no-vision "
+        "(odometry alone), or leave the cameras' sources empty");
   DiagnosticLog log;
   gcode::Options options;
   options.on_diagnostic = [&log](const gcode::Diagnostic& d) { log.add(d); };
   PrintRun run;
+  if (cameras && o.sim)
+    run.vision = [&config, fast = o.fast](const sim::Robot* truth) -> std::unique_ptr<PoseSource> {
+      return truth ? simulated_cameras()(config, *truth, fast) : nullptr;
+    };
   run.fast = o.fast;
   run.truth_log = o.truth_log;
   run.log = o.log;
@@ -780,6 +801,17 @@ int run_print(const PrintOptions& o) {
     fmt::print("  {:<15} {} bytes clamped to 0..255\n", "beta", format_count(r.beta_clamped));
   if (!r.link.empty() && (!o.sim || !o.firmware.empty()))
     fmt::print("  {:<15} {}\n", "link", r.link);
+  if (!r.vision.empty()) {
+    fmt::print("  {:<15} {}\n", "cameras", r.vision);
+    fmt::print("  {:<15} {} poses fused, {} refused by the gate; the estimate within {:.3f} mm "
+               "RMS of the true platform ({:.3f} mm at worst), heading {:.2f} mrad RMS\n",
+               "fusion", format_count(r.vision_applied), format_count(r.vision_gated),
+               units::m_to_mm(r.pose_rms), units::m_to_mm(r.pose_max), r.heading_rms * 1e3);
+  } else if (o.sim && r.pose_rms > 0) {
+    fmt::print("  {:<15} odometry alone: the estimate within {:.3f} mm RMS of the true platform "
+               "({:.3f} mm at worst)\n",
+               "platform", units::m_to_mm(r.pose_rms), units::m_to_mm(r.pose_max));
+  }
   if (!r.failure.empty()) {
     fmt::print(stderr, "{}: {}: stopped after line {}; all motors stopped (β = 128)\n", name,
                r.failure, r.last_line);

@@ -30,6 +30,7 @@ struct PrintOptions {
   std::string config;
   std::string method = "mmprint";  // --method: mmprint or thesis (as published)
   std::string firmware;            // --firmware ELF: with --sim, the bridge's own image
+  bool no_vision = false;          // --no-vision: odometry alone, whatever vision.enabled says
   bool quiet = false;
 };
 int run_print(const PrintOptions& options);
