@@ -4,6 +4,7 @@
 // whole-image search (acquisition, no prediction) and the simulator's own rendering.
 #include <benchmark/benchmark.h>
 
+#include <opencv2/core/utility.hpp>
 #include <vector>
 
 #include "mmprint/core/config.hpp"
@@ -85,4 +86,10 @@ BENCHMARK(BM_RenderPair)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  cv::setNumThreads(0);  // one core, as the print runs (mmprint-vision does the same)
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

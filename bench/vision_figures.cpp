@@ -16,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
@@ -24,6 +25,7 @@
 #include "mmprint/core/config.hpp"
 #include "mmprint/gcode/reader.hpp"
 #include "mmprint/host/print.hpp"
+#include "mmprint/sim/camera_renderer.hpp"
 #include "mmprint/sim/robot.hpp"
 #include "mmprint/sim/sim_frames.hpp"
 #include "mmprint/vision/thesis_stereo.hpp"
@@ -229,6 +231,7 @@ int main(int argc, char** argv) {
     else
       part = a;
   }
+  cv::setNumThreads(0);  // one core, as mmprint-vision runs
   try {
     Config config = load_config(config_file);
     config.sim.platform.slip = slip;
@@ -248,6 +251,7 @@ int main(int argc, char** argv) {
     double nees = 0;
     std::uint64_t thesis_missing = 0;
     cv::Mat first_frame;
+    const sim::CameraRenderer whole(config);
     // The thesis' filters: random walks of a platform at the part's speeds (30 mm/s: 2 mm a
     // 15-Hz frame; 0.02 rad/s of heading), measured with the single-frame scatter of eq. 19–26
     // (a few mm, 5 mrad) — tuned for it, not against it.
@@ -263,11 +267,13 @@ int main(int argc, char** argv) {
       pr.truth_log = logs + fmt::format("/{}_truth.csv", run.vision ? "vision" : "odometry");
       if (run.vision) {
         pr.vision = [&](const sim::Robot* truth) -> std::unique_ptr<PoseSource> {
-          auto source = sim::make_sim_cameras(config, *truth);
+          // As print --sim --fast: the images only where the search reads.
+          auto source = sim::make_sim_cameras(config, *truth, true);
           const vision::StereoLocaliser* loc = &source->localiser();
           source->observe([&, loc](const vision::FramePair& f, const vision::PairReport& rep,
                                    const std::optional<vision::PoseFix>& fix) {
-            if (first_frame.empty() && f.exposure > 30) first_frame = f.left.clone();  // printing
+            if (first_frame.empty() && f.exposure > 30 && f.truth)  // printing: a whole frame
+              whole.render(0, *f.truth, 1, first_frame);
             if (!f.truth) return;
             if (fix) {
               ours_single.add(fix->pose, *f.truth);
