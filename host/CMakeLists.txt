@@ -7,6 +7,7 @@ find_package(PNG REQUIRED)
 mmprint_library(host
   src/atomic_file.cpp
   src/check_command.cpp
+  src/csv_columns.cpp
   src/diagnostics.cpp
   src/dry_run_command.cpp
   src/job_stats.cpp

@@ -205,7 +205,8 @@ TEST(Cli, DryRunWritesTheCsvAndSaysWhatItDid) {
   const Result r = sh("dry-run -q " + std::string(MMPRINT_SOURCE_DIR) +
                       "/tests/parts/ring_slic3r_dryrun.gcode -o " + csv.string());
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* k : {"duration", "distance", "filament", "peak speed", "slowed", "tracking", "IK"})
+  for (const char* k :
+       {"duration", "distance", "filament", "peak speed", "slowed", "tracking", "IK"})
     EXPECT_NE(r.out.find(k), std::string::npos) << k << "\n" << r.out;
   const std::string text = read_file(csv.string());
   EXPECT_EQ(text.substr(0, text.find('\n')),
@@ -248,7 +249,8 @@ TEST(Cli, DryRunOfBadGcodeLeavesNothing) {
 
 TEST(Cli, JointSpaceFileErrorsNameTheirPlace) {
   const fs::path y = temp("bad.yaml"), csv = temp("j.csv");
-  std::ofstream(y) << "trajectory: joint-space\npieces:\n  - {hold: 1}\n  - {duration: 1, rot_q: 0.5}\n";
+  std::ofstream(y)
+      << "trajectory: joint-space\npieces:\n  - {hold: 1}\n  - {duration: 1, rot_q: 0.5}\n";
   Result r = sh("dry-run " + y.string() + " -o " + csv.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find(y.string() + ":4:"), std::string::npos) << r.err;  // too fast for rot_q
@@ -281,8 +283,7 @@ TEST(Cli, PlotRunsItsOwnExecutable) {
 TEST(Cli, ThesisExperimentOnTheSimulatorAndItsFigures) {
   // Section 4 of the issue end to end: the 65-s joint-space trajectory on the simulated robot,
   // its logs, and the figures 7-14 drawn from them through mmprint-plot.
-  const fs::path log = temp("exp_log.csv"), truth = temp("exp_truth.csv"),
-                 png = temp("exp.png");
+  const fs::path log = temp("exp_log.csv"), truth = temp("exp_truth.csv"), png = temp("exp.png");
   Result r = sh("print -q " + std::string(MMPRINT_SOURCE_DIR) +
                 "/examples/thesis-trajectory.yaml --sim --fast --log " + log.string() +
                 " --truth-log " + truth.string());
@@ -319,8 +320,26 @@ TEST(Cli, PrintOnTheSimulatorSeesWithItsCameras) {
   EXPECT_NE(r.out.find("odometry alone"), std::string::npos) << r.out;
   // Real cameras named for a real robot: not built yet, said before anything moves.
   const fs::path real = temp("real_cameras.yaml");
-  std::ofstream(real) << "vision:\n  cameras:\n    left: {source: \"0\"}\n    right: {source: \"1\"}\n";
+  std::ofstream(real)
+      << "vision:\n  cameras:\n    left: {source: \"0\"}\n    right: {source: \"1\"}\n";
   r = sh("print -q --config " + real.string() + " --port /dev/null " + part);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("capturing real cameras is not built yet"), std::string::npos) << r.err;
+}
+
+TEST(Cli, MmprintItselfLoadsNoImageLibrary) {
+  // DESIGN.md: OpenCV is for the commands that draw (mmprint-plot) or see (mmprint-vision);
+  // every other command would load its twenty-odd libraries at start-up. (Issue 6's replay
+  // had pulled it in through the plot's CSV reader.)
+  const std::string cmd = "ldd " + std::string(MMPRINT_BINARY);
+  std::FILE* p = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  ASSERT_EQ(::pclose(p), 0) << out;
+  EXPECT_NE(out.find("libc.so"), std::string::npos) << out;  // ldd did list the libraries
+  EXPECT_EQ(out.find("libopencv"), std::string::npos) << out;
+  const std::string vision = fs::path(MMPRINT_BINARY).parent_path() / "mmprint-vision";
+  EXPECT_TRUE(fs::exists(vision)) << "print --sim hands over to " << vision;
 }

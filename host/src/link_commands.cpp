@@ -23,9 +23,9 @@
 #if MMPRINT_HAVE_SIMAVR
 #include "mmprint/avr/firmware_bridge.hpp"
 #endif
+#include "csv_columns.hpp"
 #include "mmprint/sim/pty.hpp"
 #include "number_csv.hpp"
-#include "plot_kit.hpp"
 
 namespace mmprint::host {
 
@@ -110,7 +110,7 @@ int run_replay(const ReplayOptions& o) {
   try {
     static constexpr std::array<std::string_view, 8> kColumns = {
         "t", "line", "beta_left", "beta_right", "beta_rot", "beta_z", "beta_r", "e"};
-    plot::CsvColumns csv(o.csv, kColumns, "a trajectory CSV written by 'mmprint dry-run'");
+    CsvColumns csv(o.csv, kColumns, "a trajectory CSV written by 'mmprint dry-run'");
     drivers::BridgeLinkOptions lo;
     lo.watchdog_ms = static_cast<std::uint16_t>(o.watchdog_ms);
     drivers::BridgeLink link(lo);
