@@ -85,8 +85,7 @@ int main(int argc, char** argv) {
       ->type_name("OUT.csv");
   dry_cmd->add_option("--config", dry.config, "Robot configuration (YAML) over the defaults")
       ->type_name("F");
-  dry_cmd->add_option("--rate", dry.rate_hz, "Control rate over control.rate_hz")
-      ->type_name("HZ");
+  dry_cmd->add_option("--rate", dry.rate_hz, "Control rate over control.rate_hz")->type_name("HZ");
   dry_cmd->add_flag("-q,--quiet", dry.quiet, "No progress display");
   dry_cmd->footer(kExitCodes);
 
@@ -156,7 +155,9 @@ int main(int argc, char** argv) {
                    "The simulated robot's true state at the control rate: "
                    "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e (e: the print head's steps, in mm)")
       ->type_name("T.csv");
-  sim_cmd->add_option("--seconds", sim.seconds, "Stop after this much time [s] (default: run until stopped)")
+  sim_cmd
+      ->add_option("--seconds", sim.seconds,
+                   "Stop after this much time [s] (default: run until stopped)")
       ->check(CLI::NonNegativeNumber)
       ->type_name("S");
   sim_cmd

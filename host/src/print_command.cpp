@@ -803,14 +803,16 @@ int run_print(const PrintOptions& o) {
     fmt::print("  {:<15} {}\n", "link", r.link);
   if (!r.vision.empty()) {
     fmt::print("  {:<15} {}\n", "cameras", r.vision);
-    fmt::print("  {:<15} {} poses fused, {} refused by the gate; the estimate within {:.3f} mm "
-               "RMS of the true platform ({:.3f} mm at worst), heading {:.2f} mrad RMS\n",
-               "fusion", format_count(r.vision_applied), format_count(r.vision_gated),
-               units::m_to_mm(r.pose_rms), units::m_to_mm(r.pose_max), r.heading_rms * 1e3);
+    fmt::print(
+        "  {:<15} {} poses fused, {} refused by the gate; the estimate within {:.3f} mm "
+        "RMS of the true platform ({:.3f} mm at worst), heading {:.2f} mrad RMS\n",
+        "fusion", format_count(r.vision_applied), format_count(r.vision_gated),
+        units::m_to_mm(r.pose_rms), units::m_to_mm(r.pose_max), r.heading_rms * 1e3);
   } else if (o.sim && r.pose_rms > 0) {
-    fmt::print("  {:<15} odometry alone: the estimate within {:.3f} mm RMS of the true platform "
-               "({:.3f} mm at worst)\n",
-               "platform", units::m_to_mm(r.pose_rms), units::m_to_mm(r.pose_max));
+    fmt::print(
+        "  {:<15} odometry alone: the estimate within {:.3f} mm RMS of the true platform "
+        "({:.3f} mm at worst)\n",
+        "platform", units::m_to_mm(r.pose_rms), units::m_to_mm(r.pose_max));
   }
   if (!r.failure.empty()) {
     fmt::print(stderr, "{}: {}: stopped after line {}; all motors stopped (β = 128)\n", name,

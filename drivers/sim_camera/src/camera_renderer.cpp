@@ -74,15 +74,15 @@ CameraRenderer::CameraRenderer(const Config& config)
         // Slightly in front of the wall, so that it draws over it.
         const Eigen::Vector3d front(std::cos(t[3]) * 1e-4, std::sin(t[3]) * 1e-4, 0);
         shapes_.push_back({on_wall(at + front, t[3], decoy ? circle(d / 2) : rectangle(w, h)),
-                           decoy ? kBlack + 10 * u(rng) : 20 + 220 * u(rng), {}, 0});
+                           decoy ? kBlack + 10 * u(rng) : 20 + 220 * u(rng)});
         break;
       }
     }
   }
   for (const auto& t : v.targets) {
     const Eigen::Vector3d c(t[0], t[1], t[2]);
-    shapes_.push_back({on_wall(c, t[3], rectangle(1.5 * d, 1.5 * d)), kWhite, {}, 0});
-    shapes_.push_back({on_wall(c, t[3], circle(d / 2)), kBlack, {}, 0});
+    shapes_.push_back({on_wall(c, t[3], rectangle(1.5 * d, 1.5 * d)), kWhite});
+    shapes_.push_back({on_wall(c, t[3], circle(d / 2)), kBlack});
   }
   for (Shape& sh : shapes_) {  // each shape's bounding sphere, for the culling
     sh.centre.setZero();
@@ -118,8 +118,7 @@ void CameraRenderer::draw(int camera, const Eigen::Vector3d& pose, cv::Mat& img)
       if (q.z() < 0.05 + sh.radius) continue;
       const double u = cx + fx * q.x() / q.z(), v = cy + fy * q.y() / q.z();
       const double margin = 1.3 * fx * sh.radius / q.z() + 0.25 * cam.size.width;
-      if (u < -margin || v < -margin || u > cam.size.width + margin ||
-          v > cam.size.height + margin)
+      if (u < -margin || v < -margin || u > cam.size.width + margin || v > cam.size.height + margin)
         continue;
     }
     pts.clear();
@@ -190,7 +189,8 @@ void CameraRenderer::render(int camera, const Eigen::Vector3d& pose, std::uint64
     if (r.empty()) continue;
     // Blurred from the scene around it (the kernel reaches past the region's edge), so that
     // the region is what the whole frame's blur gives there.
-    const cv::Rect outer = cv::Rect(r.x - pad, r.y - pad, r.width + 2 * pad, r.height + 2 * pad) & all;
+    const cv::Rect outer =
+        cv::Rect(r.x - pad, r.y - pad, r.width + 2 * pad, r.height + 2 * pad) & all;
     if (c_.blur > 0)
       cv::GaussianBlur(img(outer), blurred, cv::Size(0, 0), c_.blur);
     else

@@ -34,10 +34,10 @@ class CameraRenderer {
 
  private:
   struct Shape {
-    std::vector<Eigen::Vector3d> outline;  // [m] world, a closed polygon
-    double level;                          // [grey] before exposure
-    Eigen::Vector3d centre;                // [m] of its bounding sphere
-    double radius;                         // [m]
+    std::vector<Eigen::Vector3d> outline;              // [m] world, a closed polygon
+    double level;                                      // [grey] before exposure
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // [m] of its bounding sphere
+    double radius = 0;                                 // [m]
   };
   void draw(int camera, const Eigen::Vector3d& pose, cv::Mat& img) const;
   cv::Rect noise_offset(int camera, std::uint64_t frame) const;
