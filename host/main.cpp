@@ -12,7 +12,9 @@
 #include "mmprint/host/vision_hook.hpp"
 #ifdef MMPRINT_WITH_CAMERAS
 #include <opencv2/core/utility.hpp>
+#include <opencv2/core/utils/logger.hpp>
 
+#include "mmprint/camera/video_frames.hpp"
 #include "mmprint/sim/sim_frames.hpp"
 #endif
 
@@ -36,10 +38,17 @@ int main(int argc, char** argv) {
   // saves (measured: a quarter of the print's time in TBB and the scheduler), and the print
   // runs on one core.
   cv::setNumThreads(0);
+  // OpenCV's own warnings (GStreamer's, a backend's that could not open a source) would come
+  // before mmprint's message naming the camera's key: mmprint says what failed.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   install_simulated_cameras(
       [](const mmprint::Config& c, const mmprint::sim::Robot& truth, bool fast) {
         return std::unique_ptr<mmprint::PoseSource>(mmprint::sim::make_sim_cameras(c, truth, fast));
       });
+  install_captured_cameras([](const mmprint::Config& c) {
+    return std::unique_ptr<mmprint::PoseSource>(std::make_unique<mmprint::vision::CameraPoseSource>(
+        c.vision, std::make_unique<mmprint::camera::VideoFrames>(c.vision)));
+  });
 #endif
   CLI::App app{
       "mmprint — host program of a mobile 3D printer: a differential-drive platform "

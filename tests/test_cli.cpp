@@ -318,13 +318,16 @@ TEST(Cli, PrintOnTheSimulatorSeesWithItsCameras) {
   r = sh("print -q --sim --fast --config " + cfg.string() + " " + part);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("odometry alone"), std::string::npos) << r.out;
-  // Real cameras named for a real robot: not built yet, said before anything moves.
+  // A real robot's cameras that cannot be opened: named, before the robot is touched.
   const fs::path real = temp("real_cameras.yaml");
-  std::ofstream(real)
-      << "vision:\n  cameras:\n    left: {source: \"0\"}\n    right: {source: \"1\"}\n";
+  std::ofstream(real) << "vision:\n  cameras:\n    left: {source: /nonexistent/l.avi}\n"
+                         "    right: {source: /nonexistent/r.avi}\n";
   r = sh("print -q --config " + real.string() + " --port /dev/null " + part);
-  EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("capturing real cameras is not built yet"), std::string::npos) << r.err;
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("vision.cameras.left.source: error: cannot open '/nonexistent/l.avi'"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("/dev/null"), std::string::npos) << r.err;  // the port not even tried
 }
 
 TEST(Cli, MmprintItselfLoadsNoImageLibrary) {

@@ -712,15 +712,16 @@ int run_print(const PrintOptions& o) {
                     o.fast                 ? "--fast"
                     : !o.truth_log.empty() ? "--truth-log"
                                            : "--firmware"));
-  // The cameras: on the simulator, its own (rendered from the true pose, in mmprint-vision);
-  // a real robot's through their sources (not yet: the capture is issue 7's next step).
+  // The cameras: on the simulator, its own (rendered from the true pose); a real robot's,
+  // its configured sources through cv::VideoCapture — both in mmprint-vision.
   const bool cameras = config.vision.enabled && !o.no_vision;
-  if (cameras && o.sim && !simulated_cameras()) return run_with_cameras();
-  if (cameras && !o.sim &&
-      (!config.vision.left.source.empty() || !config.vision.right.source.empty()))
-    return usage(
-        "vision.cameras: capturing real cameras is not built yet: print with --no-vision "
-        "(odometry alone), or leave the cameras' sources empty");
+  // A real robot's cameras are its configured sources; none named: odometry alone (the
+  // simulator behind `mmprint sim` has no camera stream yet).
+  const bool real_cameras =
+      cameras && !o.sim &&
+      (!config.vision.left.source.empty() || !config.vision.right.source.empty());
+  if ((cameras && o.sim && !simulated_cameras()) || (real_cameras && !captured_cameras()))
+    return run_with_cameras();
   DiagnosticLog log;
   gcode::Options options;
   options.on_diagnostic = [&log](const gcode::Diagnostic& d) { log.add(d); };
@@ -729,6 +730,7 @@ int run_print(const PrintOptions& o) {
     run.vision = [&config, fast = o.fast](const sim::Robot* truth) -> std::unique_ptr<PoseSource> {
       return truth ? simulated_cameras()(config, *truth, fast) : nullptr;
     };
+
   run.fast = o.fast;
   run.truth_log = o.truth_log;
   run.log = o.log;
@@ -754,6 +756,11 @@ int run_print(const PrintOptions& o) {
       reader.emplace(gcode::open_source(o.file), o.file == "-" ? "<stdin>" : o.file, config,
                      options);
       name = reader->name();
+    }
+    // The cameras before the robot: a camera that cannot be opened stops the print here.
+    if (real_cameras) {
+      auto opened = std::make_shared<std::unique_ptr<PoseSource>>(captured_cameras()(config));
+      run.vision = [opened](const sim::Robot*) { return std::move(*opened); };
     }
     std::unique_ptr<Plant> port;
     try {

@@ -23,8 +23,15 @@ std::vector<char*>& command_line() {
 }
 }  // namespace
 
+CapturedCameras& captured() {
+  static CapturedCameras cameras;
+  return cameras;
+}
+
 void install_simulated_cameras(SimulatedCameras cameras) { installed() = std::move(cameras); }
 const SimulatedCameras& simulated_cameras() { return installed(); }
+void install_captured_cameras(CapturedCameras cameras) { captured() = std::move(cameras); }
+const CapturedCameras& captured_cameras() { return captured(); }
 
 void remember_command_line(int argc, char** argv) {
   command_line().assign(argv, argv + argc);

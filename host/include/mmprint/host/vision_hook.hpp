@@ -21,8 +21,14 @@ namespace mmprint::host {
 using SimulatedCameras = std::function<std::unique_ptr<PoseSource>(
     const Config& config, const sim::Robot& truth, bool fast)>;
 
+// A real robot's cameras: vision.cameras.*.source through cv::VideoCapture; throws
+// DeviceError naming a source that cannot be opened.
+using CapturedCameras = std::function<std::unique_ptr<PoseSource>(const Config& config)>;
+
 void install_simulated_cameras(SimulatedCameras cameras);
 const SimulatedCameras& simulated_cameras();  // empty in mmprint itself
+void install_captured_cameras(CapturedCameras cameras);
+const CapturedCameras& captured_cameras();  // empty in mmprint itself
 
 // The command line, kept by main() for the hand-over.
 void remember_command_line(int argc, char** argv);
