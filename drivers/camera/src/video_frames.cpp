@@ -113,7 +113,7 @@ bool VideoFrames::next(double now, vision::FramePair& out) {
   out.right = r.latest.clone();
   out.truth.reset();
   // The mean read time, back from the host's clock into the plant's, less the latency.
-  const double age = std::chrono::duration<double>(host_now - l.read_at).count() - 0.5 * apart;
+  const double age = std::chrono::duration<double>(host_now - l.read_at).count() + 0.5 * apart;
   out.exposure = now - age - latency_;
   return true;
 }
