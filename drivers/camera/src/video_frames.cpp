@@ -96,10 +96,11 @@ void VideoFrames::run(Camera& c) {
 }
 
 bool VideoFrames::next(double now, vision::FramePair& out) {
-  const Clock::time_point host_now = Clock::now();
   Camera& l = cams_[0];
   Camera& r = cams_[1];
   std::scoped_lock lock(l.mutex, r.mutex);
+  // After the lock: no frame read later than this instant can be in the pair.
+  const Clock::time_point host_now = Clock::now();
   if (l.serial == l.taken || r.serial == r.taken) return false;  // one has nothing new
   const double apart = std::chrono::duration<double>(l.read_at - r.read_at).count();
   if (std::abs(apart) > window_) {
