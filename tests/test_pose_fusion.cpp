@@ -34,6 +34,17 @@ Eigen::Vector3d measured_near(int steps, double fraction, const Eigen::Vector3d&
   wheels(steps, l, r);
   return OdometryEkf::motion(x, fraction * l, fraction * r, kTrack) + offset;
 }
+// A filter reset at t = 0 that has taken `steps` periods of the drive.
+PoseFusion driven(int steps, double horizon = 2.0) {
+  PoseFusion f(kTrack, kNoise, 0.0, horizon);
+  f.reset(0, Eigen::Vector3d::Zero());
+  for (int i = 0; i < steps; ++i) {
+    double l, r;
+    wheels(i, l, r);
+    f.predict((i + 1) * kDt, l, r);
+  }
+  return f;
+}
 }  // namespace
 
 TEST(PoseFusion, ALateMeasurementEqualsOneOnTime) {
@@ -50,24 +61,12 @@ TEST(PoseFusion, ALateMeasurementEqualsOneOnTime) {
     }
   }
   // Late: the same measurement, stamped 1.0 s, arrives at 1.5 s.
-  PoseFusion late(kTrack, kNoise);
-  late.reset(0, Eigen::Vector3d::Zero());
-  for (int i = 0; i < 150; ++i) {
-    double l, r;
-    wheels(i, l, r);
-    late.predict((i + 1) * kDt, l, r);
-  }
+  PoseFusion late = driven(150);
   ASSERT_EQ(late.correct(1.0, z, kR), PoseFusion::Outcome::applied);
   EXPECT_LT((late.pose() - on_time.pose()).norm(), 1e-12);
   EXPECT_LT((late.covariance() - on_time.covariance()).norm(), 1e-15);
   // It moved the estimate (the test would pass for a filter that ignored it otherwise).
-  PoseFusion none(kTrack, kNoise);
-  none.reset(0, Eigen::Vector3d::Zero());
-  for (int i = 0; i < 150; ++i) {
-    double l, r;
-    wheels(i, l, r);
-    none.predict((i + 1) * kDt, l, r);
-  }
+  PoseFusion none = driven(150);
   EXPECT_GT((late.pose() - none.pose()).norm(), 1e-3);
 }
 
@@ -87,13 +86,7 @@ TEST(PoseFusion, AMeasurementBetweenReadingsSplitsTheStep) {
       split.predict(l, r);
     }
   }
-  PoseFusion f(kTrack, kNoise);
-  f.reset(0, Eigen::Vector3d::Zero());
-  for (int i = 0; i < 80; ++i) {
-    double l, r;
-    wheels(i, l, r);
-    f.predict((i + 1) * kDt, l, r);
-  }
+  PoseFusion f = driven(80);
   ASSERT_EQ(f.correct(0.503, z, kR), PoseFusion::Outcome::applied);
   EXPECT_LT((f.pose() - split.pose()).norm(), 1e-12);
   // A second, later measurement inside the same step keeps the first.
