@@ -74,10 +74,10 @@ std::vector<StereoLocaliser::Expected> StereoLocaliser::expect(const Eigen::Vect
   rig_.right().project(in_right, pr);
   // The area centroid of a closed polygon (the shoelace formula) less the centre's image.
   const auto bias = [](const std::vector<cv::Point2d>& px, std::size_t at) {
-    const cv::Point2d c = px[at];
+    const cv::Point2d centre = px[at];
     double a2 = 0, cx = 0, cy = 0;
     for (int j = 0; j < kOutline; ++j) {
-      const cv::Point2d p = px[at + 1 + j] - c, q = px[at + 1 + (j + 1) % kOutline] - c;
+      const cv::Point2d p = px[at + 1 + j] - centre, q = px[at + 1 + (j + 1) % kOutline] - centre;
       const double cross = p.x * q.y - q.x * p.y;
       a2 += cross;
       cx += (p.x + q.x) * cross;
@@ -130,7 +130,6 @@ std::optional<PoseFix> StereoLocaliser::fit(std::vector<Sighting> seen,
       dr << -r(1, 0), -r(0, 0), r(0, 0), -r(1, 0);  // dR/dθ
       h.setZero();
       Eigen::Vector3d g = Eigen::Vector3d::Zero();
-      double total = 0;
       for (std::size_t i = 0; i < seen.size(); ++i) {
         const Sighting& s = seen[i];
         const Eigen::Vector2d p = s.point.head<2>();
@@ -143,10 +142,7 @@ std::optional<PoseFix> StereoLocaliser::fit(std::vector<Sighting> seen,
         j.col(2) = -dr * p;
         h += j.transpose() * w * j;
         g += j.transpose() * w * res;
-        chi2[i] = res.dot(w * res);
-        total += chi2[i];
       }
-      fix.chi2 = total;
       const Eigen::Vector3d step = -h.ldlt().solve(g);
       x += step;
       if (step.head<2>().norm() < 1e-10 && std::abs(step.z()) < 1e-10) break;
