@@ -15,6 +15,7 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include "mmprint/camera/video_frames.hpp"
+#include "mmprint/sim/camera_stream.hpp"
 #include "mmprint/sim/sim_frames.hpp"
 #endif
 
@@ -23,6 +24,21 @@
 #endif
 
 namespace {
+
+#ifdef MMPRINT_WITH_CAMERAS
+// The simulator's MJPEG streams behind the host's hook.
+class ServedStreams : public mmprint::host::CameraStreams {
+ public:
+  explicit ServedStreams(const mmprint::Config& c)
+      : s_(c, static_cast<std::uint16_t>(c.sim.camera.stream_port)) {}
+  void tick(double time, const Eigen::Vector3d& pose) override { s_.tick(time, pose); }
+  std::string url(int camera) const override { return s_.url(camera); }
+  std::string summary() const override { return s_.summary(); }
+
+ private:
+  mmprint::sim::CameraStream s_;
+};
+#endif
 
 constexpr const char* kExitCodes =
     "\nExit status: 0 ok, 1 usage or configuration error, 2 bad input file, 3 the robot's "
@@ -45,6 +61,9 @@ int main(int argc, char** argv) {
       [](const mmprint::Config& c, const mmprint::sim::Robot& truth, bool fast) {
         return std::unique_ptr<mmprint::PoseSource>(mmprint::sim::make_sim_cameras(c, truth, fast));
       });
+  install_served_cameras([](const mmprint::Config& c) {
+    return std::unique_ptr<CameraStreams>(std::make_unique<ServedStreams>(c));
+  });
   install_captured_cameras([](const mmprint::Config& c) {
     return std::unique_ptr<mmprint::PoseSource>(std::make_unique<mmprint::vision::CameraPoseSource>(
         c.vision, std::make_unique<mmprint::camera::VideoFrames>(c.vision)));
@@ -174,6 +193,9 @@ int main(int argc, char** argv) {
                    "Run the bridge firmware's own image in an emulated AVR (simavr), with the "
                    "MD25 boards on its I2C bus: e.g. build/firmware/bridge_atmega328p.elf")
       ->type_name("ELF");
+  sim_cmd->add_flag("--no-cameras", sim.no_cameras,
+                    "Do not serve the cameras' MJPEG streams (served on "
+                    "127.0.0.1:sim.camera.stream_port when vision.enabled)");
   sim_cmd->add_flag("-q,--quiet", sim.quiet, "No status line");
   sim_cmd->footer(kExitCodes);
 

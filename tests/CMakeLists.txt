@@ -176,6 +176,13 @@ if(MMPRINT_HAVE_SIMAVR AND TARGET firmware)
   # Real time and judged by its accuracy: alone, so that no other test takes its CPU.
   set_tests_properties(link_truth PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()
+# The simulator's cameras as MJPEG streams on 127.0.0.1, read by print --port's capture code.
+add_test(NAME link_cameras
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_cameras.sh $<TARGET_FILE:mmprint> ${MMCHECK}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/parts/square_here.gcode
+                 ${CMAKE_CURRENT_SOURCE_DIR}/parts/here.yaml ${CMAKE_CURRENT_BINARY_DIR}/link_cameras)
+# Real time, two processes rendering and decoding frames: alone, as link_truth.
+set_tests_properties(link_cameras PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 mmprint_test(test_vision test_vision.cpp)
 target_link_libraries(test_vision PRIVATE mmprint::vision mmprint::sim_camera opencv_imgproc)
 mmprint_test(test_pose_fusion test_pose_fusion.cpp)

@@ -13,7 +13,7 @@ wait_for() { for _ in $(seq 200); do [ -e "$1" ] && return; sleep 0.02; done; fa
 run_case() {
   local name=$1; shift
   local dev=$work/$name.dev.pty host=$work/$name.host.pty
-  "$mmprint" sim --pty-link "$dev" --seconds 120 -q > "$work/$name.sim.out" 2>&1 &
+  "$mmprint" sim --pty-link "$dev" --seconds 120 -q --no-cameras > "$work/$name.sim.out" 2>&1 &
   local sim=$!
   wait_for "$dev"
   "$relay" --device "$dev" --link "$host" "$@" > "$work/$name.relay.out" 2>&1 &

@@ -1,8 +1,16 @@
 // The cameras through cv::VideoCapture: two recordings of the simulated cameras (MJPEG AVI,
 // as a UVC camera streams) read back by VideoFrames in real time, paired, and located — the
-// pose is the recording's; bad sources are named.
+// pose is the recording's; bad sources are named. The simulator's MJPEG streams over HTTP
+// (what `mmprint sim` serves), read by the same code.
+#include <arpa/inet.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
@@ -12,6 +20,8 @@
 #include "mmprint/camera/video_frames.hpp"
 #include "mmprint/core/error.hpp"
 #include "mmprint/sim/camera_renderer.hpp"
+#include "mmprint/sim/camera_stream.hpp"
+#include "mmprint/sim/mjpeg_server.hpp"
 #include "mmprint/vision/stereo_pose.hpp"
 
 using namespace mmprint;
@@ -113,4 +123,169 @@ TEST(Camera, BadSourcesAreNamed) {
   } catch (const DeviceError& e) {
     EXPECT_NE(std::string(e.what()).find("gives 640 x 480 frames"), std::string::npos) << e.what();
   }
+}
+
+// --- the simulator's cameras served as MJPEG over HTTP (mmprint sim) ---
+
+namespace {
+
+// A plain HTTP client: sends `request`, reads up to `limit` bytes (or until the server closes).
+std::string http(std::uint16_t port, const std::string& request, std::size_t limit = 1 << 20,
+                 int timeout_ms = 2000) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  EXPECT_GE(fd, 0);
+  sockaddr_in at{};
+  at.sin_family = AF_INET;
+  at.sin_port = htons(port);
+  at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  EXPECT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&at), sizeof at), 0);
+  EXPECT_EQ(::send(fd, request.data(), request.size(), 0), static_cast<ssize_t>(request.size()));
+  std::string got;
+  char buf[65536];
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  while (got.size() < limit && std::chrono::steady_clock::now() < until) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 50) <= 0) continue;
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (n <= 0) break;
+    got.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return got;
+}
+
+}  // namespace
+
+TEST(CameraStream, ServesPagesStreamsAndErrorsOverHttp) {
+  sim::MjpegServer server("127.0.0.1", 0, {"/left.mjpg", "/right.mjpg"});
+  ASSERT_GT(server.port(), 0);
+  EXPECT_EQ(server.url(1), fmt::format("http://127.0.0.1:{}/right.mjpg", server.port()));
+  const std::string missing = http(server.port(), "GET /nothing HTTP/1.1\r\nHost: x\r\n\r\n");
+  EXPECT_EQ(missing.rfind("HTTP/1.0 404", 0), 0u) << missing;
+  const std::string post = http(server.port(), "POST /left.mjpg HTTP/1.1\r\n\r\n");
+  EXPECT_EQ(post.rfind("HTTP/1.0 405", 0), 0u) << post;
+  const std::string index = http(server.port(), "GET / HTTP/1.1\r\n\r\n");
+  EXPECT_EQ(index.rfind("HTTP/1.0 200 OK", 0), 0u);
+  EXPECT_NE(index.find("<img src=\"/left.mjpg\""), std::string::npos);
+  EXPECT_NE(index.find("<img src=\"/right.mjpg\""), std::string::npos);
+  // An endless request is cut off, not buffered without bound.
+  const std::string huge = http(server.port(), "GET /" + std::string(20000, 'a'), 1 << 20, 500);
+  EXPECT_EQ(huge, "");
+
+  // The stream: each published frame is one part, its bytes as published.
+  std::thread reader;
+  std::string stream;
+  reader = std::thread([&] {
+    stream = http(server.port(), "GET /right.mjpg?x=1 HTTP/1.1\r\n\r\n", 1 << 20, 1500);
+  });
+  for (int i = 0; i < 100 && server.clients() == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(server.clients(), 1u);
+  std::vector<std::vector<std::uint8_t>> sent;
+  for (int f = 0; f < 3; ++f) {
+    std::vector<std::uint8_t> blob(1000 + 37 * static_cast<std::size_t>(f));
+    for (std::size_t i = 0; i < blob.size(); ++i) blob[i] = static_cast<std::uint8_t>(i * 7 + f);
+    sent.push_back(blob);
+    server.publish(0, std::make_shared<const std::vector<std::uint8_t>>(std::vector<std::uint8_t>{1, 2, 3}));  // another stream's
+    server.publish(1, std::make_shared<const std::vector<std::uint8_t>>(blob));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  reader.join();
+  ASSERT_EQ(stream.rfind("HTTP/1.0 200 OK\r\n", 0), 0u) << stream.substr(0, 200);
+  EXPECT_NE(stream.find("Content-Type: multipart/x-mixed-replace; boundary=mmprintframe"),
+            std::string::npos);
+  std::size_t at = stream.find("\r\n\r\n") + 4;
+  for (const auto& blob : sent) {
+    const std::string head = fmt::format(
+        "--mmprintframe\r\nContent-Type: image/jpeg\r\nContent-Length: {}\r\n\r\n", blob.size());
+    ASSERT_EQ(stream.compare(at, head.size(), head), 0) << stream.substr(at, 100);
+    at += head.size();
+    EXPECT_EQ(stream.compare(at, blob.size(),
+                             std::string(reinterpret_cast<const char*>(blob.data()), blob.size())),
+              0);
+    at += blob.size();
+    ASSERT_EQ(stream.compare(at, 2, "\r\n"), 0);
+    at += 2;
+  }
+  EXPECT_EQ(at, stream.size());  // nothing of the other stream
+  EXPECT_EQ(server.served(), 3u);
+
+  // The port is taken now: a second server says where.
+  try {
+    sim::MjpegServer again("127.0.0.1", server.port(), {"/left.mjpg"});
+    FAIL() << "listened twice on one port";
+  } catch (const DeviceError& e) {
+    EXPECT_NE(std::string(e.what()).find(fmt::format("127.0.0.1:{}", server.port())),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// The simulator's frames, served, are read by the capture code a real robot's cameras use:
+// paired, located at the pose they were rendered at, and stamped with their exposure time.
+TEST(CameraStream, IsReadByTheCaptureCodeAtTheRightTime) {
+  Config c = default_config();
+  sim::CameraStream stream(c, 0);
+  c.vision.left.source = stream.url(0);
+  c.vision.right.source = stream.url(1);
+  // The platform drives at 5 cm/s: a pair stamped 10 ms wrong is located 0.5 mm off.
+  const double v = 0.05;
+  const auto truth = [v](double t) { return Eigen::Vector3d(0.23 + v * t, 0.012, 0.035); };
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [start] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  std::atomic<bool> stop{false};
+  std::thread sim([&] {  // the simulation loop: 1 ms steps in real time
+    for (int ms = 0; !stop && ms < 10000; ++ms) {
+      std::this_thread::sleep_until(start + std::chrono::milliseconds(ms));
+      stream.tick(ms * 1e-3, truth(ms * 1e-3));
+    }
+  });
+  struct Join {  // the simulation stops whatever the test does
+    std::atomic<bool>& stop;
+    std::thread& t;
+    ~Join() {
+      stop = true;
+      t.join();
+    }
+  } join{stop, sim};
+  int pairs = 0, poses = 0;
+  double sum_delay = 0, max_delay = 0;
+  {
+    camera::VideoFrames frames(c.vision);  // reads a first frame of each: the stream runs
+    EXPECT_EQ(stream.clients(), 2u);
+    const vision::StereoLocaliser loc(c.vision);
+    const double from = elapsed();
+    while (elapsed() < from + 1.5) {
+      const double now = elapsed();
+      vision::FramePair pair;
+      if (!frames.next(now, pair)) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        continue;
+      }
+      ++pairs;
+      const auto fix = loc.locate(pair.left, pair.right, truth(pair.exposure));
+      if (!fix) continue;
+      ++poses;
+      // When the pose says the frame was exposed, against when the host stamped it.
+      const double exposed_at = (fix->pose.x() - 0.23) / v;
+      const double delay = pair.exposure - exposed_at;
+      sum_delay += delay;
+      max_delay = std::max(max_delay, std::abs(delay));
+      EXPECT_LT(std::abs(fix->pose.y() - 0.012), 0.5e-3);
+      EXPECT_LT(std::abs(fix->pose.z() - 0.035), 1e-3);
+    }
+  }
+  EXPECT_GE(pairs, 15);  // 15 fps for 1.5 s, less what the start costs
+  EXPECT_EQ(poses, pairs);
+  const double mean = sum_delay / std::max(1, poses);
+  RecordProperty("mean_stamp_error_ms", std::to_string(mean * 1e3));
+  std::printf("pairs %d, stamps %.1f ms late on average, %.1f ms at most\n", pairs, mean * 1e3,
+              max_delay * 1e3);
+  // The stream adds no latency of its own beyond a few milliseconds (the host assumes the
+  // camera's own, vision.latency = sim.camera.latency).
+  EXPECT_LT(std::abs(mean), 0.010);
+  EXPECT_LT(max_delay, 0.025);
+  EXPECT_EQ(stream.dropped(), 0u);
 }

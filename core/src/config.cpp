@@ -419,6 +419,11 @@ const std::vector<Field>& schema() {
        "random dark and light shapes on the walls around the targets (posters, sockets, "
        "shadows) that the detector must not take for targets",
        nullptr, [](Config& c) -> int* { return &c.sim.camera.clutter; }},
+      {"sim.camera.stream_port", 1, true, 0, 65535, false, "1",
+       "TCP port on 127.0.0.1 where `mmprint sim` serves both cameras' frames as MJPEG "
+       "(http://127.0.0.1:PORT/left.mjpg and /right.mjpg, what vision.cameras.*.source names "
+       "for a print on the sim's link); 0: no cameras",
+       nullptr, [](Config& c) -> int* { return &c.sim.camera.stream_port; }},
       // --- the cameras and the targets (vision/) ---
       {"vision.enabled", 1, true, 0, 1, false, "1",
        "1: the cameras correct the platform's pose (fused with the wheels' odometry); 0: "

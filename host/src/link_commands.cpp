@@ -18,6 +18,7 @@
 #include "mmprint/host/link.hpp"
 #include "mmprint/host/progress.hpp"
 #include "mmprint/host/text.hpp"
+#include "mmprint/host/vision_hook.hpp"
 #include "mmprint/protocol/messages.hpp"
 #include "mmprint/sim/bridge_sim.hpp"
 #if MMPRINT_HAVE_SIMAVR
@@ -45,7 +46,22 @@ int run_sim(const SimOptions& o) {
   std::optional<Config> loaded = command_config(o.config);
   if (!loaded) return kExitUsage;
   const Config& config = *loaded;
+  const bool streams = !o.no_cameras && config.vision.enabled && config.sim.camera.stream_port > 0;
+  if (streams && !served_cameras()) return run_with_cameras();  // mmprint-vision serves them
   try {
+    // The cameras first: a port in use stops the sim before its link appears.
+    std::unique_ptr<CameraStreams> cameras;
+    if (streams) {
+      try {
+        cameras = served_cameras()(config);
+      } catch (const DeviceError& e) {
+        fmt::print(stderr,
+                   "sim.camera.stream_port: {} (another mmprint sim? Set another port, or run "
+                   "with --no-cameras)\n",
+                   e.what());
+        return kExitDevice;
+      }
+    }
     sim::Pty pty(o.pty_link);
     const std::unique_ptr<sim::SimulatedBridge> made = make_sim_bridge(config, o.firmware);
     sim::SimulatedBridge& bridge = *made;
@@ -58,6 +74,13 @@ int run_sim(const SimOptions& o) {
         "SIGUSR1 resets the bridge\n",
         o.firmware.empty() ? "" : fmt::format(" (the firmware {} in an emulated AVR)", o.firmware),
         o.pty_link, pty.slave_name());
+    if (cameras)
+      fmt::print(
+          "mmprint sim: the cameras as MJPEG on {} and {} ({} fps; a browser shows both at {}); "
+          "a print reads them with vision.cameras.left.source and .right.source set to these "
+          "(examples/robots/sim-cameras.yaml)\n",
+          cameras->url(0), cameras->url(1), config.sim.camera.fps,
+          cameras->url(0).substr(0, cameras->url(0).rfind('/') + 1));
     std::fflush(stdout);
     Progress progress("sim", std::nullopt, !o.quiet && stderr_is_terminal());
     using clock = std::chrono::steady_clock;
@@ -73,6 +96,10 @@ int run_sim(const SimOptions& o) {
       }
       for (std::size_t n; (n = pty.read(in, sizeof in)) > 0;) bridge.receive(in, n);
       pty.write(bridge.advance(1));
+      if (cameras) {
+        const sim::TrueQ& q = bridge.robot().q();
+        cameras->tick(bridge.time(), Eigen::Vector3d(q[0], q[1], q[2]));
+      }
       if (truth && bridge.now_ms() % static_cast<std::uint32_t>(period_ms) == 0) {
         const sim::Robot& r = bridge.robot();
         const sim::TrueQ& q = r.q();
@@ -95,7 +122,8 @@ int run_sim(const SimOptions& o) {
     progress.clear();
     if (truth) truth->commit();
     fmt::print(
-        "mmprint sim: stopped after {:.1f} s: {}{}\n", bridge.time(), bridge.summary(),
+        "mmprint sim: stopped after {:.1f} s: {}{}{}\n", bridge.time(), bridge.summary(),
+        cameras ? "; " + cameras->summary() : std::string(),
         overruns ? fmt::format(", fell behind real time {} times", overruns) : std::string());
   } catch (const Error& e) {
     fmt::print(stderr, "{}\n", e.what());

@@ -810,11 +810,15 @@ int run_print(const PrintOptions& o) {
     fmt::print("  {:<15} {}\n", "link", r.link);
   if (!r.vision.empty()) {
     fmt::print("  {:<15} {}\n", "cameras", r.vision);
-    fmt::print(
-        "  {:<15} {} poses fused, {} refused by the gate; the estimate within {:.3f} mm "
-        "RMS of the true platform ({:.3f} mm at worst), heading {:.2f} mrad RMS\n",
-        "fusion", format_count(r.vision_applied), format_count(r.vision_gated),
-        units::m_to_mm(r.pose_rms), units::m_to_mm(r.pose_max), r.heading_rms * 1e3);
+    // The estimate against the truth only where there is one (--sim): a robot on a port,
+    // real or `mmprint sim`'s, has none to show.
+    fmt::print("  {:<15} {} poses fused, {} refused by the gate{}\n", "fusion",
+               format_count(r.vision_applied), format_count(r.vision_gated),
+               o.sim ? fmt::format("; the estimate within {:.3f} mm RMS of the true platform "
+                                   "({:.3f} mm at worst), heading {:.2f} mrad RMS",
+                                   units::m_to_mm(r.pose_rms), units::m_to_mm(r.pose_max),
+                                   r.heading_rms * 1e3)
+                     : std::string());
   } else if (o.sim && r.pose_rms > 0) {
     fmt::print(
         "  {:<15} odometry alone: the estimate within {:.3f} mm RMS of the true platform "

@@ -21,16 +21,21 @@ std::vector<char*>& command_line() {
   static std::vector<char*> argv;
   return argv;
 }
-}  // namespace
-
 CapturedCameras& captured() {
   static CapturedCameras cameras;
   return cameras;
 }
+ServedCameras& served() {
+  static ServedCameras cameras;
+  return cameras;
+}
+}  // namespace
 
 void install_simulated_cameras(SimulatedCameras cameras) { installed() = std::move(cameras); }
 const SimulatedCameras& simulated_cameras() { return installed(); }
 void install_captured_cameras(CapturedCameras cameras) { captured() = std::move(cameras); }
+void install_served_cameras(ServedCameras cameras) { served() = std::move(cameras); }
+const ServedCameras& served_cameras() { return served(); }
 const CapturedCameras& captured_cameras() { return captured(); }
 
 void remember_command_line(int argc, char** argv) {

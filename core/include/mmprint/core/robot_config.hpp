@@ -144,6 +144,7 @@ struct SimCameraConfig {
   double blur = 0.7;      // [px] standard deviation of the optics' (and motion's) blur
   double exposure = 1.0;  // [1] brightness gain of the scene
   int clutter = 60;       // [1] random shapes on the walls around the targets
+  int stream_port = 8090;  // [1] `mmprint sim` serves both cameras as MJPEG on 127.0.0.1 here
 };
 
 struct SimConfig {

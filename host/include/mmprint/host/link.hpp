@@ -29,10 +29,12 @@ struct SimOptions {
   std::string truth_log;  // --truth-log T.csv: the true state at the control rate
   double seconds = 0;     // --seconds: stop after this much simulated time (0: when stopped)
   std::string firmware;   // --firmware ELF: the bridge is this image in an emulated AVR
+  bool no_cameras = false;  // --no-cameras: no MJPEG streams of the simulated cameras
   bool quiet = false;
 };
 // Serves the protocol on the pseudo-terminal in real time until SIGINT/SIGTERM (or --seconds);
-// SIGUSR1 resets the bridge.
+// SIGUSR1 resets the bridge. With vision.enabled and sim.camera.stream_port, the cameras'
+// MJPEG streams too (in mmprint-vision: the command hands itself over).
 int run_sim(const SimOptions& options);
 
 struct ReplayOptions {

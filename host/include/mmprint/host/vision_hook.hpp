@@ -4,8 +4,10 @@
 // `mmprint print` hands its command line over to it when a print is to use the cameras.
 #pragma once
 
+#include <Eigen/Core>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "mmprint/core/config.hpp"
 #include "mmprint/core/pose_source.hpp"
@@ -25,10 +27,26 @@ using SimulatedCameras = std::function<std::unique_ptr<PoseSource>(
 // DeviceError naming a source that cannot be opened.
 using CapturedCameras = std::function<std::unique_ptr<PoseSource>(const Config& config)>;
 
+// `mmprint sim`'s cameras: frames rendered from the simulated platform's true pose and served
+// as MJPEG streams (what a real robot's cameras look like to the host: a print on the sim's
+// link reads them through CapturedCameras with vision.cameras.*.source set to their URLs).
+class CameraStreams {
+ public:
+  virtual ~CameraStreams() = default;
+  // From the simulation loop at each step: `time` its clock [s], `pose` the true (x_q, y_q, θ_q).
+  virtual void tick(double time, const Eigen::Vector3d& pose) = 0;
+  virtual std::string url(int camera) const = 0;  // 0 left, 1 right
+  virtual std::string summary() const = 0;
+};
+// Serves on 127.0.0.1:sim.camera.stream_port; throws DeviceError when it cannot listen there.
+using ServedCameras = std::function<std::unique_ptr<CameraStreams>(const Config& config)>;
+
 void install_simulated_cameras(SimulatedCameras cameras);
 const SimulatedCameras& simulated_cameras();  // empty in mmprint itself
 void install_captured_cameras(CapturedCameras cameras);
 const CapturedCameras& captured_cameras();  // empty in mmprint itself
+void install_served_cameras(ServedCameras cameras);
+const ServedCameras& served_cameras();  // empty in mmprint itself
 
 // The command line, kept by main() for the hand-over.
 void remember_command_line(int argc, char** argv);
