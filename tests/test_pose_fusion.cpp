@@ -131,6 +131,19 @@ TEST(PoseFusion, OutliersAndStaleOrFutureMeasurementsChangeNothing) {
   EXPECT_EQ(f.counts().applied, 0u);
 }
 
+TEST(PoseFusion, AMeasurementFromBeforeAResetIsTooOld) {
+  // Right after a reset there is no odometry to replay: a pose exposed before it belongs to
+  // the old estimate (a frame in flight across a bridge restart) and must not move the new one.
+  PoseFusion f(kTrack, kNoise, 0.0, 0.5);
+  f.reset(2.0, Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Matrix3d::Identity() * 1e-6);
+  EXPECT_EQ(f.correct(1.9, Eigen::Vector3d(0.1, 0.2, 0.3), kR), PoseFusion::Outcome::too_old);
+  EXPECT_EQ(f.pose(), Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_EQ(f.counts().too_old, 1u);
+  // At the reset's own instant it is current: applied.
+  EXPECT_EQ(f.correct(2.0, Eigen::Vector3d(0.1005, 0.2, 0.3), kR), PoseFusion::Outcome::applied);
+  EXPECT_GT(f.pose().x(), 0.1);
+}
+
 TEST(OdometryEkf, CountsAddTheirResolutionToTheProcessNoise) {
   // One count of travel on each wheel from a certain pose: the covariance is G·Q·Gᵀ with
   // Q = k·u + u²/12 per wheel; half a count adds half the quantum; standing adds nothing.

@@ -27,7 +27,13 @@ PoseFusion::Outcome PoseFusion::correct(double t, const Eigen::Vector3d& z,
   // one kept).
   const auto it = std::upper_bound(history_.begin(), history_.end(), t,
                                    [](double v, const Step& s) { return v < s.t1; });
-  if (it == history_.end()) {  // t is the last reading's instant: no replay
+  if (it == history_.end()) {
+    // No step ends after t: t is the last reading's instant (no replay), or — with no
+    // history since a reset — before it, where the estimate was another one.
+    if (t < t_ - 1e-9) {
+      ++counts_.too_old;
+      return Outcome::too_old;
+    }
     const bool ok = ekf_.update(z, r, gate);
     ++(ok ? counts_.applied : counts_.gated);
     return ok ? Outcome::applied : Outcome::gated;
