@@ -48,4 +48,5 @@ target_compile_definitions(vision_figures PRIVATE MMPRINT_SOURCE_DIR="${PROJECT_
 
 # The vision pipeline per stereo pair (issue 7: ≤ 5 ms at 640×480 on one core).
 add_executable(bench_vision bench_vision.cpp)
-target_link_libraries(bench_vision PRIVATE mmprint::vision mmprint::sim_camera benchmark::benchmark)
+target_link_libraries(bench_vision PRIVATE mmprint::vision mmprint::sim_camera opencv_imgcodecs
+                                           benchmark::benchmark)

@@ -1,14 +1,18 @@
 // The vision pipeline's cost per stereo pair at 640×480 (issue 7: ≤ 5 ms on one core):
 // detection in both images around the predicted targets, rectification, eq. 18/20, the
 // pose fit — on pairs the simulator rendered at poses along the default map. For scale, the
-// whole-image search (acquisition, no prediction) and the simulator's own rendering.
+// whole-image search (acquisition, no prediction), the simulator's own rendering, the JPEG
+// round trip of `mmprint sim`'s streams, and calibrate-cameras' board detection.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <vector>
 
 #include "mmprint/core/config.hpp"
 #include "mmprint/sim/camera_renderer.hpp"
+#include "mmprint/sim/chessboard_views.hpp"
+#include "mmprint/vision/calibration.hpp"
 #include "mmprint/vision/stereo_pose.hpp"
 
 namespace {
@@ -83,6 +87,43 @@ void BM_RenderPair(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RenderPair)->Unit(benchmark::kMillisecond);
+
+// What `mmprint sim` does for each pair it serves: both images JPEG-encoded (quality 90, as
+// sim::CameraStream), and what the host then does to read one back (FFmpeg's decoding is the
+// same libjpeg work).
+void BM_EncodeDecodePair(benchmark::State& state) {
+  const Pairs& p = pairs();
+  std::vector<std::uint8_t> jpeg;
+  cv::Mat back;
+  std::size_t i = 0, bytes = 0;
+  for (auto _ : state) {
+    for (const cv::Mat* img : {&p.left[i % 16], &p.right[i % 16]}) {
+      cv::imencode(".jpg", *img, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90});
+      bytes += jpeg.size();
+      back = cv::imdecode(jpeg, cv::IMREAD_GRAYSCALE);
+    }
+    ++i;
+  }
+  state.counters["kB_a_frame"] = static_cast<double>(bytes) / (2.0 * static_cast<double>(i)) / 1e3;
+}
+BENCHMARK(BM_EncodeDecodePair)->Unit(benchmark::kMillisecond);
+
+// calibrate-cameras: one view's board found and refined (sector detector, cv::cornerSubPix,
+// the point-symmetry refinement) in one 640 x 480 image.
+void BM_FindChessboard(benchmark::State& state) {
+  const Config c = default_config();
+  const vision::Chessboard board;
+  const sim::ChessboardViews views(c, board);
+  std::vector<cv::Mat> images;
+  for (const auto& pose : views.poses(8, 3)) {
+    images.emplace_back();
+    views.render(0, pose, images.size(), images.back());
+  }
+  std::size_t i = 0, found = 0;
+  for (auto _ : state) found += vision::find_chessboard(images[i++ % images.size()], board) ? 1 : 0;
+  state.counters["found"] = static_cast<double>(found) / static_cast<double>(i);
+}
+BENCHMARK(BM_FindChessboard)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -50,9 +50,11 @@ add_dependencies(mmprint mmprint-plot)  # built together: `mmprint plot` runs it
 
 # mmprint with the cameras (OpenCV's imgproc and calib3d: vision/, drivers/sim_camera):
 # `mmprint print` runs it when a print uses them, so that no other command loads OpenCV.
-add_executable(mmprint-vision main.cpp)
+# calibrate_cameras.cpp is its command alone (mmprint hands it over).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+add_executable(mmprint-vision main.cpp calibrate_cameras.cpp)
 target_link_libraries(mmprint-vision PRIVATE mmprint::host mmprint::sim_camera mmprint::camera fmt::fmt
-                                             CLI11::CLI11)
+                                             CLI11::CLI11 opencv_imgcodecs opencv_calib3d)
 target_compile_definitions(mmprint-vision PRIVATE MMPRINT_VERSION="${PROJECT_VERSION}"
                                                   MMPRINT_WITH_CAMERAS=1)
 set_target_properties(mmprint-vision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

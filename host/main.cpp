@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <exception>
 
 #include "mmprint/host/commands.hpp"
@@ -229,6 +230,71 @@ int main(int argc, char** argv) {
       ->type_name("F");
   config_cmd->footer(kExitCodes);
 
+  CalibrateCamerasOptions cal;
+  CLI::App* cal_cmd = app.add_subcommand(
+      "calibrate-cameras",
+      "Calibrate the stereo pair from views of a printed chessboard held still in front of both "
+      "cameras (10-20 poses: near, far, tilted, towards the corners): each camera's intrinsics "
+      "and lens distortion, and the right camera's place relative to the left, written into a "
+      "configuration file");
+  cal_cmd->add_option("--left", cal.left, "The left camera's images (PNG, JPEG, ...), in order")
+      ->type_name("IMG...");
+  cal_cmd
+      ->add_option("--right", cal.right,
+                   "The right camera's images of the same views, in the same order")
+      ->type_name("IMG...");
+  cal_cmd->add_flag("--live", cal.live,
+                    "Take the views from the cameras themselves (vision.cameras.*.source): "
+                    "each time the board is seen whole and still by both in a new pose");
+  cal_cmd->add_option("--views", cal.views, "With --live: how many views (default 15)")
+      ->check(CLI::Range(3, 200))
+      ->type_name("N");
+  cal_cmd
+      ->add_option("--timeout", cal.timeout,
+                   "With --live: give up after this long without a new view [s] (default 120)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("S");
+  cal_cmd
+      ->add_option_function<std::string>(
+          "--board",
+          [&cal](const std::string& s) {
+            int c = 0, r = 0;
+            char x = 0, extra = 0;
+            if (std::sscanf(s.c_str(), "%d%c%d%c", &c, &x, &r, &extra) != 3 ||
+                (x != 'x' && x != 'X') || c < 3 || r < 3 || c > 50 || r > 50 || c == r)
+              throw CLI::ValidationError(
+                  "--board", fmt::format("'{}': expected COLSxROWS, the inner corners (where four "
+                                         "squares meet), 3 to 50 each and not equal (a "
+                                         "square board's orientation is ambiguous)",
+                                         s));
+            cal.cols = c;
+            cal.rows = r;
+          },
+          "The board's inner corners, COLSxROWS (default 9x6: a board of 10 x 7 squares)")
+      ->type_name("CxR");
+  cal_cmd
+      ->add_option("--square", cal.square,
+                   "The side of a square as printed [m] (default 0.025; measure it)")
+      ->check(CLI::Range(0.001, 1.0))
+      ->type_name("M");
+  cal_cmd
+      ->add_option("--config", cal.config,
+                   "The configuration to calibrate: its left camera's place on the platform is "
+                   "kept (the board cannot see it); its other keys are copied to the output")
+      ->type_name("F");
+  cal_cmd
+      ->add_option("-o,--output", cal.output,
+                   "The configuration file to write (it may be --config's file itself: "
+                   "rewritten with the calibration, its comments dropped)")
+      ->required()
+      ->type_name("OUT.yaml");
+  cal_cmd
+      ->add_option("--pictures", cal.pictures,
+                   "A directory for each view's images with the corners found drawn")
+      ->type_name("DIR");
+  cal_cmd->add_flag("-q,--quiet", cal.quiet, "No progress display");
+  cal_cmd->footer(kExitCodes);
+
   PlotOptions plot;
   CLI::App* plot_cmd = app.add_subcommand(
       "plot",
@@ -281,6 +347,11 @@ int main(int argc, char** argv) {
     if (plot_cmd->parsed()) return launch_plot(plot);
     if (sim_cmd->parsed()) return run_sim(sim);
     if (replay_cmd->parsed()) return run_replay(replay);
+#ifdef MMPRINT_WITH_CAMERAS
+    if (cal_cmd->parsed()) return run_calibrate_cameras(cal);
+#else
+    if (cal_cmd->parsed()) return run_with_cameras();  // mmprint-vision has the cameras
+#endif
   } catch (const std::exception& e) {
     fmt::print(stderr, "mmprint: internal error: {}\n", e.what());
     return kExitInternal;

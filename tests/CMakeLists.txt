@@ -189,3 +189,8 @@ mmprint_test(test_pose_fusion test_pose_fusion.cpp)
 target_link_libraries(test_pose_fusion PRIVATE mmprint::control)
 mmprint_test(test_camera test_camera.cpp)
 target_link_libraries(test_camera PRIVATE mmprint::camera mmprint::sim_camera)
+mmprint_test(test_calibration test_calibration.cpp)
+target_link_libraries(test_calibration PRIVATE mmprint::vision mmprint::sim_camera opencv_imgcodecs
+                                               opencv_videoio opencv_imgproc)
+target_compile_definitions(test_calibration PRIVATE MMPRINT_BINARY="$<TARGET_FILE:mmprint>")
+add_dependencies(test_calibration mmprint)

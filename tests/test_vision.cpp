@@ -2,6 +2,7 @@
 // and 20 against the rectified projection, the triangulation's covariance against finite
 // differences and a Monte Carlo, the sub-pixel centroid of a rendered disc, the pose from
 // rendered pairs against the true pose, outliers, and the thesis' eq. 19–26.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -232,6 +233,23 @@ TEST(Vision, AWrongSightingIsRejected) {
   // One gives no heading.
   EXPECT_FALSE(loc.fit({seen[0]}, truth, &why).has_value());
   EXPECT_NE(why.find("two are needed"), std::string::npos) << why;
+}
+
+TEST(Vision, APairWithoutAPoseSaysWhy) {
+  const Config c = default_config();
+  const vision::StereoLocaliser loc(c.vision);
+  const cv::Mat blank(480, 640, CV_8UC1, cv::Scalar(200));
+  vision::PairReport rep;
+  // Facing away from every wall with targets, far out: none expected.
+  EXPECT_FALSE(loc.locate(blank, blank, Eigen::Vector3d(30, 30, 0), &rep).has_value());
+  EXPECT_EQ(rep.expected, 0);
+  EXPECT_EQ(rep.why, "no target of the map in both cameras' view from the predicted pose");
+  // Targets expected but none in the images (a covered lens).
+  EXPECT_FALSE(loc.locate(blank, blank, Eigen::Vector3d::Zero(), &rep).has_value());
+  EXPECT_GT(rep.expected, 1);
+  EXPECT_EQ(rep.why, fmt::format("0 of the {} targets expected in view found in both images: "
+                                 "two are needed for a heading",
+                                 rep.expected));
 }
 
 TEST(Vision, TheThesisEquations19To26GiveThePoseFromTwoTargets) {

@@ -2,6 +2,7 @@
 # OpenCV's core, imgproc and calib3d only (not videoio: capture is in drivers/camera).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
 mmprint_library(vision
+  src/calibration.cpp
   src/camera_pose_source.cpp
   src/disc_detector.cpp
   src/stereo_pose.cpp

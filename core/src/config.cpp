@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -111,6 +112,16 @@ struct Field {
        "rad",                                                                                   \
        "its optical axis in the platform frame: yaw from x towards y, pitch downwards",         \
        MM_AT(c.vision.side.direction[0])},                                                      \
+      {"vision.cameras." #side ".roll",                                                         \
+       1,                                                                                       \
+       false,                                                                                   \
+       -3.2,                                                                                    \
+       3.2,                                                                                     \
+       false,                                                                                   \
+       "rad",                                                                                   \
+       "its turn about the optical axis (> 0: the picture turns clockwise); 0: the image's "   \
+       "rows level",                                                                            \
+       MM_AT(c.vision.side.roll)},                                                              \
       {"vision.cameras." #side ".intrinsics",                                                   \
        4,                                                                                       \
        false,                                                                                   \
@@ -424,6 +435,18 @@ const std::vector<Field>& schema() {
        "(http://127.0.0.1:PORT/left.mjpg and /right.mjpg, what vision.cameras.*.source names "
        "for a print on the sim's link); 0: no cameras",
        nullptr, [](Config& c) -> int* { return &c.sim.camera.stream_port; }},
+      {"sim.camera.resolution", 2, true, 0, 16384, false, "px",
+       "the true cameras' width and height, principal point at the centre, where they are not "
+       "the calibrated ones (vision.cameras.*.resolution); 0 0: as calibrated",
+       MM_AT(c.sim.camera.resolution[0])},
+      {"sim.camera.fov", 1, false, 0.0, 3.0, false, "rad",
+       "the true cameras' horizontal field of view, where not the calibrated one (a "
+       "calibration error to simulate); 0: as calibrated",
+       MM_AT(c.sim.camera.fov)},
+      {"sim.camera.baseline", 1, false, 0.0, 2.0, false, "m",
+       "the true distance between the two optical centres, about their calibrated midpoint; "
+       "0: as calibrated",
+       MM_AT(c.sim.camera.baseline)},
       // --- the cameras and the targets (vision/) ---
       {"vision.enabled", 1, true, 0, 1, false, "1",
        "1: the cameras correct the platform's pose (fused with the wheels' odometry); 0: "
@@ -905,6 +928,65 @@ std::string to_yaml(const Config& config) {
     out += fmt::format("{:<40} # [{}] {}\n", line, f.unit, f.doc);
   }
   return out;
+}
+
+namespace {
+// Down the sections (made where absent) to the leaf; a Node is a handle into its tree.
+void set_path(YAML::Node node, const std::vector<std::string>& path, std::size_t d,
+              const YAML::Node& value) {
+  if (d + 1 == path.size()) {
+    node[path[d]] = value;
+    return;
+  }
+  if (!node[path[d]].IsMap()) node[path[d]] = YAML::Node(YAML::NodeType::Map);
+  set_path(node[path[d]], path, d + 1, value);
+}
+}  // namespace
+
+std::string set_config_keys(std::string_view yaml_text, const std::string& name,
+                            const Config& values, const std::vector<std::string>& keys) {
+  parse_config(yaml_text, name);  // a configuration to begin with
+  YAML::Node root = YAML::Load(std::string(yaml_text));
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  Config c = values;
+  for (const std::string& key : keys) {
+    const auto f = std::find_if(schema().begin(), schema().end(),
+                                [&key](const Field& x) { return key == x.key; });
+    if (f == schema().end())
+      throw ConfigError({name, 0, 0}, key, "not a configuration key");
+    YAML::Node value;
+    if (f->at_text) {
+      value = *f->at_text(c);
+    } else if (f->at_int) {
+      value = fmt::format("{}", *f->at_int(c));
+    } else if (f->at_rows) {
+      for (const auto& row : *f->at_rows(c)) {
+        YAML::Node r(YAML::NodeType::Sequence);
+        for (const double x : row) r.push_back(yaml_number(x, false));
+        r.SetStyle(YAML::EmitterStyle::Flow);
+        value.push_back(r);
+      }
+    } else if (const double* v = f->at(c); f->count == 1) {
+      value = yaml_number(*v, f->integer);
+    } else {
+      for (int i = 0; i < f->count; ++i) value.push_back(yaml_number(v[i], f->integer));
+      value.SetStyle(YAML::EmitterStyle::Flow);
+    }
+    std::vector<std::string> path;
+    for (std::size_t pos = 0;;) {
+      const std::size_t dot = key.find('.', pos);
+      path.push_back(key.substr(pos, dot == std::string::npos ? key.npos : dot - pos));
+      if (dot == std::string::npos) break;
+      pos = dot + 1;
+    }
+    set_path(root, path, 0, value);
+  }
+  YAML::Emitter out;
+  out.SetIndent(2);
+  out << root;
+  std::string text = std::string(out.c_str()) + "\n";
+  parse_config(text, name);  // what was written reads back
+  return text;
 }
 
 }  // namespace mmprint

@@ -6,6 +6,7 @@ find_package(Threads REQUIRED)
 mmprint_library(sim_camera
   src/camera_renderer.cpp
   src/camera_stream.cpp
+  src/chessboard_views.cpp
   src/mjpeg_server.cpp
   src/sim_frames.cpp
   PUBLIC mmprint::vision mmprint::sim mmprint::core opencv_core Threads::Threads

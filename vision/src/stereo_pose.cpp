@@ -224,6 +224,21 @@ std::optional<PoseFix> StereoLocaliser::locate(const cv::Mat& left, const cv::Ma
   }
   rep.found = static_cast<int>(good.size());
   rep.sightings = good;
+  // Why there is too little to fit, where it is not the fit's business.
+  if (expected.empty()) {
+    rep.why = "no target of the map in both cameras' view from the predicted pose";
+    return std::nullopt;
+  }
+  if (good.size() < 2) {
+    rep.why = fmt::format(
+        "{} of the {} targets expected in view found in both images{}: two are needed for a "
+        "heading",
+        good.size(), expected.size(),
+        seen.size() > good.size()
+            ? fmt::format(" ({} more off their rows or heights)", seen.size() - good.size())
+            : std::string());
+    return std::nullopt;
+  }
   return fit(std::move(good), predicted, &rep.why);
 }
 

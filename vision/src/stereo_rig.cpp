@@ -1,6 +1,7 @@
 #include "mmprint/vision/stereo_rig.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 
@@ -8,15 +9,26 @@
 
 namespace mmprint::vision {
 
-Eigen::Matrix3d camera_axes(double yaw, double pitch) {
+Eigen::Matrix3d camera_axes(double yaw, double pitch, double roll) {
   const double cy = std::cos(yaw), sy = std::sin(yaw), cp = std::cos(pitch), sp = std::sin(pitch);
   const Eigen::Vector3d z(cp * cy, cp * sy, -sp);  // the optical axis
   const Eigen::Vector3d x(sy, -cy, 0);             // image right: level, to the axis' right
+  const Eigen::Vector3d y = z.cross(x);            // image down
+  const double cr = std::cos(roll), sr = std::sin(roll);
   Eigen::Matrix3d r;
-  r.col(0) = x;
-  r.col(1) = z.cross(x);  // image down
+  r.col(0) = cr * x + sr * y;
+  r.col(1) = -sr * x + cr * y;
   r.col(2) = z;
   return r;
+}
+
+Eigen::Vector3d axes_angles(const Eigen::Matrix3d& axes) {
+  const Eigen::Vector3d z = axes.col(2);
+  const double yaw = std::atan2(z.y(), z.x());
+  const double pitch = std::asin(std::clamp(-z.z(), -1.0, 1.0));
+  const Eigen::Matrix3d level = camera_axes(yaw, pitch);
+  const double roll = std::atan2(axes.col(0).dot(level.col(1)), axes.col(0).dot(level.col(0)));
+  return {yaw, pitch, roll};
 }
 
 CameraModel CameraModel::from_config(const CameraConfig& c) {
@@ -26,7 +38,7 @@ CameraModel CameraModel::from_config(const CameraConfig& c) {
   m.dist = cv::Vec<double, 5>(c.distortion[0], c.distortion[1], c.distortion[2], c.distortion[3],
                               c.distortion[4]);
   m.size = cv::Size(static_cast<int>(c.resolution[0]), static_cast<int>(c.resolution[1]));
-  m.axes = camera_axes(c.direction[0], c.direction[1]);
+  m.axes = camera_axes(c.direction[0], c.direction[1], c.roll);
   m.centre = Eigen::Vector3d(c.position[0], c.position[1], c.position[2]);
   return m;
 }

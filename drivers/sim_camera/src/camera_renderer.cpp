@@ -43,9 +43,44 @@ std::vector<Eigen::Vector2d> rectangle(double w, double h, int k = 8) {
 }
 }  // namespace
 
+VisionConfig true_cameras(const Config& config) {
+  VisionConfig v = config.vision;
+  const SimCameraConfig& s = config.sim.camera;
+  for (CameraConfig* c : {&v.left, &v.right}) {
+    const double w0 = c->resolution[0];
+    if (s.resolution[0] > 0 && s.resolution[1] > 0) {
+      // The same lens on another sensor size: the focal length in pixels scales with it.
+      const double scale = s.resolution[0] / w0;
+      c->intrinsics[0] *= scale;
+      c->intrinsics[1] *= scale;
+      c->resolution[0] = s.resolution[0];
+      c->resolution[1] = s.resolution[1];
+      c->intrinsics[2] = 0.5 * (s.resolution[0] - 1);
+      c->intrinsics[3] = 0.5 * (s.resolution[1] - 1);
+    }
+    if (s.fov > 0) {
+      const double f = 0.5 * c->resolution[0] / std::tan(0.5 * s.fov);
+      c->intrinsics[1] *= f / c->intrinsics[0];
+      c->intrinsics[0] = f;
+    }
+  }
+  if (s.baseline > 0) {
+    Eigen::Vector3d l(v.left.position[0], v.left.position[1], v.left.position[2]);
+    Eigen::Vector3d r(v.right.position[0], v.right.position[1], v.right.position[2]);
+    const Eigen::Vector3d mid = 0.5 * (l + r), u = (r - l).normalized();
+    l = mid - 0.5 * s.baseline * u;
+    r = mid + 0.5 * s.baseline * u;
+    for (int i = 0; i < 3; ++i) {
+      v.left.position[i] = l(i);
+      v.right.position[i] = r(i);
+    }
+  }
+  return v;
+}
+
 CameraRenderer::CameraRenderer(const Config& config)
-    : cameras_{vision::CameraModel::from_config(config.vision.left),
-               vision::CameraModel::from_config(config.vision.right)},
+    : cameras_{vision::CameraModel::from_config(true_cameras(config).left),
+               vision::CameraModel::from_config(true_cameras(config).right)},
       wall_level_(kWall),
       c_(config.sim.camera),
       seed_(static_cast<std::uint64_t>(config.sim.seed)) {

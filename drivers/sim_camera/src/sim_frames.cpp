@@ -1,5 +1,9 @@
 #include "mmprint/sim/sim_frames.hpp"
 
+#include <fmt/format.h>
+
+#include "mmprint/core/error.hpp"
+
 namespace mmprint::sim {
 
 SimFrames::SimFrames(const Config& c, std::function<Eigen::Vector3d()> truth, bool regions_only)
@@ -10,7 +14,20 @@ SimFrames::SimFrames(const Config& c, std::function<Eigen::Vector3d()> truth, bo
       truth_(std::move(truth)),
       period_(1.0 / c.sim.camera.fps),
       latency_(c.sim.camera.latency),
-      host_latency_(c.vision.latency) {}
+      host_latency_(c.vision.latency) {
+  // The frames go to the host's code as they are: of the size its calibration is for.
+  const VisionConfig seen = true_cameras(c);
+  if (seen.left.resolution[0] != c.vision.left.resolution[0] ||
+      seen.left.resolution[1] != c.vision.left.resolution[1] ||
+      seen.right.resolution[0] != c.vision.right.resolution[0] ||
+      seen.right.resolution[1] != c.vision.right.resolution[1])
+    throw ConfigError({}, "sim.camera.resolution",
+                      fmt::format("{} x {} frames, where the cameras are calibrated for {} x {} "
+                                  "(vision.cameras.*.resolution): the host would take them for "
+                                  "another camera's",
+                                  seen.left.resolution[0], seen.left.resolution[1],
+                                  c.vision.left.resolution[0], c.vision.left.resolution[1]));
+}
 
 bool SimFrames::next(double now, vision::FramePair& out) {
   // Called once a control period: a frame due by now is exposed now (at the period's edge).

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "mmprint/core/job.hpp"
 #include "mmprint/core/robot_config.hpp"
@@ -79,5 +80,12 @@ void validate(const Config& config);
 
 // The effective configuration as YAML, with the unit and meaning of each key as a comment.
 std::string to_yaml(const Config& config);
+
+// A configuration file's YAML text (`name` in messages) with each of `keys` (dotted, from the
+// schema) set to its value in `values`; every other key keeps its value, the comments do not
+// survive (the tree is written anew). The result is checked by parsing it. Throws ConfigError
+// for text that is not a configuration, and for a key not in the schema.
+std::string set_config_keys(std::string_view yaml_text, const std::string& name,
+                            const Config& values, const std::vector<std::string>& keys);
 
 }  // namespace mmprint

@@ -145,6 +145,11 @@ struct SimCameraConfig {
   double exposure = 1.0;  // [1] brightness gain of the scene
   int clutter = 60;       // [1] random shapes on the walls around the targets
   int stream_port = 8090;  // [1] `mmprint sim` serves both cameras as MJPEG on 127.0.0.1 here
+  // The true cameras, where they differ from the host's calibration (vision.cameras): 0 keeps
+  // the calibrated value (the simulated cameras are then exactly the calibrated ones).
+  double resolution[2] = {0, 0};  // [px] width, height (the principal point at the centre)
+  double fov = 0;                 // [rad] horizontal field of view
+  double baseline = 0;            // [m] the optical centres' distance (about their midpoint)
 };
 
 struct SimConfig {
@@ -168,6 +173,7 @@ struct CameraConfig {
   double position[3] = {0, 0, 0.2};                 // [m] optical centre in the platform frame
   double direction[2] = {1.5707963267948966, 0.0};  // [rad] optical axis: yaw (from x towards
                                                     // y), pitch (downwards positive)
+  double roll = 0.0;  // [rad] about the optical axis (> 0: the picture turns clockwise)
   double intrinsics[4] = {554.26, 554.26, 319.5, 239.5};  // [px] fx, fy, cx, cy
   double distortion[5] = {-0.12, 0.05, 0.0, 0.0, 0.0};    // [1] k1, k2, p1, p2, k3 (OpenCV's)
   double resolution[2] = {640, 480};                      // [px] width, height

@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "mmprint/core/config.hpp"
 #include "mmprint/core/pose_source.hpp"
@@ -47,6 +48,23 @@ void install_captured_cameras(CapturedCameras cameras);
 const CapturedCameras& captured_cameras();  // empty in mmprint itself
 void install_served_cameras(ServedCameras cameras);
 const ServedCameras& served_cameras();  // empty in mmprint itself
+
+// `mmprint calibrate-cameras`: the stereo pair's calibration from chessboard views (image files,
+// or live from the configuration's cameras), written into a configuration file. Runs in
+// mmprint-vision (calib3d, imgcodecs, videoio); mmprint hands the command over.
+struct CalibrateCamerasOptions {
+  std::vector<std::string> left, right;  // image files of each camera, paired in order
+  bool live = false;          // --live: views taken from vision.cameras.*.source
+  int views = 15;             // --views: how many, live
+  double timeout = 120;       // [s] --timeout: live, give up without a new view for this long
+  int cols = 9, rows = 6;     // --board COLSxROWS: inner corners
+  double square = 0.025;      // [m] --square: a square's side
+  std::string config;         // --config F: the configuration the calibration goes into
+  std::string output;         // -o OUT.yaml (may be F itself)
+  std::string pictures;       // --pictures DIR: each view with the corners found
+  bool quiet = false;
+};
+int run_calibrate_cameras(const CalibrateCamerasOptions& options);  // mmprint-vision's
 
 // The command line, kept by main() for the hand-over.
 void remember_command_line(int argc, char** argv);

@@ -17,8 +17,12 @@
 namespace mmprint::vision {
 
 // The camera's axes in the platform frame (the columns x, y, z of the rotation) for an optical
-// axis at `yaw` (from x towards y) and `pitch` (downwards), without roll.
-Eigen::Matrix3d camera_axes(double yaw, double pitch);
+// axis at `yaw` (from x towards y) and `pitch` (downwards), turned by `roll` about the optical
+// axis (roll > 0: the image's x axis turns towards its y axis — the picture turns clockwise).
+// Without roll the image's x axis is level.
+Eigen::Matrix3d camera_axes(double yaw, double pitch, double roll = 0);
+// The inverse: (yaw, pitch, roll) of a camera's axes.
+Eigen::Vector3d axes_angles(const Eigen::Matrix3d& axes);
 
 struct CameraModel {
   cv::Matx33d k;            // intrinsics

@@ -19,12 +19,17 @@
 
 namespace mmprint::sim {
 
+// The simulated robot's true cameras: vision.cameras (what the host was calibrated to) with
+// sim.camera's resolution, field of view and baseline where they are set — a calibration
+// error to simulate.
+VisionConfig true_cameras(const Config& config);
+
 class CameraRenderer {
  public:
   explicit CameraRenderer(const Config& config);
 
   // Camera 0 (left) or 1 (right) at the platform's true pose (x_q, y_q, θ_q); `frame` picks
-  // the noise. `out` becomes an 8-bit grey image of the camera's resolution.
+  // the noise. `out` becomes an 8-bit grey image of the true camera's resolution.
   void render(int camera, const Eigen::Vector3d& pose, std::uint64_t frame, cv::Mat& out) const;
   // The same, but the optics (blur) and the sensor (noise) only inside `regions` — all that a
   // tracking search reads, at a tenth of the cost; elsewhere the scene is left unblurred and
