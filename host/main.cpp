@@ -32,7 +32,7 @@ class ServedStreams : public mmprint::host::CameraStreams {
  public:
   explicit ServedStreams(const mmprint::Config& c)
       : s_(c, static_cast<std::uint16_t>(c.sim.camera.stream_port)) {}
-  void tick(double time, const Eigen::Vector3d& pose) override { s_.tick(time, pose); }
+  void set_pose(const Eigen::Vector3d& pose) override { s_.set_pose(pose); }
   std::string url(int camera) const override { return s_.url(camera); }
   std::string summary() const override { return s_.summary(); }
 

@@ -239,7 +239,7 @@ TEST(CameraStream, IsReadByTheCaptureCodeAtTheRightTime) {
   std::thread sim([&] {  // the simulation loop: 1 ms steps in real time
     for (int ms = 0; !stop && ms < 10000; ++ms) {
       std::this_thread::sleep_until(start + std::chrono::milliseconds(ms));
-      stream.tick(ms * 1e-3, truth(ms * 1e-3));
+      stream.set_pose(truth(ms * 1e-3));
     }
   });
   struct Join {  // the simulation stops whatever the test does

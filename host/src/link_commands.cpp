@@ -98,7 +98,7 @@ int run_sim(const SimOptions& o) {
       pty.write(bridge.advance(1));
       if (cameras) {
         const sim::TrueQ& q = bridge.robot().q();
-        cameras->tick(bridge.time(), Eigen::Vector3d(q[0], q[1], q[2]));
+        cameras->set_pose(Eigen::Vector3d(q[0], q[1], q[2]));
       }
       if (truth && bridge.now_ms() % static_cast<std::uint32_t>(period_ms) == 0) {
         const sim::Robot& r = bridge.robot();

@@ -45,6 +45,40 @@ namespace {
 
 // The nozzle error's distribution in constant memory: exact RMS and maximum, the 95th
 // percentile from 1-µm bins up to 20 mm (beyond: the last bin).
+// `print --sim` in real time: the simulated cameras as `mmprint sim` serves them (MJPEG on
+// 127.0.0.1, a free port), read back through the capture code of a real robot's cameras —
+// the same path as theirs. Each period gives the cameras the true pose and takes what they
+// delivered.
+class StreamedCameras : public PoseSource {
+ public:
+  StreamedCameras(const Config& config, const sim::Robot& truth) : truth_(truth) {
+    Config served = config;
+    served.sim.camera.stream_port = 0;  // any free port: never another sim's
+    streams_ = served_cameras()(served);
+    set_pose();  // the cameras run before the capture reads its first frames
+    Config read = config;
+    read.vision.left.source = streams_->url(0);
+    read.vision.right.source = streams_->url(1);
+    capture_ = captured_cameras()(read);
+  }
+  void poll(double now, const Eigen::Vector3d& estimate, std::vector<TimedPose>& out) override {
+    set_pose();
+    capture_->poll(now, estimate, out);
+  }
+  std::string summary() const override {
+    return capture_->summary() + fmt::format(" (through {})", streams_->url(0).substr(0, streams_->url(0).rfind('/')));
+  }
+
+ private:
+  void set_pose() {
+    const sim::TrueQ& q = truth_.q();
+    streams_->set_pose(Eigen::Vector3d(q[0], q[1], q[2]));
+  }
+  const sim::Robot& truth_;
+  std::unique_ptr<CameraStreams> streams_;
+  std::unique_ptr<PoseSource> capture_;
+};
+
 class ErrorStats {
  public:
   void add(double e) {
@@ -715,8 +749,8 @@ int run_print(const PrintOptions& o) {
   // The cameras: on the simulator, its own (rendered from the true pose); a real robot's,
   // its configured sources through cv::VideoCapture — both in mmprint-vision.
   const bool cameras = config.vision.enabled && !o.no_vision;
-  // A real robot's cameras are its configured sources; none named: odometry alone (the
-  // simulator behind `mmprint sim` has no camera stream yet).
+  // A real robot's cameras are its configured sources; none named: odometry alone (`mmprint
+  // sim`'s streams are named in examples/robots/sim-cameras.yaml).
   const bool real_cameras =
       cameras && !o.sim &&
       (!config.vision.left.source.empty() || !config.vision.right.source.empty());
@@ -728,7 +762,11 @@ int run_print(const PrintOptions& o) {
   PrintRun run;
   if (cameras && o.sim)
     run.vision = [&config, fast = o.fast](const sim::Robot* truth) -> std::unique_ptr<PoseSource> {
-      return truth ? simulated_cameras()(config, *truth, fast) : nullptr;
+      if (!truth) return nullptr;
+      // In real time through the cameras' streams, as a real robot's are read; --fast has no
+      // real time to stream in: the frames go to the pipeline in process.
+      if (!fast) return std::make_unique<StreamedCameras>(config, *truth);
+      return simulated_cameras()(config, *truth, fast);
     };
 
   run.fast = o.fast;

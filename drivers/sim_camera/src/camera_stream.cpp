@@ -13,8 +13,10 @@ constexpr int kJpegQuality = 90;  // a UVC camera's MJPEG is about this
 CameraStream::CameraStream(const Config& config, std::uint16_t port, const std::string& address)
     : renderer_(config),
       server_(address, port, {"/left.mjpg", "/right.mjpg"}),
-      period_(1.0 / config.sim.camera.fps),
-      latency_(config.sim.camera.latency),
+      period_(std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(1.0 / config.sim.camera.fps))),
+      latency_(std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(config.sim.camera.latency))),
       worker_([this] { run(); }) {}
 
 CameraStream::~CameraStream() {
@@ -26,49 +28,57 @@ CameraStream::~CameraStream() {
   worker_.join();
 }
 
-void CameraStream::tick(double time, const Eigen::Vector3d& pose) {
-  if (started_ && time + 1e-9 < next_) return;
-  next_ = started_ && time < next_ + period_ ? next_ + period_ : time + period_;
-  started_ = true;
-  const auto due = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                      std::chrono::duration<double>(latency_));
+void CameraStream::set_pose(const Eigen::Vector3d& pose) {
+  bool first = false;
   {
     std::lock_guard lock(mutex_);
-    // A pair still waiting to be rendered is one the cameras could not deliver: the newest
-    // goes instead (a camera never sends a backlog).
-    if (!jobs_.empty()) {
-      dropped_ += jobs_.size();
-      jobs_.clear();
-    }
-    jobs_.push_back({due, pose, frame_++});
+    pose_ = pose;
+    first = !started_;
+    started_ = true;
   }
-  wake_.notify_one();
+  if (first) wake_.notify_all();
 }
 
 void CameraStream::run() {
   cv::Mat image;
   const std::vector<int> params = {cv::IMWRITE_JPEG_QUALITY, kJpegQuality};
+  Clock::time_point exposure;
+  {
+    std::unique_lock lock(mutex_);
+    wake_.wait(lock, [this] { return stop_ || started_; });
+    if (stop_) return;
+    exposure = Clock::now();
+  }
   for (;;) {
-    Job job;
+    Eigen::Vector3d pose;
+    std::uint64_t frame;
     {
       std::unique_lock lock(mutex_);
-      wake_.wait(lock, [this] { return stop_ || !jobs_.empty(); });
-      if (stop_) return;
-      job = jobs_.front();
-      jobs_.pop_front();
+      if (wake_.wait_until(lock, exposure, [this] { return stop_; })) return;
+      pose = pose_;  // the shutter: the pose the simulation last gave
+      frame = frame_++;
     }
     MjpegServer::Jpeg jpeg[2];
     for (int k = 0; k < 2; ++k) {
-      renderer_.render(k, job.pose, job.frame, image);
+      renderer_.render(k, pose, frame, image);
       auto bytes = std::make_shared<std::vector<std::uint8_t>>();
       cv::imencode(".jpg", image, *bytes, params);
       jpeg[k] = std::move(bytes);
     }
     {
       std::unique_lock lock(mutex_);
-      if (wake_.wait_until(lock, job.due, [this] { return stop_; })) return;
+      if (wake_.wait_until(lock, exposure + latency_, [this] { return stop_; })) return;
     }
     for (int k = 0; k < 2; ++k) server_.publish(static_cast<std::size_t>(k), std::move(jpeg[k]));
+    // The next exposure; one the rendering made us miss is not made up (a camera never sends
+    // a backlog).
+    exposure += period_;
+    const auto now = Clock::now();
+    while (exposure + period_ < now) {
+      exposure += period_;
+      std::lock_guard lock(mutex_);
+      ++dropped_;
+    }
   }
 }
 

@@ -34,8 +34,9 @@ using CapturedCameras = std::function<std::unique_ptr<PoseSource>(const Config& 
 class CameraStreams {
  public:
   virtual ~CameraStreams() = default;
-  // From the simulation loop at each step: `time` its clock [s], `pose` the true (x_q, y_q, θ_q).
-  virtual void tick(double time, const Eigen::Vector3d& pose) = 0;
+  // From the simulation at each step: the platform's true (x_q, y_q, θ_q) now (the cameras
+  // keep their own time, starting at the first call).
+  virtual void set_pose(const Eigen::Vector3d& pose) = 0;
   virtual std::string url(int camera) const = 0;  // 0 left, 1 right
   virtual std::string summary() const = 0;
 };

@@ -3,16 +3,16 @@
 // streams on 127.0.0.1 (MjpegServer), so that a print on the sim's link reads them with the
 // same capture code (drivers/camera, cv::VideoCapture) as a real robot's USB cameras.
 //
-// Frames every 1/sim.camera.fps of the simulation's clock; each is published
-// sim.camera.latency after its exposure (the rendering and encoding happen in that time, on
-// their own thread); the host, as with a real camera, knows only when it arrived.
+// The cameras keep their own time, as real ones do: a pair exposed every 1/sim.camera.fps on
+// the wall clock at the pose the simulation last gave (set_pose), published
+// sim.camera.latency after its exposure (rendered and encoded in that time on their own
+// thread); the host, as with a real camera, knows only when it arrived.
 #pragma once
 
 #include <Eigen/Core>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
-#include <deque>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -33,34 +33,27 @@ class CameraStream {
   CameraStream(const CameraStream&) = delete;
   CameraStream& operator=(const CameraStream&) = delete;
 
-  // From the simulation loop, as often as it steps: `time` its clock [s], `pose` the platform's
-  // true (x_q, y_q, θ_q). Exposes a pair when one is due; returns at once.
-  void tick(double time, const Eigen::Vector3d& pose);
+  // From the simulation, as often as it steps: the platform's true (x_q, y_q, θ_q) now. The
+  // first call starts the cameras. Returns at once.
+  void set_pose(const Eigen::Vector3d& pose);
 
   std::string url(int camera) const { return server_.url(static_cast<std::size_t>(camera)); }
   std::uint16_t port() const { return server_.port(); }
   std::size_t clients() const { return server_.clients(); }
   std::uint64_t exposed() const;  // pairs exposed
-  std::uint64_t dropped() const;  // pairs not served: the renderer was still busy
+  std::uint64_t dropped() const;  // pairs not exposed: the renderer was still busy
   std::string summary() const;
 
  private:
   using Clock = std::chrono::steady_clock;
-  struct Job {
-    Clock::time_point due;  // exposure + latency, on the wall clock
-    Eigen::Vector3d pose;
-    std::uint64_t frame;
-  };
   void run();
   CameraRenderer renderer_;
   MjpegServer server_;
-  double period_, latency_;
-  double next_ = 0;
-  bool started_ = false;
+  Clock::duration period_, latency_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
-  std::deque<Job> jobs_;
-  bool stop_ = false;
+  Eigen::Vector3d pose_ = Eigen::Vector3d::Zero();
+  bool started_ = false, stop_ = false;
   std::uint64_t frame_ = 0, dropped_ = 0;
   std::thread worker_;
 };
