@@ -46,6 +46,11 @@ target_link_libraries(vision_figures PRIVATE mmprint::host mmprint::sim_camera o
                                              fmt::fmt)
 target_compile_definitions(vision_figures PRIVATE MMPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# Chessboard views of the simulated cameras, to try calibrate-cameras on.
+add_executable(chessboard_views chessboard_views.cpp)
+target_link_libraries(chessboard_views PRIVATE mmprint::sim_camera opencv_imgcodecs fmt::fmt)
+mmprint_warnings(chessboard_views)
+
 # The vision pipeline per stereo pair (issue 7: ≤ 5 ms at 640×480 on one core).
 add_executable(bench_vision bench_vision.cpp)
 target_link_libraries(bench_vision PRIVATE mmprint::vision mmprint::sim_camera opencv_imgcodecs

@@ -8,6 +8,9 @@ set -euo pipefail
 mmprint=$1 checker=$2 part=$3 config=$4 work=$5
 . "$(dirname "$0")/mmcheck_env.sh"
 rm -rf "$work"; mkdir -p "$work"
+# Whatever ends the script, no simulator or relay is left behind (a failed case used to leave
+# its relay running for good).
+trap 'kill $(jobs -p) 2>/dev/null || true' EXIT
 pty=$work/robot.pty
 fail() { echo "FAIL: $*" >&2; tail -n 8 "$work"/*.out >&2 || true; exit 1; }
 

@@ -7,6 +7,9 @@
 set -euo pipefail
 mmprint=$1 relay=$2 part=$3 work=$4
 rm -rf "$work"; mkdir -p "$work"
+# Whatever ends the script, no simulator or relay is left behind (a failed case used to leave
+# its relay running for good).
+trap 'kill $(jobs -p) 2>/dev/null || true' EXIT
 fail() { echo "FAIL: $*" >&2; for f in "$work"/*.out; do echo "== $f" >&2; tail -n 5 "$f" >&2; done; exit 1; }
 wait_for() { for _ in $(seq 200); do [ -e "$1" ] && return; sleep 0.02; done; fail "no $1"; }
 
