@@ -131,7 +131,7 @@ namespace {
 
 // A plain HTTP client: sends `request`, reads up to `limit` bytes (or until the server closes).
 std::string http(std::uint16_t port, const std::string& request, std::size_t limit = 1 << 20,
-                 int timeout_ms = 2000) {
+                 int timeout_ms = 2000, bool* closed = nullptr) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
   EXPECT_GE(fd, 0);
   sockaddr_in at{};
@@ -147,7 +147,10 @@ std::string http(std::uint16_t port, const std::string& request, std::size_t lim
     pollfd p{fd, POLLIN, 0};
     if (::poll(&p, 1, 50) <= 0) continue;
     const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
-    if (n <= 0) break;
+    if (n <= 0) {  // the server closed (or reset) the connection
+      if (closed) *closed = true;
+      break;
+    }
     got.append(buf, static_cast<std::size_t>(n));
   }
   ::close(fd);
@@ -169,8 +172,11 @@ TEST(CameraStream, ServesPagesStreamsAndErrorsOverHttp) {
   EXPECT_NE(index.find("<img src=\"/left.mjpg\""), std::string::npos);
   EXPECT_NE(index.find("<img src=\"/right.mjpg\""), std::string::npos);
   // An endless request is cut off, not buffered without bound.
-  const std::string huge = http(server.port(), "GET /" + std::string(20000, 'a'), 1 << 20, 500);
+  bool cut = false;
+  const std::string huge =
+      http(server.port(), "GET /" + std::string(20000, 'a'), 1 << 20, 2000, &cut);
   EXPECT_EQ(huge, "");
+  EXPECT_TRUE(cut) << "the server kept an overlong request's connection open";
 
   // The stream: each published frame is one part, its bytes as published.
   std::thread reader;

@@ -1,6 +1,7 @@
 #include "mmprint/sim/camera_renderer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
@@ -78,9 +79,14 @@ VisionConfig true_cameras(const Config& config) {
   return v;
 }
 
+namespace {
+std::array<vision::CameraModel, 2> cameras_of(const VisionConfig& v) {
+  return {vision::CameraModel::from_config(v.left), vision::CameraModel::from_config(v.right)};
+}
+}  // namespace
+
 CameraRenderer::CameraRenderer(const Config& config)
-    : cameras_{vision::CameraModel::from_config(true_cameras(config).left),
-               vision::CameraModel::from_config(true_cameras(config).right)},
+    : cameras_{cameras_of(true_cameras(config))},
       wall_level_(kWall),
       c_(config.sim.camera),
       seed_(static_cast<std::uint64_t>(config.sim.seed)) {

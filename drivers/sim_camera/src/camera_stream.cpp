@@ -82,11 +82,6 @@ void CameraStream::run() {
   }
 }
 
-std::uint64_t CameraStream::exposed() const {
-  std::lock_guard lock(mutex_);
-  return frame_;
-}
-
 std::uint64_t CameraStream::dropped() const {
   std::lock_guard lock(mutex_);
   return dropped_;

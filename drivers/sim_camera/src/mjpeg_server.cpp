@@ -25,7 +25,7 @@ constexpr const char* kBoundary = "mmprintframe";
 constexpr std::size_t kMaxRequest = 8192;  // a request's line and headers
 }  // namespace
 
-struct MjpegServer::Session : std::enable_shared_from_this<MjpegServer::Session> {
+struct MjpegServer::Session {
   Session(MjpegServer& server, tcp::socket s) : owner(server), socket(std::move(s)) {}
   MjpegServer& owner;
   tcp::socket socket;

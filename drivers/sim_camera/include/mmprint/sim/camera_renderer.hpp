@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -46,7 +47,7 @@ class CameraRenderer {
   };
   void draw(int camera, const Eigen::Vector3d& pose, cv::Mat& img) const;
   cv::Rect noise_offset(int camera, std::uint64_t frame) const;
-  vision::CameraModel cameras_[2];
+  std::array<vision::CameraModel, 2> cameras_;
   std::vector<Shape> shapes_;  // back to front: the wall, clutter, cards, discs
   double wall_level_;
   SimCameraConfig c_;

@@ -40,7 +40,6 @@ class CameraStream {
   std::string url(int camera) const { return server_.url(static_cast<std::size_t>(camera)); }
   std::uint16_t port() const { return server_.port(); }
   std::size_t clients() const { return server_.clients(); }
-  std::uint64_t exposed() const;  // pairs exposed
   std::uint64_t dropped() const;  // pairs not exposed: the renderer was still busy
   std::string summary() const;
 
