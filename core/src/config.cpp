@@ -869,6 +869,19 @@ std::string yaml_number(double v, bool integer) {
 
 }  // namespace
 
+namespace {
+// A dotted key's sections and leaf: "vision.cameras.left.roll" → vision, cameras, left, roll.
+std::vector<std::string> key_path(const std::string& key) {
+  std::vector<std::string> path;
+  for (std::size_t pos = 0;;) {
+    const std::size_t dot = key.find('.', pos);
+    path.push_back(key.substr(pos, dot == std::string::npos ? key.npos : dot - pos));
+    if (dot == std::string::npos) return path;
+    pos = dot + 1;
+  }
+}
+}  // namespace
+
 std::string to_yaml(const Config& config) {
   Config c = config;
   std::string out =
@@ -876,14 +889,7 @@ std::string to_yaml(const Config& config) {
       "# Every key may be given in a --config file; absent keys keep these values.\n";
   std::vector<std::string> open;  // the sections currently open
   for (const Field& f : schema()) {
-    std::vector<std::string> path;
-    std::string k = f.key;
-    for (std::size_t pos = 0;;) {
-      const std::size_t dot = k.find('.', pos);
-      path.push_back(k.substr(pos, dot == std::string::npos ? k.npos : dot - pos));
-      if (dot == std::string::npos) break;
-      pos = dot + 1;
-    }
+    const std::vector<std::string> path = key_path(f.key);
     std::size_t common = 0;
     while (common < open.size() && common + 1 < path.size() && open[common] == path[common])
       ++common;
@@ -972,14 +978,7 @@ std::string set_config_keys(std::string_view yaml_text, const std::string& name,
       for (int i = 0; i < f->count; ++i) value.push_back(yaml_number(v[i], f->integer));
       value.SetStyle(YAML::EmitterStyle::Flow);
     }
-    std::vector<std::string> path;
-    for (std::size_t pos = 0;;) {
-      const std::size_t dot = key.find('.', pos);
-      path.push_back(key.substr(pos, dot == std::string::npos ? key.npos : dot - pos));
-      if (dot == std::string::npos) break;
-      pos = dot + 1;
-    }
-    set_path(root, path, 0, value);
+    set_path(root, key_path(key), 0, value);
   }
   YAML::Emitter out;
   out.SetIndent(2);
