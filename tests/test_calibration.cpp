@@ -100,25 +100,10 @@ Rendered find_all(const Config& c, const vision::Chessboard& board, int n, std::
   return out;
 }
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = mmprint::testing::CommandResult;
 
 Result sh(const std::string& args) {
-  static int counter = 0;
-  const fs::path dir = fs::temp_directory_path() / ("mmprint_calib_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const std::string tag = std::to_string(counter++);
-  const fs::path out = dir / ("out" + tag), err = dir / ("err" + tag);
-  const std::string cmd = std::string(MMPRINT_BINARY) + " " + args + " </dev/null >" +
-                          out.string() + " 2>" + err.string();
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = mmprint::testing::read_file(out.string());
-  r.err = mmprint::testing::read_file(err.string());
-  return r;
+  return mmprint::testing::run_command(std::string(MMPRINT_BINARY) + " " + args);
 }
 
 void expect_recovered(const VisionConfig& got, const VisionConfig& want, double px_tol) {

@@ -18,26 +18,10 @@ using mmprint::testing::read_file;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = mmprint::testing::CommandResult;
 
 Result sh(const std::string& args, const std::string& stdin_text = "") {
-  static int counter = 0;
-  const fs::path dir = fs::temp_directory_path() / ("mmprint_cli_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const std::string tag = std::to_string(counter++);
-  const fs::path in = dir / ("in" + tag), out = dir / ("out" + tag), err = dir / ("err" + tag);
-  std::ofstream(in) << stdin_text;
-  const std::string cmd = std::string(MMPRINT_BINARY) + " " + args + " <" + in.string() + " >" +
-                          out.string() + " 2>" + err.string();
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_file(out.string());
-  r.err = read_file(err.string());
-  return r;
+  return mmprint::testing::run_command(std::string(MMPRINT_BINARY) + " " + args, stdin_text);
 }
 
 fs::path temp(const std::string& name) {

@@ -2,7 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -129,6 +134,26 @@ std::string read_file(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+CommandResult run_command(const std::string& command_line, const std::string& stdin_text) {
+  static int counter = 0;
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("mmprint_run_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string tag = std::to_string(counter++);
+  const auto in = dir / ("in" + tag), out = dir / ("out" + tag), err = dir / ("err" + tag);
+  std::ofstream(in) << stdin_text;
+  const std::string cmd =
+      command_line + " <" + in.string() + " >" + out.string() + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  CommandResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_file(out.string());
+  r.err = read_file(err.string());
+  std::error_code ec;
+  for (const auto& f : {in, out, err}) std::filesystem::remove(f, ec);
+  return r;
 }
 
 Move straight_move(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double feed, double accel) {

@@ -37,6 +37,14 @@ std::string trace(const std::vector<gcode::Item>& items);
 
 std::string read_file(const std::string& path);
 
+// A command line run through the shell with `stdin_text` as its input: its exit status (-1
+// when it did not exit) and what it wrote to each stream.
+struct CommandResult {
+  int code = -1;
+  std::string out, err;
+};
+CommandResult run_command(const std::string& command_line, const std::string& stdin_text = "");
+
 // A straight Move from a to b [m] at `feed` [m/s] with acceleration `accel` [m/s²].
 Move straight_move(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double feed = 0.1,
                    double accel = 1.0);
