@@ -56,7 +56,12 @@ void BM_DryRun200kMoves(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<std::int64_t>(bytes));
   std::filesystem::remove(out);
 }
-BENCHMARK(BM_DryRun200kMoves)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+// CPU: the whole process's (the file's flusher thread included, which only waits on the disk).
+BENCHMARK(BM_DryRun200kMoves)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->MinTime(2.0);
 
 }  // namespace
 

@@ -4,6 +4,7 @@
 # imgcodecs (like videoio and highgui) would load ~120 more libraries at every start.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)  # AtomicFile's flusher
 mmprint_library(host
   src/atomic_file.cpp
   src/check_command.cpp
@@ -26,7 +27,7 @@ mmprint_library(host
   src/vision_hook.cpp
   PUBLIC mmprint::core mmprint::gcode mmprint::planner mmprint::drivers
   PRIVATE mmprint::control mmprint::sim fmt::fmt yaml-cpp)
-target_link_libraries(mmprint_host PRIVATE opencv_core opencv_imgproc PNG::PNG)
+target_link_libraries(mmprint_host PRIVATE opencv_core opencv_imgproc PNG::PNG Threads::Threads)
 if(MMPRINT_HAVE_SIMAVR)  # --firmware: the bridge firmware's image in an emulated AVR
   target_link_libraries(mmprint_host PRIVATE mmprint::avr)
   target_compile_definitions(mmprint_host PRIVATE MMPRINT_HAVE_SIMAVR=1)

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "mmprint/host/atomic_file.hpp"
 #include "mmprint/host/trajectory_csv.hpp"
 #include "testing.hpp"
 
@@ -128,4 +129,43 @@ TEST(TrajectoryCsv, RepeatedAndFlushedRowsReadBackExactly) {
   }
   EXPECT_FALSE(std::getline(in, line));
   std::filesystem::remove(path);
+}
+
+// The output file under every CSV: nothing under the target's name until commit(); a file
+// long enough for the flusher (8-MiB chunks) reads back byte for byte; abandoned, it leaves
+// no temporary file behind.
+TEST(AtomicFile, AppearsOnlyWhenCommittedAndReadsBackWhole) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "mmprint_test_atomic_file";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path target = dir / "out.csv";
+  std::string chunk(1 << 20, '\0');
+  std::uint64_t sum = 0;
+  {
+    mmprint::host::AtomicFile out(target.string());
+    for (int i = 0; i < 40; ++i) {  // 40 MiB: five of the flusher's chunks
+      for (std::size_t k = 0; k < chunk.size(); ++k)
+        chunk[k] = static_cast<char>('a' + (k * 7 + static_cast<std::size_t>(i)) % 26);
+      out.write(chunk);
+      for (const char c : chunk) sum += static_cast<unsigned char>(c);
+      EXPECT_FALSE(fs::exists(target));
+    }
+    out.commit();
+  }
+  ASSERT_TRUE(fs::exists(target));
+  const std::string back = mmprint::testing::read_file(target.string());
+  ASSERT_EQ(back.size(), std::size_t{40} << 20);
+  std::uint64_t back_sum = 0;
+  for (const char c : back) back_sum += static_cast<unsigned char>(c);
+  EXPECT_EQ(back_sum, sum);
+  EXPECT_EQ(back.substr((std::size_t{39} << 20) + 1, 4), chunk.substr(1, 4));
+  {
+    mmprint::host::AtomicFile abandoned((dir / "gone.csv").string());
+    for (int i = 0; i < 20; ++i) abandoned.write(chunk);  // the flusher running
+  }
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
+  EXPECT_EQ(files, 1u);  // out.csv alone: no gone.csv, no temporary file
+  fs::remove_all(dir);
 }

@@ -5,20 +5,81 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <condition_variable>
 #include <cstdio>
 #include <cstring>
+#include <mutex>
+#include <thread>
 
 #include "mmprint/core/error.hpp"
 
 namespace mmprint::host {
 
 namespace {
-// Written-back in chunks as the file grows (Linux): the disk works while the CSV is still
-// being computed, and commit()'s fsync waits only for the last chunk instead of the whole file.
-// The chunk before the last must be on its way before a new one starts, which also bounds the
-// dirty page cache a long run leaves behind to about two chunks.
-constexpr off_t kWritebackChunk = off_t{8} << 20;
+// A file this long or longer is made durable chunk by chunk while it is written.
+constexpr long long kChunk = 8LL << 20;
+// The flusher may fall this many chunks behind before write() waits for it: a disk slower
+// than the computation holds the writer back instead of filling the page cache.
+constexpr long long kMaxBehind = 4;
 }  // namespace
+
+// fsync(2) costs in proportion to the data not yet on stable storage: on a virtual disk the
+// final flush of its cache takes about 0.6 ms a MiB (54 ms for a 94-MB CSV), even when the
+// pages were written back long before. The flusher is a thread that calls fdatasync(2) each
+// time another chunk is written, so the disk works while the file is still being computed and
+// commit()'s fsync waits for the last chunk only. It only waits on the disk (no computation);
+// an error it meets is kept and reported by commit() (after a failed fdatasync the same
+// descriptor's fsync would no longer report it).
+class AtomicFile::Flusher {
+ public:
+  explicit Flusher(int fd) : fd_(fd), thread_([this] { run(); }) {}
+  ~Flusher() {
+    {
+      const std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+
+  // Asks for the first `bytes` of the file to be made durable; waits while the flusher is
+  // more than kMaxBehind chunks behind.
+  void request(long long bytes) {
+    std::unique_lock lock(mutex_);
+    requested_ = bytes;
+    wake_.notify_all();
+    done_.wait(lock, [&] { return requested_ - flushed_ <= kMaxBehind * kChunk || error_ != 0; });
+  }
+  int error() {
+    const std::lock_guard lock(mutex_);
+    return error_;
+  }
+
+ private:
+  void run() {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [&] { return stop_ || requested_ > flushed_; });
+      if (stop_) return;
+      const long long target = requested_;
+      lock.unlock();
+      const int r = ::fdatasync(fd_);
+      const int err = r == 0 ? 0 : errno;
+      lock.lock();
+      if (err != 0 && err != EINTR && error_ == 0) error_ = err;
+      flushed_ = target;
+      done_.notify_all();
+    }
+  }
+
+  const int fd_;
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  long long requested_ = 0, flushed_ = 0;
+  int error_ = 0;
+  bool stop_ = false;
+  std::thread thread_;  // last: starts once the members above exist
+};
 
 AtomicFile::AtomicFile(std::string path)
     : path_(std::move(path)), temp_(fmt::format("{}.tmp-{}", path_, ::getpid())) {
@@ -29,11 +90,14 @@ AtomicFile::AtomicFile(std::string path)
 }
 
 AtomicFile::~AtomicFile() {
+  stop_flusher();
   if (fd_ >= 0) {
     ::close(fd_);
     std::remove(temp_.c_str());
   }
 }
+
+void AtomicFile::stop_flusher() { flusher_.reset(); }
 
 void AtomicFile::write(std::string_view bytes) {
   const char* p = bytes.data();
@@ -48,23 +112,18 @@ void AtomicFile::write(std::string_view bytes) {
     left -= static_cast<std::size_t>(n);
     written_ += n;
   }
-#ifdef __linux__
-  // Start writing back each finished chunk (asynchronous), and wait for the one before it.
-  // Advisory only: an error here shows again at fsync().
-  while (written_ - started_ >= kWritebackChunk) {
-    ::sync_file_range(fd_, started_, kWritebackChunk, SYNC_FILE_RANGE_WRITE);
-    if (started_ >= kWritebackChunk)
-      ::sync_file_range(fd_, started_ - kWritebackChunk, kWritebackChunk,
-                        SYNC_FILE_RANGE_WAIT_BEFORE | SYNC_FILE_RANGE_WRITE |
-                            SYNC_FILE_RANGE_WAIT_AFTER);
-    started_ += kWritebackChunk;
+  if (written_ - handed_ >= kChunk) {
+    if (!flusher_) flusher_ = std::make_unique<Flusher>(fd_);
+    flusher_->request(written_);
+    handed_ = written_;
   }
-#endif
 }
 
 void AtomicFile::commit() {
-  const bool ok = ::fsync(fd_) == 0;
-  const int err = errno;
+  const int flush_err = flusher_ ? flusher_->error() : 0;
+  stop_flusher();
+  const bool ok = flush_err == 0 && ::fsync(fd_) == 0;
+  const int err = flush_err != 0 ? flush_err : errno;
   const bool closed = ::close(fd_) == 0;
   const int close_err = errno;
   fd_ = -1;

@@ -2,6 +2,7 @@
 // target, renamed over it by commit(). Destroyed without commit(), it leaves nothing behind.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -20,11 +21,16 @@ class AtomicFile {
   const std::string& path() const { return path_; }
 
  private:
+  class Flusher;  // makes a large file durable while it is still being written
+
+  void stop_flusher();
+
   std::string path_;
   std::string temp_;
   int fd_ = -1;
   long long written_ = 0;  // bytes written so far
-  long long started_ = 0;  // bytes whose writeback has been started
+  long long handed_ = 0;   // bytes handed to the flusher
+  std::unique_ptr<Flusher> flusher_;
 };
 
 }  // namespace mmprint::host
