@@ -127,11 +127,18 @@ set_tests_properties(check_dryrun_lines.selftest PROPERTIES
 
 # A print on the simulated robot, judged by ../shared's checker against the G-code: the true
 # nozzle while extruding (odometry only, the default flaws), the part printed where it stands.
+# With the cameras in the Release build; odometry alone under the sanitizers, where rendering
+# and reading 42 000 frame pairs takes five minutes (the camera code's own suites and
+# link_cameras run there too).
+set(_truth_options "")
+if(MMPRINT_SANITIZE)
+  set(_truth_options --no-vision)
+endif()
 add_test(NAME mmcheck_truth.cube20
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mmcheck_truth.sh $<TARGET_FILE:mmprint> ${MMCHECK}
                  ${PROJECT_SOURCE_DIR}/examples/parts/cube20.gcode
                  ${PROJECT_SOURCE_DIR}/examples/robots/print_here.yaml
-                 ${CMAKE_CURRENT_BINARY_DIR}/truth_cube20.csv)
+                 ${CMAKE_CURRENT_BINARY_DIR}/truth_cube20.csv ${_truth_options})
 set_tests_properties(mmcheck_truth.cube20 PROPERTIES SKIP_RETURN_CODE 77)
 
 # The serial stack end to end on a pseudo-terminal: sim --pty-link, print --port, replay, and

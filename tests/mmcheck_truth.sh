@@ -1,14 +1,15 @@
 #!/bin/sh
-# mmcheck_truth.sh MMPRINT MMCHECK PART.gcode CONFIG.yaml TRUTH.csv
-# Prints the part on the simulated robot (--fast) and checks the true nozzle against the
-# G-code's extrusion path with ../shared's mmcheck.py truth (RMS limit 0.5 mm, coverage).
-# Exit 77 = skipped.
+# mmcheck_truth.sh MMPRINT MMCHECK PART.gcode CONFIG.yaml TRUTH.csv [PRINT OPTION...]
+# Prints the part on the simulated robot (--fast, with the options given, e.g. --no-vision)
+# and checks the true nozzle against the G-code's extrusion path with ../shared's mmcheck.py
+# truth (RMS limit 0.5 mm, coverage). Exit 77 = skipped.
 set -eu
 mmprint=$1 checker=$2 part=$3 config=$4 out=$5
+shift 5
 . "$(dirname "$0")/mmcheck_env.sh"
 cfg=${out%.csv}.yaml
 "$mmprint" config show --config "$config" > "$cfg"
-"$mmprint" print -q --sim --fast "$part" --config "$config" --truth-log "$out"
+"$mmprint" print -q --sim --fast "$part" --config "$config" --truth-log "$out" "$@"
 status=0
 "$py" "$checker" truth "$part" "$out" --config "$cfg" || status=1
 rm -f "$out"
