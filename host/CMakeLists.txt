@@ -34,9 +34,14 @@ if(MMPRINT_HAVE_SIMAVR)  # --firmware: the bridge firmware's image in an emulate
 endif()
 target_include_directories(mmprint_host SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
-add_executable(mmprint main.cpp)
-target_link_libraries(mmprint PRIVATE mmprint::host fmt::fmt CLI11::CLI11)
-target_compile_definitions(mmprint PRIVATE MMPRINT_VERSION="${PROJECT_VERSION}")
+# The command line, compiled once for both executables (CLI11 is headers alone, and slow).
+add_library(mmprint_command_line OBJECT command_line.cpp)
+target_link_libraries(mmprint_command_line PRIVATE mmprint::host fmt::fmt CLI11::CLI11)
+target_compile_definitions(mmprint_command_line PRIVATE MMPRINT_VERSION="${PROJECT_VERSION}")
+mmprint_warnings(mmprint_command_line)
+
+add_executable(mmprint main.cpp $<TARGET_OBJECTS:mmprint_command_line>)
+target_link_libraries(mmprint PRIVATE mmprint::host fmt::fmt)
 set_target_properties(mmprint PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # mmprint never calls the drawing code (plot runs in mmprint-plot): --as-needed keeps OpenCV's
 # libraries out of its start-up.
@@ -53,11 +58,10 @@ add_dependencies(mmprint mmprint-plot)  # built together: `mmprint plot` runs it
 # `mmprint print` runs it when a print uses them, so that no other command loads OpenCV.
 # calibrate_cameras.cpp is its command alone (mmprint hands it over).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
-add_executable(mmprint-vision main.cpp calibrate_cameras.cpp)
+add_executable(mmprint-vision vision_main.cpp calibrate_cameras.cpp
+                              $<TARGET_OBJECTS:mmprint_command_line>)
 target_link_libraries(mmprint-vision PRIVATE mmprint::host mmprint::sim_camera mmprint::camera fmt::fmt
-                                             CLI11::CLI11 opencv_imgcodecs opencv_calib3d)
-target_compile_definitions(mmprint-vision PRIVATE MMPRINT_VERSION="${PROJECT_VERSION}"
-                                                  MMPRINT_WITH_CAMERAS=1)
+                                             opencv_imgcodecs opencv_calib3d)
 set_target_properties(mmprint-vision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 mmprint_warnings(mmprint-vision)
 add_dependencies(mmprint mmprint-vision)  # built together: `mmprint print` runs it

@@ -1,0 +1,50 @@
+// mmprint-vision: mmprint with the cameras (OpenCV's imgproc, calib3d and videoio: vision/,
+// drivers/camera, drivers/sim_camera). `mmprint print` hands itself over to it when a print
+// uses them, and `mmprint calibrate-cameras` always, so that no other command loads OpenCV.
+#include <opencv2/core/utility.hpp>
+#include <opencv2/core/utils/logger.hpp>
+
+#include "command_line.hpp"
+#include "mmprint/camera/video_frames.hpp"
+#include "mmprint/sim/camera_stream.hpp"
+#include "mmprint/sim/sim_frames.hpp"
+
+namespace {
+
+// The simulator's MJPEG streams behind the host's hook.
+class ServedStreams : public mmprint::host::CameraStreams {
+ public:
+  explicit ServedStreams(const mmprint::Config& c)
+      : s_(c, static_cast<std::uint16_t>(c.sim.camera.stream_port)) {}
+  void set_pose(const Eigen::Vector3d& pose) override { s_.set_pose(pose); }
+  std::string url(int camera) const override { return s_.url(camera); }
+  std::string summary() const override { return s_.summary(); }
+
+ private:
+  mmprint::sim::CameraStream s_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace mmprint::host;
+  // A frame's work is a few small windows: OpenCV's thread pool would cost more than it
+  // saves (measured: a quarter of the print's time in TBB and the scheduler), and the print
+  // runs on one core.
+  cv::setNumThreads(0);
+  // OpenCV's own warnings (GStreamer's, a backend's that could not open a source) would come
+  // before mmprint's message naming the camera's key: mmprint says what failed.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  install_simulated_cameras(
+      [](const mmprint::Config& c, const mmprint::sim::Robot& truth, bool fast) {
+        return std::unique_ptr<mmprint::PoseSource>(mmprint::sim::make_sim_cameras(c, truth, fast));
+      });
+  install_served_cameras([](const mmprint::Config& c) {
+    return std::unique_ptr<CameraStreams>(std::make_unique<ServedStreams>(c));
+  });
+  install_captured_cameras([](const mmprint::Config& c) {
+    return std::unique_ptr<mmprint::PoseSource>(std::make_unique<mmprint::vision::CameraPoseSource>(
+        c.vision, std::make_unique<mmprint::camera::VideoFrames>(c.vision)));
+  });
+  return run_command_line(argc, argv, &run_calibrate_cameras);
+}
