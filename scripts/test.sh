@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # Sets up (scripts/setup.sh) and runs every test:
 #   1. the GoogleTest suites and the contract checks (ctest) on the Release build;
-#   2. the same under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/);
-#   3. each libFuzzer target (clang, build-fuzz/) for MMPRINT_FUZZ_SECONDS (default 60) on
-#      its seed corpus.
+#   2. the same under AddressSanitizer + UndefinedBehaviorSanitizer (clang, build-sanitize/);
+#   3. each libFuzzer target, from the same build, on its seed corpus: the G-code and plot
+#      parsers for MMPRINT_FUZZ_SECONDS (default 60), the three small decoders (config keys,
+#      joint plans, wire frames: millions of runs a minute) for half of it.
 # Ends with one line "tests: N passed, M failed"; exits non-zero on any failure.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
 fuzz_seconds=${MMPRINT_FUZZ_SECONDS:-60}
+half_seconds=$((fuzz_seconds / 2 > 0 ? fuzz_seconds / 2 : 1))  # libFuzzer: 0 would be forever
 passed=0 failed=0
 
 ctest_run() {  # ctest_run BUILD_DIR LABEL
@@ -35,20 +37,24 @@ echo "== tests (Release)"
 ctest_run build release
 
 echo "== tests under ASan + UBSan"
-# -O1 and line tables only (-g1): what the sanitizers' reports need, at a fraction of the
-# compile time of -O2 -g.
-if cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMMPRINT_SANITIZE=ON \
-      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMMPRINT_BUILD_BENCH=OFF >/dev/null &&
-   cmake --build build-asan; then
+# One clang build serves the suites under the sanitizers and the fuzz targets (libFuzzer's
+# coverage instrumentation, fuzzer-no-link, costs the suites little): -O1 and line tables only
+# (-g1), what the sanitizers' reports need, at a fraction of the compile time of -O2 -g.
+sanitize_ok=0
+if cmake -S . -B build-sanitize -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 \
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+      -DMMPRINT_SANITIZE=ON -DMMPRINT_BUILD_FUZZ=ON -DMMPRINT_BUILD_BENCH=OFF >/dev/null &&
+   cmake --build build-sanitize; then
+  sanitize_ok=1
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp ctest_run build-asan sanitizers
+    LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp ctest_run build-sanitize sanitizers
 else
   echo "test: the sanitizer build failed" >&2
   failed=$((failed + 1))
 fi
 
-fuzz_one() {  # fuzz_one TARGET: its seeds, $fuzz_seconds of fuzzing; "fuzz_TARGET: ok (…)"
-  local target=$1 work
+fuzz_one() {  # fuzz_one TARGET SECONDS: its seeds, then fuzzing; "fuzz_TARGET: ok (…)"
+  local target=$1 seconds=$2 work
   work=$(mktemp -d)
   mkdir "$work/corpus"
   if [ "$target" = gcode ]; then  # the golden cases and the bad corpus are the seeds
@@ -56,7 +62,7 @@ fuzz_one() {  # fuzz_one TARGET: its seeds, $fuzz_seconds of fuzzing; "fuzz_TARG
   else
     cp fuzz/corpus/"$target"/* "$work/corpus/"
   fi
-  if (cd "$work" && "$OLDPWD/build-fuzz/fuzz/fuzz_$target" -max_total_time="$fuzz_seconds" \
+  if (cd "$work" && "$OLDPWD/build-sanitize/fuzz/fuzz_$target" -max_total_time="$seconds" \
         -timeout=10 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 corpus) >"$work/log" 2>&1; then
     echo "fuzz_$target: ok ($(grep -Eo 'Done [0-9]+ runs in [0-9]+ second' "$work/log" | tail -1))"
     rm -rf "$work"
@@ -67,18 +73,17 @@ fuzz_one() {  # fuzz_one TARGET: its seeds, $fuzz_seconds of fuzzing; "fuzz_TARG
   fi
 }
 
-echo "== fuzzing (${fuzz_seconds} s per target)"
-if cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -DMMPRINT_BUILD_FUZZ=ON -DMMPRINT_BUILD_TESTS=OFF -DMMPRINT_BUILD_BENCH=OFF >/dev/null &&
-   cmake --build build-fuzz --target fuzz_gcode fuzz_config fuzz_joint_plan fuzz_plot fuzz_frame; then
-  # The targets $jobs at a time (each is one process on one core), each for its full time.
+echo "== fuzzing (${fuzz_seconds} s for the parsers, $half_seconds s for the decoders)"
+if [ "$sanitize_ok" -eq 1 ]; then
+  # The targets $jobs at a time (each is one process on one core), the longest first.
   results=$(mktemp -d)
-  targets=(gcode config joint_plan plot frame)
+  targets=(gcode:$fuzz_seconds plot:$fuzz_seconds config:$half_seconds
+           joint_plan:$half_seconds frame:$half_seconds)
   for ((i = 0; i < ${#targets[@]}; i += jobs)); do
     pids=()
-    for target in "${targets[@]:i:jobs}"; do
-      fuzz_one "$target" >"$results/$target" 2>&1 &
-      pids+=("$!:$target")
+    for entry in "${targets[@]:i:jobs}"; do
+      fuzz_one "${entry%%:*}" "${entry#*:}" >"$results/${entry%%:*}" 2>&1 &
+      pids+=("$!:${entry%%:*}")
     done
     for entry in "${pids[@]}"; do
       if wait "${entry%%:*}"; then passed=$((passed + 1)); else failed=$((failed + 1)); fi
@@ -87,7 +92,7 @@ if cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUI
   done
   rm -rf "$results"
 else
-  echo "test: the fuzz build failed" >&2
+  echo "test: no fuzzing without the sanitizer build" >&2
   failed=$((failed + 1))
 fi
 

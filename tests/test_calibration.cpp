@@ -313,29 +313,36 @@ TEST(Calibration, TheCommandCalibratesFromImagesIntoTheConfigurationFile) {
 }
 
 TEST(Calibration, TheCommandTakesItsViewsLiveFromTheCameras) {
-  // Recordings of a board held still in each pose for a second, as cameras see it:
-  // --live takes a view when the board is whole and still in both and in a new pose.
+  // Recordings of a board held still in each pose for two seconds, as cameras see it (and
+  // read as they would be: at their frame rate): --live takes a view when the board is whole
+  // and still in both and in a new pose. Two seconds leave a slow build (the sanitizers'
+  // finds a board in a few tenths of a second) the two pairs a pose needs.
   const Config truth = real_rig();
   const vision::Chessboard board;
   const sim::ChessboardViews views(truth, board);
   const fs::path dir = temp_dir("live");
   const auto poses = views.poses(10, 8);
-  std::string names[2];
-  for (int k = 0; k < 2; ++k) {
-    names[k] = (dir / (k == 0 ? "left.avi" : "right.avi")).string();
-    cv::VideoWriter w(names[k], cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
-                      15.0, cv::Size(640, 480), true);
-    ASSERT_TRUE(w.isOpened());
-    for (std::size_t i = 0; i < poses.size(); ++i) {
-      cv::Mat img, bgr;
-      views.render(k, poses[i], i, img);
-      cv::cvtColor(img, bgr, cv::COLOR_GRAY2BGR);
-      for (int f = 0; f < 15; ++f) w.write(bgr);
+  const auto record = [&](const std::string& stem, std::size_t count) {
+    std::string names[2];
+    for (int k = 0; k < 2; ++k) {
+      names[k] = (dir / (stem + (k == 0 ? "_left.avi" : "_right.avi"))).string();
+      cv::VideoWriter w(names[k], cv::CAP_OPENCV_MJPEG,
+                        cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 15.0, cv::Size(640, 480),
+                        true);
+      EXPECT_TRUE(w.isOpened());
+      for (std::size_t i = 0; i < count; ++i) {
+        cv::Mat img, bgr;
+        views.render(k, poses[i], i, img);
+        cv::cvtColor(img, bgr, cv::COLOR_GRAY2BGR);
+        for (int f = 0; f < 30; ++f) w.write(bgr);
+      }
     }
-  }
-  const fs::path cfg = dir / "cameras.yaml";
-  std::ofstream(cfg) << "vision:\n  cameras:\n    left: {source: \"" << names[0]
-                     << "\"}\n    right: {source: \"" << names[1] << "\"}\n";
+    const fs::path cfg = dir / (stem + ".yaml");
+    std::ofstream(cfg) << "vision:\n  cameras:\n    left: {source: \"" << names[0]
+                       << "\"}\n    right: {source: \"" << names[1] << "\"}\n";
+    return std::pair{cfg, names[0]};
+  };
+  const auto [cfg, left_source] = record("poses", poses.size());
   const fs::path out = dir / "calibrated.yaml";
   Result r = sh("calibrate-cameras -q --live --views 7 --timeout 5 --config " + cfg.string() + " -o " +
                 out.string());
@@ -345,10 +352,11 @@ TEST(Calibration, TheCommandTakesItsViewsLiveFromTheCameras) {
   // Through JPEG, seven views: a little looser than from the PNGs.
   expect_recovered(got.vision, truth.vision, 3.0);
   expect_localises(truth, got.vision, 1e-3, 1e-3);
-  EXPECT_EQ(got.vision.left.source, names[0]);  // the file's own keys, kept
-  // More views than the recording has: the command gives up, naming the cameras.
-  r = sh("calibrate-cameras -q --live --views 40 --timeout 2 --config " + cfg.string() + " -o " +
-         (dir / "never.yaml").string());
+  EXPECT_EQ(got.vision.left.source, left_source);  // the file's own keys, kept
+  // More views than the recording has (one pose): the command gives up, naming the cameras.
+  const auto short_recording = record("one_pose", 1);
+  r = sh("calibrate-cameras -q --live --views 40 --timeout 2 --config " +
+         short_recording.first.string() + " -o " + (dir / "never.yaml").string());
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find("vision.cameras: error: no new view for 2 s"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "never.yaml"));
