@@ -153,6 +153,7 @@ CommandResult run_command(const std::string& command_line, const std::string& st
   r.err = read_file(err.string());
   std::error_code ec;
   for (const auto& f : {in, out, err}) std::filesystem::remove(f, ec);
+  std::filesystem::remove(dir, ec);  // the process's directory, empty again
   return r;
 }
 
