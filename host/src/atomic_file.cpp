@@ -33,13 +33,17 @@ constexpr long long kMaxBehind = 4;
 class AtomicFile::Flusher {
  public:
   explicit Flusher(int fd) : fd_(fd), thread_([this] { run(); }) {}
-  ~Flusher() {
+  ~Flusher() { finish(); }
+
+  // Stops the thread (after the fdatasync it may be in) and returns the first error it met.
+  int finish() {
     {
       const std::lock_guard lock(mutex_);
       stop_ = true;
     }
     wake_.notify_all();
-    thread_.join();
+    if (thread_.joinable()) thread_.join();
+    return error_;
   }
 
   // Asks for the first `bytes` of the file to be made durable; waits while the flusher is
@@ -49,10 +53,6 @@ class AtomicFile::Flusher {
     requested_ = bytes;
     wake_.notify_all();
     done_.wait(lock, [&] { return requested_ - flushed_ <= kMaxBehind * kChunk || error_ != 0; });
-  }
-  int error() {
-    const std::lock_guard lock(mutex_);
-    return error_;
   }
 
  private:
@@ -90,14 +90,12 @@ AtomicFile::AtomicFile(std::string path)
 }
 
 AtomicFile::~AtomicFile() {
-  stop_flusher();
+  flusher_.reset();  // before the descriptor it flushes is closed
   if (fd_ >= 0) {
     ::close(fd_);
     std::remove(temp_.c_str());
   }
 }
-
-void AtomicFile::stop_flusher() { flusher_.reset(); }
 
 void AtomicFile::write(std::string_view bytes) {
   const char* p = bytes.data();
@@ -120,8 +118,8 @@ void AtomicFile::write(std::string_view bytes) {
 }
 
 void AtomicFile::commit() {
-  const int flush_err = flusher_ ? flusher_->error() : 0;
-  stop_flusher();
+  const int flush_err = flusher_ ? flusher_->finish() : 0;
+  flusher_.reset();
   const bool ok = flush_err == 0 && ::fsync(fd_) == 0;
   const int err = flush_err != 0 ? flush_err : errno;
   const bool closed = ::close(fd_) == 0;

@@ -23,8 +23,6 @@ class AtomicFile {
  private:
   class Flusher;  // makes a large file durable while it is still being written
 
-  void stop_flusher();
-
   std::string path_;
   std::string temp_;
   int fd_ = -1;
