@@ -8,9 +8,16 @@ target_compile_definitions(mmprint_testing PUBLIC
   MMPRINT_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   MMPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The suites' own code at -O1 in an optimised build (what they test, the libraries, keeps the
+# build's -O3): GoogleTest's macros compile in two thirds of the time (measured on six suites:
+# 29 s of CPU at -O3, 20 s at -O1).
+set(_suite_optimisation $<$<OR:$<CONFIG:Release>,$<CONFIG:RelWithDebInfo>>:-O1>)
+target_compile_options(mmprint_testing PRIVATE ${_suite_optimisation})
+
 function(mmprint_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE mmprint_testing mmprint::host GTest::gtest_main fmt::fmt)
+  target_compile_options(${name} PRIVATE ${_suite_optimisation})
   mmprint_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
