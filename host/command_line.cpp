@@ -23,6 +23,20 @@ namespace {
 constexpr const char* kExitCodes =
     "\nExit status: 0 ok, 1 usage or configuration error, 2 bad input file, 3 the robot's "
     "link failed, 130 interrupted.";
+
+// The options several commands share, said the same way in each.
+void add_gcode_file(CLI::App* cmd, std::string& file) {
+  cmd->add_option("file", file, "G-code file ('-' reads standard input)")
+      ->required()
+      ->type_name("FILE");
+}
+void add_robot_config(CLI::App* cmd, std::string& config) {
+  cmd->add_option("--config", config, "Robot configuration (YAML) over the defaults")
+      ->type_name("F");
+}
+void add_quiet(CLI::App* cmd, bool& quiet) {
+  cmd->add_flag("-q,--quiet", quiet, "No progress display");
+}
 }  // namespace
 
 int run_command_line(int argc, char** argv, CalibrateCommand calibrate) {
@@ -40,18 +54,15 @@ int run_command_line(int argc, char** argv, CalibrateCommand calibrate) {
       "check",
       "Read a G-code file as the machine would; report moves, filament, extents, "
       "layers, print time and every warning");
-  check_cmd->add_option("file", check.file, "G-code file ('-' reads standard input)")
-      ->required()
-      ->type_name("FILE");
+  add_gcode_file(check_cmd, check.file);
   check_cmd
       ->add_option("--moves", check.moves_csv,
                    "Write the parsed moves as CSV: line,kind,x,y,z,e,feed (world m, e in mm "
                    "of filament, feed in m/s)")
       ->type_name("OUT.csv");
-  check_cmd->add_option("--config", check.config, "Robot configuration (YAML) over the defaults")
-      ->type_name("F");
+  add_robot_config(check_cmd, check.config);
   check_cmd->add_flag("--strict", check.strict, "Treat warnings as errors");
-  check_cmd->add_flag("-q,--quiet", check.quiet, "No progress display");
+  add_quiet(check_cmd, check.quiet);
   check_cmd->footer(kExitCodes);
 
   DryRunOptions dry;
@@ -59,9 +70,7 @@ int run_command_line(int argc, char** argv, CalibrateCommand calibrate) {
       "dry-run",
       "Plan a G-code file into the whole robot's motion without moving anything: one CSV row "
       "per control period (planned nozzle, joint positions and speeds, motor bytes)");
-  dry_cmd->add_option("file", dry.file, "G-code file ('-' reads standard input)")
-      ->required()
-      ->type_name("FILE");
+  add_gcode_file(dry_cmd, dry.file);
   dry_cmd
       ->add_option("-o,--output", dry.output,
                    "The trajectory CSV: t,line,x_d,y_d,z_d,x,y,z,x_q,y_q,theta_q,rot_q,z_q,r_q,"
@@ -69,10 +78,9 @@ int run_command_line(int argc, char** argv, CalibrateCommand calibrate) {
                    "(SI units, e in mm of filament)")
       ->required()
       ->type_name("OUT.csv");
-  dry_cmd->add_option("--config", dry.config, "Robot configuration (YAML) over the defaults")
-      ->type_name("F");
+  add_robot_config(dry_cmd, dry.config);
   dry_cmd->add_option("--rate", dry.rate_hz, "Control rate over control.rate_hz")->type_name("HZ");
-  dry_cmd->add_flag("-q,--quiet", dry.quiet, "No progress display");
+  add_quiet(dry_cmd, dry.quiet);
   dry_cmd->footer(kExitCodes);
 
   PrintOptions print;
@@ -110,8 +118,7 @@ int run_command_line(int argc, char** argv, CalibrateCommand calibrate) {
                    "What the host measured and commanded per period: the estimated and planned "
                    "q, the commanded speeds, the five bytes, the battery")
       ->type_name("L.csv");
-  print_cmd->add_option("--config", print.config, "Robot configuration (YAML) over the defaults")
-      ->type_name("F");
+  add_robot_config(print_cmd, print.config);
   print_cmd
       ->add_option("--method", print.method,
                    "mmprint (default) or thesis: the thesis' controllers as published, for "
@@ -120,7 +127,7 @@ int run_command_line(int argc, char** argv, CalibrateCommand calibrate) {
       ->type_name("NAME");
   print_cmd->add_flag("--no-vision", print.no_vision,
                       "Odometry alone: no cameras, whatever vision.enabled says");
-  print_cmd->add_flag("-q,--quiet", print.quiet, "No progress display");
+  add_quiet(print_cmd, print.quiet);
   print_cmd->footer(kExitCodes);
 
   SimOptions sim;
@@ -134,8 +141,7 @@ int run_command_line(int argc, char** argv, CalibrateCommand calibrate) {
                    "Where to link the pseudo-terminal (then: mmprint print FILE --port PATH)")
       ->required()
       ->type_name("PATH");
-  sim_cmd->add_option("--config", sim.config, "Robot configuration (YAML) over the defaults")
-      ->type_name("F");
+  add_robot_config(sim_cmd, sim.config);
   sim_cmd
       ->add_option("--truth-log", sim.truth_log,
                    "The simulated robot's true state at the control rate: "
@@ -169,9 +175,8 @@ int run_command_line(int argc, char** argv, CalibrateCommand calibrate) {
       ->required()
       ->type_name("DEV");
   replay_cmd->add_option("--baud", replay.baud, "Baud rate (default 115200)")->type_name("N");
-  replay_cmd->add_option("--config", replay.config, "Robot configuration (YAML) over the defaults")
-      ->type_name("F");
-  replay_cmd->add_flag("-q,--quiet", replay.quiet, "No progress display");
+  add_robot_config(replay_cmd, replay.config);
+  add_quiet(replay_cmd, replay.quiet);
   replay_cmd->footer(kExitCodes);
 
   CLI::App* config_cmd = app.add_subcommand("config", "Show or validate the robot configuration");
@@ -249,7 +254,7 @@ int run_command_line(int argc, char** argv, CalibrateCommand calibrate) {
       ->add_option("--pictures", cal.pictures,
                    "A directory for each view's images with the corners found drawn")
       ->type_name("DIR");
-  cal_cmd->add_flag("-q,--quiet", cal.quiet, "No progress display");
+  add_quiet(cal_cmd, cal.quiet);
   cal_cmd->footer(kExitCodes);
 
   PlotOptions plot;
@@ -272,8 +277,7 @@ int run_command_line(int argc, char** argv, CalibrateCommand calibrate) {
   plot_cmd->add_option("-o,--output", plot.output, "Image to write: .png or .svg")
       ->required()
       ->type_name("OUT.png|OUT.svg");
-  plot_cmd->add_option("--config", plot.config, "Robot configuration (YAML) over the defaults")
-      ->type_name("F");
+  add_robot_config(plot_cmd, plot.config);
   plot_cmd
       ->add_option_function<std::string>(
           "--size",
