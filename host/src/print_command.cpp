@@ -43,8 +43,6 @@ namespace mmprint::host {
 
 namespace {
 
-// The nozzle error's distribution in constant memory: exact RMS and maximum, the 95th
-// percentile from 1-µm bins up to 20 mm (beyond: the last bin).
 // `print --sim` in real time: the simulated cameras as `mmprint sim` serves them (MJPEG on
 // 127.0.0.1, a free port), read back through the capture code of a real robot's cameras —
 // the same path as theirs. Each period gives the cameras the true pose and takes what they
@@ -66,7 +64,8 @@ class StreamedCameras : public PoseSource {
     capture_->poll(now, estimate, out);
   }
   std::string summary() const override {
-    return capture_->summary() + fmt::format(" (through {})", streams_->url(0).substr(0, streams_->url(0).rfind('/')));
+    const std::string url = streams_->url(0);
+    return capture_->summary() + fmt::format(" (through {})", url.substr(0, url.rfind('/')));
   }
 
  private:
@@ -79,6 +78,8 @@ class StreamedCameras : public PoseSource {
   std::unique_ptr<PoseSource> capture_;
 };
 
+// The nozzle error's distribution in constant memory: exact RMS and maximum, the 95th
+// percentile from 1-µm bins up to 20 mm (beyond: the last bin).
 class ErrorStats {
  public:
   void add(double e) {
