@@ -322,14 +322,16 @@ TEST(Calibration, TheCommandTakesItsViewsLiveFromTheCameras) {
   const sim::ChessboardViews views(truth, board);
   const fs::path dir = temp_dir("live");
   const auto poses = views.poses(10, 8);
-  const auto record = [&](const std::string& stem, std::size_t count) {
+  // The first `count` poses for both cameras, and a configuration naming the two files.
+  const auto record = [&](const std::string& stem, std::size_t count, fs::path& cfg,
+                          std::string& left) {
     std::string names[2];
     for (int k = 0; k < 2; ++k) {
       names[k] = (dir / (stem + (k == 0 ? "_left.avi" : "_right.avi"))).string();
       cv::VideoWriter w(names[k], cv::CAP_OPENCV_MJPEG,
                         cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 15.0, cv::Size(640, 480),
                         true);
-      EXPECT_TRUE(w.isOpened());
+      ASSERT_TRUE(w.isOpened()) << names[k];
       for (std::size_t i = 0; i < count; ++i) {
         cv::Mat img, bgr;
         views.render(k, poses[i], i, img);
@@ -337,12 +339,14 @@ TEST(Calibration, TheCommandTakesItsViewsLiveFromTheCameras) {
         for (int f = 0; f < 30; ++f) w.write(bgr);
       }
     }
-    const fs::path cfg = dir / (stem + ".yaml");
+    cfg = dir / (stem + ".yaml");
     std::ofstream(cfg) << "vision:\n  cameras:\n    left: {source: \"" << names[0]
                        << "\"}\n    right: {source: \"" << names[1] << "\"}\n";
-    return std::pair{cfg, names[0]};
+    left = names[0];
   };
-  const auto [cfg, left_source] = record("poses", poses.size());
+  fs::path cfg, one_pose_cfg;
+  std::string left_source, unused;
+  ASSERT_NO_FATAL_FAILURE(record("poses", poses.size(), cfg, left_source));
   const fs::path out = dir / "calibrated.yaml";
   Result r = sh("calibrate-cameras -q --live --views 7 --timeout 5 --config " + cfg.string() + " -o " +
                 out.string());
@@ -354,9 +358,9 @@ TEST(Calibration, TheCommandTakesItsViewsLiveFromTheCameras) {
   expect_localises(truth, got.vision, 1e-3, 1e-3);
   EXPECT_EQ(got.vision.left.source, left_source);  // the file's own keys, kept
   // More views than the recording has (one pose): the command gives up, naming the cameras.
-  const auto short_recording = record("one_pose", 1);
-  r = sh("calibrate-cameras -q --live --views 40 --timeout 2 --config " +
-         short_recording.first.string() + " -o " + (dir / "never.yaml").string());
+  ASSERT_NO_FATAL_FAILURE(record("one_pose", 1, one_pose_cfg, unused));
+  r = sh("calibrate-cameras -q --live --views 40 --timeout 2 --config " + one_pose_cfg.string() +
+         " -o " + (dir / "never.yaml").string());
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find("vision.cameras: error: no new view for 2 s"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "never.yaml"));
