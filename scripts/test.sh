@@ -5,19 +5,21 @@
 #   3. each libFuzzer target, from the same build, on its seed corpus: the G-code and plot
 #      parsers for MMPRINT_FUZZ_SECONDS (default 60), the three small decoders (config keys,
 #      joint plans, wire frames: millions of runs a minute) for half of it.
-# Ends with one line "tests: N passed, M failed"; exits non-zero on any failure.
+# Ends with one line "tests: N passed, M failed, K skipped"; exits non-zero on any failure —
+# and, with CI=true (.ci/run sets it), on any skip: a test skipped there means a package or
+# a file the setup should have provided is missing, not that all is well.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
 fuzz_seconds=${MMPRINT_FUZZ_SECONDS:-60}
 half_seconds=$((fuzz_seconds / 2 > 0 ? fuzz_seconds / 2 : 1))  # libFuzzer: 0 would be forever
-passed=0 failed=0
+passed=0 failed=0 skipped=0
 
 ctest_run() {  # ctest_run BUILD_DIR LABEL
   local log
   log=$(mktemp)
   ctest --test-dir "$1" --output-on-failure -j "$jobs" 2>&1 | tee "$log"
-  local line total fails
+  local line total fails skips
   line=$(grep -E 'tests passed, [0-9]+ tests failed out of [0-9]+' "$log" | tail -1)
   if [ -z "$line" ]; then
     echo "test: $2: ctest did not finish" >&2
@@ -25,14 +27,18 @@ ctest_run() {  # ctest_run BUILD_DIR LABEL
   else
     total=$(sed -E 's/.*out of ([0-9]+).*/\1/' <<<"$line")
     fails=$(sed -E 's/.* ([0-9]+) tests failed.*/\1/' <<<"$line")
-    passed=$((passed + total - fails))
+    # ctest counts a skipped test among the passed ones; it lists them apart.
+    skips=$(grep -cE '^[[:space:]]+[0-9]+ - .* \(Skipped\)$' "$log")
+    grep -E '^[[:space:]]+[0-9]+ - .* \(Skipped\)$' "$log" | sed "s/^[[:space:]]*/test: $2: skipped: /" >&2
+    passed=$((passed + total - fails - skips))
     failed=$((failed + fails))
+    skipped=$((skipped + skips))
   fi
   rm -f "$log"
 }
 
 echo "== setup and Release build"
-scripts/setup.sh || { echo "tests: 0 passed, 1 failed"; exit 1; }
+scripts/setup.sh || { echo "tests: 0 passed, 1 failed, 0 skipped"; exit 1; }
 echo "== tests (Release)"
 ctest_run build release
 
@@ -47,6 +53,7 @@ if cmake -S . -B build-sanitize -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 \
    cmake --build build-sanitize; then
   sanitize_ok=1
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ASAN_SYMBOLIZER_PATH=/usr/lib/llvm-14/bin/llvm-symbolizer \
     LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp ctest_run build-sanitize sanitizers
 else
   echo "test: the sanitizer build failed" >&2
@@ -62,7 +69,8 @@ fuzz_one() {  # fuzz_one TARGET SECONDS: its seeds, then fuzzing; "fuzz_TARGET: 
   else
     cp fuzz/corpus/"$target"/* "$work/corpus/"
   fi
-  if (cd "$work" && "$OLDPWD/build-sanitize/fuzz/fuzz_$target" -max_total_time="$seconds" \
+  if (cd "$work" && LSAN_OPTIONS=suppressions="$OLDPWD/scripts/lsan.supp" \
+        "$OLDPWD/build-sanitize/fuzz/fuzz_$target" -max_total_time="$seconds" \
         -timeout=10 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 corpus) >"$work/log" 2>&1; then
     echo "fuzz_$target: ok ($(grep -Eo 'Done [0-9]+ runs in [0-9]+ second' "$work/log" | tail -1))"
     rm -rf "$work"
@@ -96,5 +104,9 @@ else
   failed=$((failed + 1))
 fi
 
-echo "tests: ${passed} passed, ${failed} failed"
+echo "tests: ${passed} passed, ${failed} failed, ${skipped} skipped"
+if [ "${CI:-}" = true ] && [ "$skipped" -gt 0 ]; then
+  echo "test: CI: $skipped tests skipped — a skip here is a missing package or file, not a pass" >&2
+  exit 1
+fi
 [ "$failed" -eq 0 ]
