@@ -12,16 +12,13 @@ target_link_libraries(gen_gcode PRIVATE mmprint_bench_support fmt::fmt)
 
 add_executable(peak_rss peak_rss.cpp)
 
-# Kinematics against orocos KDL (a benchmark-only dependency: liborocos-kdl-dev).
-find_package(orocos_kdl QUIET)
-if(orocos_kdl_FOUND)
-  add_executable(bench_kinematics bench_kinematics.cpp)
-  target_include_directories(bench_kinematics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
-  target_link_libraries(bench_kinematics PRIVATE mmprint::kinematics benchmark::benchmark
-                                                 ${orocos_kdl_LIBRARIES})
-else()
-  message(WARNING "orocos KDL not found: bench_kinematics is not built (apt-get install liborocos-kdl-dev)")
-endif()
+# Kinematics against orocos KDL (liborocos-kdl-dev; tests/test_kinematics_kdl checks the
+# figures agree).
+find_package(orocos_kdl REQUIRED)
+add_executable(bench_kinematics bench_kinematics.cpp)
+target_include_directories(bench_kinematics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(bench_kinematics PRIVATE mmprint::kinematics benchmark::benchmark
+                                               ${orocos_kdl_LIBRARIES})
 
 add_executable(read_gcode read_gcode.cpp)
 target_link_libraries(read_gcode PRIVATE mmprint::gcode fmt::fmt)
@@ -32,12 +29,12 @@ target_link_libraries(bench_dryrun PRIVATE mmprint_bench_support mmprint::host b
 
 # The closed loop's figures on the simulated robot (not a timing benchmark: it prints errors).
 add_executable(sim_figures sim_figures.cpp)
-target_link_libraries(sim_figures PRIVATE mmprint::host fmt::fmt)
+target_link_libraries(sim_figures PRIVATE mmprint::runtime mmprint::sim_camera fmt::fmt)
 target_compile_definitions(sim_figures PRIVATE MMPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The bridge link's budget over a pseudo-terminal: bytes per cycle, utilisation, round trips.
 add_executable(link_budget link_budget.cpp)
-target_link_libraries(link_budget PRIVATE mmprint::host mmprint::sim mmprint::drivers fmt::fmt)
+target_link_libraries(link_budget PRIVATE mmprint::runtime mmprint::avr fmt::fmt)
 
 # The cameras' figures on the simulated robot (issue 7): with and without vision, the thesis'
 # scheme on the same frames.
@@ -55,3 +52,32 @@ mmprint_warnings(chessboard_views)
 add_executable(bench_vision bench_vision.cpp)
 target_link_libraries(bench_vision PRIVATE mmprint::vision mmprint::sim_camera opencv_imgcodecs
                                            benchmark::benchmark)
+
+# The figures of README.md and docs/performance.md that these programs produce, checked by
+# ctest (label `figures`): each exits 1 when a figure misses its target. Real time or judged
+# by its accuracy: alone.
+if(MMPRINT_BUILD_TESTS)
+  add_test(NAME figures.sim COMMAND sim_figures)
+  add_test(NAME figures.vision COMMAND vision_figures)
+  add_test(NAME figures.link COMMAND link_budget)
+  add_test(NAME figures.link_firmware
+           COMMAND link_budget 5 --firmware ${MMPRINT_FIRMWARE_DIR}/bridge_atmega328p.elf)
+  # The benchmarks' design targets (docs/performance.md: far enough from what was measured
+  # that a slower machine meets them too; the figures themselves are the benchmark runs').
+  set(_check /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_targets.py)
+  add_test(NAME figures.bench_gcode
+           COMMAND ${_check} $<TARGET_FILE:bench_gcode> "BM_ReaderFromFile:lines/s>=3e6")
+  add_test(NAME figures.bench_kinematics
+           COMMAND ${_check} $<TARGET_FILE:bench_kinematics> "BM_IkStep:time<=500"
+                   "BM_IkStep:faster_than:BM_IkStep_KdlWdls>=5")
+  add_test(NAME figures.bench_vision
+           COMMAND ${_check} $<TARGET_FILE:bench_vision> "BM_LocatePair:time<=5e6")
+  # The dry run's lines/s (its rows/s target, 2 M, is met in this machine's fast phase only:
+  # docs/performance.md).
+  add_test(NAME figures.bench_dryrun
+           COMMAND ${_check} $<TARGET_FILE:bench_dryrun> "BM_DryRun200kMoves:lines/s>=5e5")
+  set_tests_properties(figures.sim figures.vision figures.link figures.link_firmware
+                       figures.bench_gcode figures.bench_kinematics figures.bench_vision
+                       figures.bench_dryrun
+                       PROPERTIES LABELS figures RUN_SERIAL TRUE TIMEOUT 300)
+endif()

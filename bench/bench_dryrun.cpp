@@ -11,11 +11,13 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <unistd.h>
+
 #include <filesystem>
 #include <string>
 
 #include "gcode_generator.hpp"
-#include "mmprint/host/dry_run.hpp"
+#include "mmprint/runtime/dry_run.hpp"
 
 namespace {
 
@@ -24,7 +26,9 @@ const std::string& part_file() {
     std::string part;
     mmprint::bench::generate_part(part, 200000);
     const std::string p =
-        (std::filesystem::temp_directory_path() / "mmprint_bench_part.gcode").string();
+        (std::filesystem::temp_directory_path() /
+         ("mmprint_bench_part_" + std::to_string(::getpid()) + ".gcode"))
+            .string();
     std::FILE* f = std::fopen(p.c_str(), "wb");
     std::fwrite(part.data(), 1, part.size(), f);
     std::fclose(f);
@@ -36,7 +40,9 @@ const std::string& part_file() {
 void BM_DryRun200kMoves(benchmark::State& state) {
   const mmprint::Config config = mmprint::default_config();
   const std::string out =
-      (std::filesystem::temp_directory_path() / "mmprint_bench_traj.csv").string();
+      (std::filesystem::temp_directory_path() /
+       ("mmprint_bench_traj_" + std::to_string(::getpid()) + ".csv"))
+          .string();
   std::uint64_t lines = 0, rows = 0, bytes = 0;
   for (auto _ : state) {
     // The last iteration's output goes first, outside the timing: deleting a 90-MB file drops
@@ -44,11 +50,12 @@ void BM_DryRun200kMoves(benchmark::State& state) {
     state.PauseTiming();
     std::filesystem::remove(out);
     state.ResumeTiming();
-    mmprint::gcode::Reader reader(mmprint::gcode::open_source(part_file()), part_file(), config);
-    mmprint::host::TrajectoryCsv csv(out);
-    const auto r = mmprint::host::plan_to_csv(reader, csv, config);
+    mmprint::gcode::Reader reader(mmprint::open_source(part_file()), part_file(), config);
+    mmprint::runtime::TrajectoryCsv csv(out);
+    mmprint::runtime::GcodePlan plan(reader, config);
+    const auto r = mmprint::runtime::dry_run(plan, csv, config);
     csv.commit();
-    lines += r.lines;
+    lines += reader.lines();
     rows += r.rows;
     bytes += csv.bytes();
   }

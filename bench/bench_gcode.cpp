@@ -1,5 +1,8 @@
 // G-code front end throughput: bytes -> lines -> words -> Moves and Actions.
 #include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <filesystem>
 
 #include <cstdio>
 #include <string>
@@ -32,7 +35,7 @@ void BM_ReaderFromMemory(benchmark::State& state) {
   const mmprint::Config config = mmprint::default_config();
   std::uint64_t items = 0;
   for (auto _ : state) {
-    mmprint::gcode::Reader reader(mmprint::gcode::memory_source(text), "bench", config);
+    mmprint::gcode::Reader reader(mmprint::memory_source(text), "bench", config);
     while (const mmprint::gcode::Item* it = reader.next()) {
       benchmark::DoNotOptimize(it);
       ++items;
@@ -50,7 +53,10 @@ BENCHMARK(BM_ReaderFromMemory)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 // The same through a file: adds the read(2) calls (the file is in the page cache).
 void BM_ReaderFromFile(benchmark::State& state) {
   const std::string& text = job();
-  const std::string path = "/tmp/mmprint_bench_gcode.gcode";
+  const std::string path =
+      (std::filesystem::temp_directory_path() /
+       ("mmprint_bench_gcode_" + std::to_string(::getpid()) + ".gcode"))
+          .string();
   {
     std::FILE* f = std::fopen(path.c_str(), "wb");
     std::fwrite(text.data(), 1, text.size(), f);
@@ -58,7 +64,7 @@ void BM_ReaderFromFile(benchmark::State& state) {
   }
   const mmprint::Config config = mmprint::default_config();
   for (auto _ : state) {
-    mmprint::gcode::Reader reader(mmprint::gcode::open_source(path), path, config);
+    mmprint::gcode::Reader reader(mmprint::open_source(path), path, config);
     while (const mmprint::gcode::Item* it = reader.next()) benchmark::DoNotOptimize(it);
   }
   std::remove(path.c_str());

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "mmprint/core/config.hpp"
-#include "mmprint/sim/camera_renderer.hpp"
-#include "mmprint/sim/chessboard_views.hpp"
+#include "mmprint/sim_camera/camera_renderer.hpp"
+#include "mmprint/sim_camera/chessboard_views.hpp"
 #include "mmprint/vision/calibration.hpp"
 #include "mmprint/vision/stereo_pose.hpp"
 

@@ -16,7 +16,7 @@
 
 #include "mmprint/core/config.hpp"
 #include "mmprint/core/error.hpp"
-#include "mmprint/sim/chessboard_views.hpp"
+#include "mmprint/sim_camera/chessboard_views.hpp"
 
 int main(int argc, char** argv) {
   using namespace mmprint;

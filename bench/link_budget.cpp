@@ -8,7 +8,8 @@
 // With --firmware, the bridge is the firmware's own image in the emulated AVR (its I2C bus at
 // 100 kHz to the emulated MD25s): the round trip then includes the bus, and the firmware's
 // load and turnaround are printed too.
-// Target: ≤ 50 % of the line used each way at both rates. Exit 1 when it is missed.
+// Targets: ≤ 50 % of the line used each way at both rates, and the figures README.md quotes
+// (bench/figures.hpp). Exit 1 when one is missed.
 //
 // The simulated bridge runs its loop every millisecond, as the firmware does, and is given no
 // extra latency (sim.link.latency = 0): the round trip is the link's own.
@@ -24,11 +25,13 @@
 #include <thread>
 #include <vector>
 
+#include "figures.hpp"
+#include "mmprint/avr/firmware_bridge.hpp"
 #include "mmprint/core/config.hpp"
 #include "mmprint/core/error.hpp"
 #include "mmprint/drivers/bridge_link.hpp"
 #include "mmprint/drivers/serial_link.hpp"
-#include "mmprint/host/link.hpp"
+#include "mmprint/runtime/sim_bridge.hpp"
 #include "mmprint/sim/pty.hpp"
 #include "mmprint/sim/simulated_bridge.hpp"
 
@@ -43,7 +46,8 @@ struct Figures {
   double out_use = 0, in_use = 0;              // [1] of 11 520 bytes/s
   std::vector<double> rtt;                     // [ms]
   std::uint64_t resent = 0, missing = 0;
-  std::string bridge;  // the simulated bridge's own account
+  std::string bridge;                      // the simulated bridge's own account
+  double avr_load = 0, turnaround_ms = 0;  // the firmware's, in the emulated AVR (p50)
 };
 
 double percentile(std::vector<double> v, double p) {
@@ -57,7 +61,7 @@ Figures run(double rate, double seconds, const std::string& firmware) {
   Config config = default_config();
   config.sim.link.latency = 0;
   sim::Pty pty("");
-  const std::unique_ptr<sim::SimulatedBridge> made = host::make_sim_bridge(config, firmware);
+  const std::unique_ptr<sim::SimulatedBridge> made = runtime::make_sim_bridge(config, firmware);
   sim::SimulatedBridge& bridge = *made;
   std::atomic<bool> stop{false};
   // The bridge: its millisecond loop, in real time, on its own thread.
@@ -76,7 +80,11 @@ Figures run(double rate, double seconds, const std::string& firmware) {
   {
     drivers::BridgeLink link;
     drivers::SerialLink serial({pty.slave_name()}, link);
-    host::connect_or_throw(link, pty.slave_name());
+    for (const auto until = clock_type::now() + std::chrono::seconds(3); !link.connected();) {
+      if (clock_type::now() > until)
+        throw DeviceError(pty.slave_name(), runtime::no_bridge_message(link.health(), 3));
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
     link.configure({});
     link.write(drivers::MotorCommand{});
     if (!link.drain(1.0)) throw DeviceError(pty.slave_name(), "the bridge took no command");
@@ -122,6 +130,10 @@ Figures run(double rate, double seconds, const std::string& firmware) {
   stop = true;
   device.join();
   f.bridge = bridge.summary();
+  if (const auto* avr = dynamic_cast<const avr::FirmwareBridge*>(&bridge)) {
+    f.avr_load = avr->figures().load();
+    f.turnaround_ms = avr->figures().turnaround(0.5) * 1e-3;
+  }
   return f;
 }
 
@@ -146,7 +158,7 @@ int main(int argc, char** argv) {
         seconds, firmware.empty() ? "its logic in process" : firmware + " in an emulated AVR");
     fmt::print("{:>6} {:>16} {:>16} {:>9} {:>9} {:>28} {:>7}\n", "rate", "host→bridge",
                "bridge→host", "use out", "use in", "round trip p50/p95/p99/max", "late");
-    bool ok = true;
+    bench::Figures table;
     for (const Figures& f : all) {
       fmt::print(
           "{:>4.0f}Hz {:>9.1f} B/cyc {:>9.1f} B/cyc {:>8.1f}% {:>8.1f}% {:>8.2f} {:>5.2f} "
@@ -154,13 +166,23 @@ int main(int argc, char** argv) {
           f.rate, f.out_per_cycle, f.in_per_cycle, 100 * f.out_use, 100 * f.in_use,
           percentile(f.rtt, 0.5), percentile(f.rtt, 0.95), percentile(f.rtt, 0.99),
           percentile(f.rtt, 1.0), f.missing);
-      ok = ok && f.out_use <= 0.5 && f.in_use <= 0.5;
+      // The design's target, and the figures README.md and docs/performance.md quote.
+      table.at_most(fmt::format("{:.0f} Hz: the line's use, host to bridge", f.rate),
+                    100 * f.out_use, 50, "%");
+      table.at_most(fmt::format("{:.0f} Hz: the line's use, bridge to host", f.rate),
+                    100 * f.in_use, 50, "%");
     }
-    if (!firmware.empty())
+    table.near("100 Hz: the line's use, host to bridge (as quoted)", 100 * all[0].out_use, 13.2,
+               "%");
+    table.near("100 Hz: the line's use, bridge to host (as quoted)", 100 * all[0].in_use, 19.3,
+               "%");
+    if (!firmware.empty()) {
       for (const Figures& f : all) fmt::print("{:>4.0f}Hz: {}\n", f.rate, f.bridge);
-    fmt::print("target (≤ 50 % of the line each way at 100 and 200 Hz): {}\n",
-               ok ? "met" : "MISSED");
-    return ok ? 0 : 1;
+      table.near("100 Hz: the AVR's load", 100 * all[0].avr_load, 55, "%");
+      table.near("100 Hz: a command in to its answer out, in the AVR, p50", all[0].turnaround_ms,
+                 4.4, "ms");
+    }
+    return table.report() ? 0 : 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "link_budget: {}\n", e.what());
     return 2;

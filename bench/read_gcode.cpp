@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   }
   const auto start = std::chrono::steady_clock::now();
   try {
-    mmprint::gcode::Reader reader(mmprint::gcode::open_source(argv[1]), argv[1],
+    mmprint::gcode::Reader reader(mmprint::open_source(argv[1]), argv[1],
                                   mmprint::default_config());
     std::uint64_t moves = 0, items = 0;
     while (const mmprint::gcode::Item* it = reader.next()) {

@@ -4,30 +4,35 @@
 // targets, three independent Kalman filters) on the same frames.
 //
 //   build/bench/vision_figures [PART.gcode] [--config F] [--slip S] [--pictures DIR]
-// (default: examples/parts/rail600.gcode, examples/robots/rail.yaml, slip 0.03). Targets: with
-// vision, the platform's estimate within 2 mm RMS of the truth and the nozzle within 0.5 mm RMS
-// while extruding (true nozzle against the G-code's path, as mmcheck truth measures it); without,
-// several times worse. Exit 1 when a target is missed.
+// (default: examples/parts/rail600.gcode, examples/robots/rail.yaml, slip 0.03). The figures
+// README.md and docs/vision.md quote — the platform's estimate against the truth, the true
+// nozzle against the G-code's path while extruding (as mmcheck truth measures it), with and
+// without the cameras — each within 25 % of its quote (bench/figures.hpp). Exit 1 when one is
+// missed.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
+#include <numbers>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "figures.hpp"
 #include "mmprint/core/config.hpp"
+#include "mmprint/core/csv_columns.hpp"
 #include "mmprint/gcode/reader.hpp"
-#include "mmprint/host/print.hpp"
-#include "mmprint/sim/camera_renderer.hpp"
+#include "mmprint/runtime/print.hpp"
 #include "mmprint/sim/robot.hpp"
-#include "mmprint/sim/sim_frames.hpp"
+#include "mmprint/sim_camera/camera_renderer.hpp"
+#include "mmprint/sim_camera/sim_frames.hpp"
 #include "mmprint/vision/thesis_stereo.hpp"
 
 #ifndef MMPRINT_SOURCE_DIR
@@ -43,7 +48,7 @@ struct Rms {
   std::uint64_t n = 0;
   void add(const Eigen::Vector3d& est, const Eigen::Vector3d& truth) {
     s2 += (est.head<2>() - truth.head<2>()).squaredNorm();
-    const double h = std::remainder(est.z() - truth.z(), 2 * 3.141592653589793);
+    const double h = std::remainder(est.z() - truth.z(), 2 * std::numbers::pi);
     h2 += h * h;
     ++n;
   }
@@ -73,7 +78,7 @@ bool central_pair(const vision::PairReport& rep, const vision::StereoLocaliser& 
 // The G-code's extruding segments (world), for the nozzle's distance to the path.
 std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> extruding_path(const std::string& part,
                                                                         const Config& config) {
-  gcode::Reader reader(gcode::open_source(part), part, config);
+  gcode::Reader reader(open_source(part), part, config);
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> out;
   while (const gcode::Item* item = reader.next())
     if (item->type == gcode::Item::Type::move && item->move.kind == MoveKind::extrude &&
@@ -135,29 +140,14 @@ class PathFollower {
   bool has_prev_ = false;
 };
 
-// The numeric columns of a CSV the print wrote (t first), by name.
+// The numeric columns of a CSV the print wrote, by name (the project's CSV reader).
 std::vector<std::vector<double>> read_columns(const std::string& path,
-                                              const std::vector<std::string>& names) {
-  std::FILE* f = std::fopen(path.c_str(), "r");
-  if (!f) throw std::runtime_error("cannot read " + path);
+                                              const std::vector<std::string_view>& names) {
+  CsvColumns csv(path, names, "a log of mmprint print");
   std::vector<std::vector<double>> out(names.size());
-  char line[4096];
-  std::vector<int> index;
-  bool header = true;
-  while (std::fgets(line, sizeof line, f)) {
-    std::vector<std::string> cells;
-    for (char* tok = std::strtok(line, ",\n"); tok; tok = std::strtok(nullptr, ",\n"))
-      cells.emplace_back(tok);
-    if (header) {
-      for (const std::string& n : names)
-        index.push_back(static_cast<int>(std::find(cells.begin(), cells.end(), n) - cells.begin()));
-      header = false;
-      continue;
-    }
-    for (std::size_t k = 0; k < names.size(); ++k)
-      out[k].push_back(std::stod(cells.at(static_cast<std::size_t>(index[k]))));
-  }
-  std::fclose(f);
+  std::vector<double> row(names.size());
+  while (csv.next(row))
+    for (std::size_t k = 0; k < names.size(); ++k) out[k].push_back(row[k]);
   return out;
 }
 
@@ -238,14 +228,15 @@ int main(int argc, char** argv) {
     struct Run {
       const char* name;
       bool vision;
-      host::PrintReport r;
+      runtime::PrintReport r;
       double travel = 0, path_rms = 0, path_p95 = 0, path_max = 0;  // [m]
     } runs[2] = {{"cameras + wheels (mmprint)", true, {}}, {"wheels alone", false, {}}};
     const auto path = extruding_path(part, config);
-    const std::string logs =
-        pictures.empty()
-            ? (std::filesystem::temp_directory_path() / "mmprint_vision_figures").string()
-            : pictures;
+    const std::string logs = pictures.empty()
+                                 ? (std::filesystem::temp_directory_path() /
+                                    ("mmprint_vision_figures_" + std::to_string(::getpid())))
+                                       .string()
+                                 : pictures;
     std::filesystem::create_directories(logs);
     Rms thesis_raw, thesis_kf, ours_single;
     double nees = 0;
@@ -260,15 +251,15 @@ int main(int argc, char** argv) {
         Eigen::Vector3d(std::pow(0.03 * dt, 2), std::pow(0.03 * dt, 2), std::pow(0.02 * dt, 2)),
         Eigen::Vector3d(4e-6, 4e-6, 2.5e-5));
     for (Run& run : runs) {
-      gcode::Reader reader(gcode::open_source(part), part, config);
-      host::PrintRun pr;
-      pr.fast = true;
+      gcode::Reader reader(open_source(part), part, config);
+      runtime::PrintOptions pr;
       pr.log = logs + fmt::format("/{}_log.csv", run.vision ? "vision" : "odometry");
       pr.truth_log = logs + fmt::format("/{}_truth.csv", run.vision ? "vision" : "odometry");
       if (run.vision) {
-        pr.vision = [&](const sim::Robot* truth) -> std::unique_ptr<PoseSource> {
+        pr.cameras = [&](const runtime::Machine& m) -> std::unique_ptr<PoseSource> {
           // As print --sim --fast: the images only where the search reads.
-          auto source = sim::make_sim_cameras(config, *truth, true);
+          auto source = sim::make_sim_cameras(
+              config, [&m] { return Eigen::Vector3d(m.truth()->q.head<3>()); }, true);
           const vision::StereoLocaliser* loc = &source->localiser();
           source->observe([&, loc](const vision::FramePair& f, const vision::PairReport& rep,
                                    const std::optional<vision::PoseFix>& fix) {
@@ -293,7 +284,8 @@ int main(int argc, char** argv) {
           return source;
         };
       }
-      run.r = host::print_on_sim(reader, config, pr);
+      runtime::GcodePlan plan(reader, config);
+      run.r = runtime::simulate(plan, config, pr);
       // The true nozzle against the G-code's path while extruding (mmcheck truth's measure),
       // and how far the platform really drove.
       const auto truth = read_columns(pr.truth_log, {"t", "x_q", "y_q", "x", "y", "z", "e"});
@@ -347,15 +339,20 @@ int main(int argc, char** argv) {
       draw_errors(pictures);
       fmt::print("pictures: {}/camera_frame.png, {}/pose_error.png\n", pictures, pictures);
     }
-    const host::PrintReport& v = runs[0].r;
-    const host::PrintReport& o = runs[1].r;
-    const bool ok = runs[0].travel >= 1.0 && v.pose_rms <= 2e-3 && runs[0].path_rms <= 0.5e-3 &&
-                    o.pose_rms >= 3 * v.pose_rms && runs[1].path_rms >= 3 * runs[0].path_rms;
-    fmt::print(
-        "targets (≥ 1 m of travel; with vision the platform ≤ 2 mm and the nozzle on the path ≤ "
-        "0.5 mm RMS; without, both ≥ 3× worse): {}\n",
-        ok ? "met" : "NOT met");
-    return ok ? 0 : 1;
+    const runtime::PrintReport& v = runs[0].r;
+    const runtime::PrintReport& o = runs[1].r;
+    bench::Figures table;
+    table.at_least("rail600: the platform's travel", runs[0].travel, 1.0, "m");
+    table.near("rail600, cameras: the platform's estimate against the truth, RMS", v.pose_rms * 1e3,
+               0.33, "mm");
+    table.near("rail600, cameras: the true nozzle on the path, RMS", runs[0].path_rms * 1e3, 0.35,
+               "mm");
+    table.near("rail600, wheels alone: the platform's estimate, RMS", o.pose_rms * 1e3, 11.5, "mm");
+    table.near("rail600, wheels alone: the true nozzle on the path, RMS", runs[1].path_rms * 1e3,
+               12.3, "mm");
+    table.near("the thesis' scheme on the same frames: position RMS", thesis_kf.pos() * 1e3, 1.67,
+               "mm");
+    return table.report() ? 0 : 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "vision_figures: {}\n", e.what());
     return 2;

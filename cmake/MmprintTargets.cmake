@@ -14,3 +14,12 @@ function(mmprint_library name)
   target_link_libraries(mmprint_${name} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
   mmprint_warnings(mmprint_${name})
 endfunction()
+
+# mmprint_config_section(LIB): LIB's config/ folder — its sections of the configuration, in
+# headers with no code to link — as mmprint::LIB_config, which core builds its Config from.
+function(mmprint_config_section lib)
+  add_library(mmprint_${lib}_config INTERFACE)
+  add_library(mmprint::${lib}_config ALIAS mmprint_${lib}_config)
+  target_include_directories(mmprint_${lib}_config INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(mmprint_${lib}_config INTERFACE Eigen3::Eigen)
+endfunction()

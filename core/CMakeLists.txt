@@ -1,6 +1,13 @@
+find_package(Threads REQUIRED)  # AtomicFile's flusher
 mmprint_library(core
+  src/atomic_file.cpp
   src/config.cpp
+  src/csv_columns.cpp
   src/error.cpp
+  src/text.cpp
   src/job.cpp
-  PUBLIC Eigen3::Eigen
-  PRIVATE fmt::fmt yaml-cpp)
+  src/line_reader.cpp
+  src/progress.cpp
+  PUBLIC Eigen3::Eigen mmprint::kinematics_config mmprint::drivers_config mmprint::control_config
+         mmprint::sim_config mmprint::vision_config mmprint::gcode_config mmprint::planner_config
+  PRIVATE fmt::fmt yaml-cpp Threads::Threads)

@@ -1,7 +1,7 @@
 #!/bin/bash
 # firmware/build.sh OUT_DIR [AVR_GXX]: builds the bridge firmware for the Arduino Uno
 # (ATmega328P) and Mega (ATmega2560) with Debian's gcc-avr — firmware/src and the protocol's
-# own sources (drivers/protocol), every warning an error — and checks that it fits: flash
+# own sources (protocol), every warning an error — and checks that it fits: flash
 # below the board's minus its bootloader (Optiboot 512 B, the Mega's 8 KB), static RAM leaving
 # at least 512 B for the stack. Prints flash and RAM use.
 set -euo pipefail
@@ -20,8 +20,8 @@ for spec in atmega328p:32256:2048 atmega2560:253952:8192; do
   elf=$out/bridge_$mcu.elf
   "$gxx" -std=c++14 -Os -mmcu="$mcu" -DF_CPU=16000000UL -fno-exceptions -fno-rtti \
     -fno-threadsafe-statics -ffunction-sections -fdata-sections -Wl,--gc-sections \
-    -Wall -Wextra -Werror -I"$root/drivers/protocol/include" \
-    "$here/src/main.cpp" "$root"/drivers/protocol/src/*.cpp -o "$elf"
+    -Wall -Wextra -Werror -I"$root/protocol/include" \
+    "$here/src/main.cpp" "$root"/protocol/src/*.cpp -o "$elf"
   avr-objcopy -O ihex -R .eeprom "$elf" "$out/bridge_$mcu.hex"
   read -r text data bss _ < <(avr-size "$elf" | tail -1)
   flash=$((text + data)) static_ram=$((data + bss))

@@ -10,12 +10,12 @@ add_executable(fuzz_joint_plan fuzz_joint_plan.cpp)
 target_link_libraries(fuzz_joint_plan PRIVATE mmprint::host mmprint::planner mmprint::core)
 target_link_options(fuzz_joint_plan PRIVATE -fsanitize=fuzzer)
 
-# `mmprint plot` on arbitrary CSV (host/plot_command).
+# `mmprint plot` on arbitrary CSV (plot/).
 add_executable(fuzz_plot fuzz_plot.cpp)
-target_link_libraries(fuzz_plot PRIVATE mmprint::host mmprint::core)
+target_link_libraries(fuzz_plot PRIVATE mmprint::plot mmprint::core)
 target_link_options(fuzz_plot PRIVATE -fsanitize=fuzzer)
 
-# The wire protocol's frame and message decoders (drivers/protocol).
+# The wire protocol's frame and message decoders (protocol).
 add_executable(fuzz_frame fuzz_frame.cpp)
 target_link_libraries(fuzz_frame PRIVATE mmprint::protocol)
 target_link_options(fuzz_frame PRIVATE -fsanitize=fuzzer)

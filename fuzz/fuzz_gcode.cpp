@@ -24,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::size_t diagnostics = 0;
     options.on_diagnostic = [&](const mmprint::gcode::Diagnostic&) { ++diagnostics; };
     try {
-      mmprint::gcode::Reader reader(mmprint::gcode::memory_source(bytes), "fuzz.gcode", config,
+      mmprint::gcode::Reader reader(mmprint::memory_source(bytes), "fuzz.gcode", config,
                                     options);
       double e = 0;
       while (const mmprint::gcode::Item* item = reader.next()) {

@@ -7,13 +7,13 @@
 #include <string>
 
 #include "mmprint/core/error.hpp"
-#include "mmprint/host/joint_plan.hpp"
+#include "mmprint/runtime/joint_plan.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const mmprint::Config config = mmprint::default_config();
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    mmprint::planner::JointTrajectory t = mmprint::host::parse_joint_plan(text, "fuzz.yaml", config);
+    mmprint::planner::JointTrajectory t = mmprint::runtime::parse_joint_plan(text, "fuzz.yaml", config);
     mmprint::planner::JointSample s;
     const mmprint::JointLimits& L = config.limits;
     for (int i = 0; i < 2000 && t.next(s); ++i) {  // the first 20 s

@@ -10,8 +10,7 @@
 #include <filesystem>
 #include <string>
 
-#include "mmprint/host/commands.hpp"
-#include "mmprint/host/plot.hpp"
+#include "mmprint/plot/plot.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string dir = [] {
@@ -26,13 +25,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::fwrite(data, 1, size, f);
   std::fclose(f);
   std::filesystem::remove(svg);
-  mmprint::host::PlotOptions o;
+  mmprint::plot::Options o;
   o.csv = csv;
   o.output = svg;
   o.width = 640;
   o.height = 480;
-  const int code = mmprint::host::run_plot(o);
-  if (code != mmprint::host::kExitOk && std::filesystem::exists(svg)) std::abort();
-  if (code == mmprint::host::kExitOk && !std::filesystem::exists(svg)) std::abort();
+  const int code = mmprint::plot::run_plot(o);
+  if (code != mmprint::kExitOk && std::filesystem::exists(svg)) std::abort();
+  if (code == mmprint::kExitOk && !std::filesystem::exists(svg)) std::abort();
   return 0;
 }

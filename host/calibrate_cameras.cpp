@@ -1,5 +1,6 @@
 // mmprint calibrate-cameras: the stereo pair's calibration from chessboard views, into a
 // configuration file. Part of mmprint-vision only (OpenCV's calib3d, imgcodecs, videoio).
+#include <numbers>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -18,10 +19,10 @@
 #include "mmprint/camera/video_frames.hpp"
 #include "mmprint/core/config.hpp"
 #include "mmprint/core/error.hpp"
-#include "mmprint/host/atomic_file.hpp"
+#include "mmprint/core/atomic_file.hpp"
 #include "mmprint/host/commands.hpp"
-#include "mmprint/host/progress.hpp"
-#include "mmprint/host/vision_hook.hpp"
+#include "mmprint/core/progress.hpp"
+#include "src/console.hpp"
 #include "mmprint/vision/calibration.hpp"
 #include "mmprint/vision/stereo_rig.hpp"
 
@@ -81,7 +82,7 @@ std::vector<View> views_from_files(const CalibrateCamerasOptions& o, const visio
                                      size.height));
     }
     const auto l = vision::find_chessboard(img[0], b), r = vision::find_chessboard(img[1], b);
-    progress.update_with(i + 1, fmt::format("view {} of {}", i + 1, o.left.size()));
+    progress.update_now(i + 1, fmt::format("view {} of {}", i + 1, o.left.size()));
     if (!l || !r) {
       progress.clear();
       fmt::print(stderr, "{}: the board ({} x {} inner corners) is not seen whole{}; view skipped\n",
@@ -160,7 +161,7 @@ std::vector<View> views_live(const CalibrateCamerasOptions& o, const Config& con
       }
       last = std::move(v);
     }
-    progress.update_with(views.size(),
+    progress.update_now(views.size(),
                          fmt::format("{} of {} views; {}", views.size(), o.views, state));
   }
   return views;
@@ -270,7 +271,7 @@ int run_calibrate_cameras(const CalibrateCamerasOptions& o) {
       "reprojection {:.3f} px RMS\n"
       "  right camera on the platform: position [{:.4f}, {:.4f}, {:.4f}] m, direction [{:.4f}, "
       "{:.4f}] rad, roll {:.4f} rad (from the left camera's, as configured)\n",
-      (centre_r - centre_l).norm() * 1e3, turn * 180 / M_PI, cal.rms, centre_r.x(), centre_r.y(),
+      (centre_r - centre_l).norm() * 1e3, turn * 180 / std::numbers::pi, cal.rms, centre_r.x(), centre_r.y(),
       centre_r.z(), config.vision.right.direction[0], config.vision.right.direction[1],
       config.vision.right.roll);
   // Views that fit worse than the rest: a board that moved, a pair not taken at once.

@@ -8,10 +8,8 @@
 #include <cstdio>
 #include <exception>
 
-#include "mmprint/host/commands.hpp"
-#include "mmprint/host/link.hpp"
 #include "mmprint/host/plot.hpp"
-#include "mmprint/host/print.hpp"
+#include "src/console.hpp"
 
 #ifndef MMPRINT_VERSION
 #define MMPRINT_VERSION "0.0.0"
@@ -39,7 +37,7 @@ void add_quiet(CLI::App* cmd, bool& quiet) {
 }
 }  // namespace
 
-int run_command_line(int argc, char** argv, CalibrateCommand calibrate) {
+int run_command_line(int argc, char** argv, const CameraCommands& with) {
   remember_command_line(argc, argv);
   CLI::App app{
       "mmprint — host program of a mobile 3D printer: a differential-drive platform "
@@ -257,7 +255,7 @@ int run_command_line(int argc, char** argv, CalibrateCommand calibrate) {
   add_quiet(cal_cmd, cal.quiet);
   cal_cmd->footer(kExitCodes);
 
-  PlotOptions plot;
+  plot::Options plot;
   CLI::App* plot_cmd = app.add_subcommand(
       "plot",
       "Draw a trajectory CSV (from dry-run): the nozzle and platform paths seen from above, "
@@ -284,8 +282,9 @@ int run_command_line(int argc, char** argv, CalibrateCommand calibrate) {
           [&plot](const std::string& s) {
             if (!parse_plot_size(s, plot.width, plot.height))
               throw CLI::ValidationError(
-                  "--size", fmt::format("'{}': expected WxH in pixels, from {}x{} to {}x{}", s,
-                                        kPlotMinWidth, kPlotMinHeight, kPlotMaxSize, kPlotMaxSize));
+                  "--size",
+                  fmt::format("'{}': expected WxH in pixels, from {}x{} to {}x{}", s,
+                              plot::kMinWidth, plot::kMinHeight, plot::kMaxSize, plot::kMaxSize));
           },
           "Image size in pixels (default 1600x1200)")
       ->type_name("WxH");
@@ -302,14 +301,14 @@ int run_command_line(int argc, char** argv, CalibrateCommand calibrate) {
   try {
     if (check_cmd->parsed()) return run_check(check);
     if (dry_cmd->parsed()) return run_dry_run(dry);
-    if (print_cmd->parsed()) return run_print(print);
+    if (print_cmd->parsed()) return run_print(print, with.cameras);
     if (show_cmd->parsed()) return run_config_show(show_file);
     if (config_check_cmd->parsed()) return run_config_check(check_file);
     if (plot_cmd->parsed()) return launch_plot(plot);
-    if (sim_cmd->parsed()) return run_sim(sim);
+    if (sim_cmd->parsed()) return run_sim(sim, with.cameras);
     if (replay_cmd->parsed()) return run_replay(replay);
     if (cal_cmd->parsed())  // mmprint-vision has the cameras: mmprint hands itself over
-      return calibrate != nullptr ? calibrate(cal) : run_with_cameras();
+      return with.calibrate != nullptr ? with.calibrate(cal) : run_with_cameras();
   } catch (const std::exception& e) {
     fmt::print(stderr, "mmprint: internal error: {}\n", e.what());
     return kExitInternal;

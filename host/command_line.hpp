@@ -1,15 +1,19 @@
 // mmprint's command line, shared by the two executables (host/main.cpp, host/vision_main.cpp).
 #pragma once
 
-#include "mmprint/host/vision_hook.hpp"
+#include "mmprint/host/commands.hpp"
+#include "mmprint/runtime/cameras.hpp"
 
 namespace mmprint::host {
 
-// `mmprint calibrate-cameras`: mmprint-vision's own; null in mmprint, which hands the command
-// over to mmprint-vision.
-using CalibrateCommand = int (*)(const CalibrateCamerasOptions&);
+// What the executable has of the cameras: none in mmprint (it hands the commands that use
+// them over to mmprint-vision), all of them and calibrate-cameras in mmprint-vision.
+struct CameraCommands {
+  runtime::Cameras cameras;
+  int (*calibrate)(const CalibrateCamerasOptions&) = nullptr;
+};
 
 // Parses the command line and runs the command; returns the exit status.
-int run_command_line(int argc, char** argv, CalibrateCommand calibrate);
+int run_command_line(int argc, char** argv, const CameraCommands& cameras);
 
 }  // namespace mmprint::host

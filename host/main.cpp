@@ -3,4 +3,4 @@
 // themselves over to mmprint-vision (host/vision_main.cpp).
 #include "command_line.hpp"
 
-int main(int argc, char** argv) { return mmprint::host::run_command_line(argc, argv, nullptr); }
+int main(int argc, char** argv) { return mmprint::host::run_command_line(argc, argv, {}); }

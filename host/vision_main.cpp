@@ -1,18 +1,18 @@
 // mmprint-vision: mmprint with the cameras (OpenCV's imgproc, calib3d and videoio: vision/,
-// drivers/camera, drivers/sim_camera). `mmprint print` hands itself over to it when a print
+// drivers/camera, sim/camera). `mmprint print` hands itself over to it when a print
 // uses them, and `mmprint calibrate-cameras` always, so that no other command loads OpenCV.
 #include <opencv2/core/utility.hpp>
 #include <opencv2/core/utils/logger.hpp>
 
 #include "command_line.hpp"
 #include "mmprint/camera/video_frames.hpp"
-#include "mmprint/sim/camera_stream.hpp"
-#include "mmprint/sim/sim_frames.hpp"
+#include "mmprint/sim_camera/camera_stream.hpp"
+#include "mmprint/sim_camera/sim_frames.hpp"
 
 namespace {
 
-// The simulator's MJPEG streams behind the host's hook.
-class ServedStreams : public mmprint::host::CameraStreams {
+// The simulator's MJPEG streams, as the runtime takes them.
+class ServedStreams : public mmprint::runtime::CameraStreams {
  public:
   explicit ServedStreams(const mmprint::Config& c)
       : s_(c, static_cast<std::uint16_t>(c.sim.camera.stream_port)) {}
@@ -35,16 +35,19 @@ int main(int argc, char** argv) {
   // OpenCV's own warnings (GStreamer's, a backend's that could not open a source) would come
   // before mmprint's message naming the camera's key: mmprint says what failed.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-  install_simulated_cameras(
-      [](const mmprint::Config& c, const mmprint::sim::Robot& truth, bool fast) {
-        return std::unique_ptr<mmprint::PoseSource>(mmprint::sim::make_sim_cameras(c, truth, fast));
-      });
-  install_served_cameras([](const mmprint::Config& c) {
-    return std::unique_ptr<CameraStreams>(std::make_unique<ServedStreams>(c));
-  });
-  install_captured_cameras([](const mmprint::Config& c) {
-    return std::unique_ptr<mmprint::PoseSource>(std::make_unique<mmprint::vision::CameraPoseSource>(
-        c.vision, std::make_unique<mmprint::camera::VideoFrames>(c.vision)));
-  });
-  return run_command_line(argc, argv, &run_calibrate_cameras);
+  CameraCommands with;
+  with.cameras.simulated = [](const mmprint::Config& c, mmprint::runtime::TruePose truth,
+                              bool fast) -> std::unique_ptr<mmprint::PoseSource> {
+    return mmprint::sim::make_sim_cameras(c, std::move(truth), fast);
+  };
+  with.cameras.served =
+      [](const mmprint::Config& c) -> std::unique_ptr<mmprint::runtime::CameraStreams> {
+    return std::make_unique<ServedStreams>(c);
+  };
+  with.cameras.captured = [](const mmprint::Config& c) -> std::unique_ptr<mmprint::PoseSource> {
+    return std::make_unique<mmprint::vision::CameraPoseSource>(
+        c.vision, std::make_unique<mmprint::camera::VideoFrames>(c.vision));
+  };
+  with.calibrate = &run_calibrate_cameras;
+  return run_command_line(argc, argv, with);
 }

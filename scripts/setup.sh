@@ -10,12 +10,14 @@ cd "$(dirname "$0")/.."
 
 packages=(
   cmake ninja-build g++ pkg-config   # toolchain
-  libeigen3-dev libfmt-dev libyaml-cpp-dev libcli11-dev libboost-dev  # libraries (DESIGN.md; Boost for Asio)
-  libopencv-dev libpng-dev           # drawing (OpenCV core, imgproc) and PNG for `mmprint plot`
+  libeigen3-dev libfmt-dev libyaml-cpp-dev libcli11-dev libboost-dev  # libraries (Boost for Asio)
+  libopencv-dev                      # the cameras (vision/, mmprint-vision); test_plot reads PNGs with it
+  libcairo2-dev fonts-dejavu-core    # `mmprint plot`'s figures (PNG and SVG) and their font
   libgtest-dev libbenchmark-dev      # tests and benchmarks
   liborocos-kdl-dev                  # the peer of bench/bench_kinematics
   clang-14 libfuzzer-14-dev libclang-rt-14-dev  # fuzzing (libFuzzer) and sanitizers
-  python3 python3-yaml               # the contract checker of ../shared/checks
+  llvm-14                            # llvm-symbolizer: the sanitizers' reports with names
+  python3 python3-yaml               # the independent contract checker the tests run (MMCHECK)
   gcc-avr avr-libc binutils-avr      # the bridge firmware, and the protocol codec it shares
   libsimavr-dev libelf-dev           # the firmware's image in an emulated AVR (sim --firmware)
 )

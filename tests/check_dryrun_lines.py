@@ -4,8 +4,8 @@
   check_dryrun_lines.py PART.gcode TRAJ.csv [--config EFFECTIVE.yaml] [--path-mm 0.05]
                         [--e-mm 0.01] [--no-e]
 
-The reference vertices come from ../shared/checks/ref_path.py (written apart from mmprint),
-placed in the world as DESIGN.md says. Each row names the G-code line it executes, so every
+The reference vertices come from the independent checker's ref_path.py (written apart from mmprint),
+placed in the world by part.origin and part.yaw. Each row names the G-code line it executes, so every
 planned nozzle position (x_d, y_d, z_d) must lie on the path of *that* line: within --path-mm of
 the segments from the vertex before the line to the line's last vertex (standing still at the
 last vertex for a line that moves nothing). This also holds where a path turns back on itself

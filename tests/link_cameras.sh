@@ -2,7 +2,7 @@
 # link_cameras.sh MMPRINT MMCHECK PART.gcode CONFIG.yaml WORKDIR: the simulated cameras as a
 # real robot's are seen — `mmprint sim` serves both as MJPEG over HTTP on 127.0.0.1, and
 # `mmprint print --port` reads them through cv::VideoCapture (the capture code of USB cameras),
-# fuses their poses with the wheels' odometry and prints the part; judged by ../shared's
+# fuses their poses with the wheels' odometry and prints the part; judged by the independent checker's
 # `mmcheck.py truth` from the simulator's truth. Exit 77 = skipped (no checker or PyYAML).
 set -euo pipefail
 mmprint=$1 checker=$2 part=$3 config=$4 work=$5
@@ -72,4 +72,5 @@ PY
 "$py" "$checker" truth "$part" "$work/truth.csv" --config "$work/config.yaml" > "$work/check.out" ||
   fail "print --port with the streamed cameras, judged from sim --truth-log: $(grep -E 'FAIL|RESULT' "$work/check.out")"
 echo "print --port with the sim's cameras: $(grep -E '^FIGURE' "$work/check.out")"
+quoted "print --port with the sim's cameras" "$work/check.out" "${QUOTED_MM:-}" || fail "the figure moved"
 rm -rf "$work"

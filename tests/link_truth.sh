@@ -1,12 +1,13 @@
 #!/bin/bash
 # link_truth.sh MMPRINT MMCHECK FIRMWARE_ELF PART.gcode CONFIG.yaml WORKDIR: a part printed
-# over the link, judged by ../shared's `mmcheck.py truth` from the simulator's own truth — the
+# over the link, judged by the independent checker's `mmcheck.py truth` from the simulator's own truth — the
 # true nozzle and the print head's true steps (e) against the G-code:
 #   1. `mmprint sim --pty-link --truth-log` and `mmprint print --port` (two processes, real time);
 #   2. `mmprint print --sim --fast --firmware ELF` (the firmware's image steps the extruder);
 #   3. `mmprint replay` of the part's dry-run: its e column drives the extruder (the last
 #      position only: open loop, the nozzle is not judged).
-# Exit 77 = skipped (no checker or PyYAML).
+# With $QUOTED_PORT_MM and $QUOTED_FIRMWARE_MM, the first two runs' RMS within 25 % of what
+# README.md quotes. Exit 77 = skipped (no checker or PyYAML).
 set -euo pipefail
 mmprint=$1 checker=$2 elf=$3 part=$4 config=$5 work=$6
 . "$(dirname "$0")/mmcheck_env.sh"
@@ -20,12 +21,14 @@ stop_sim
 "$py" "$checker" truth "$part" "$work/port.truth.csv" --config "$work/config.yaml" > "$work/port.check.out" ||
   fail "print --port, judged from sim --truth-log: $(grep -E 'FAIL|RESULT' "$work/port.check.out")"
 echo "sim --truth-log of print --port: $(grep -E '^FIGURE' "$work/port.check.out")"
+quoted "print --port" "$work/port.check.out" "${QUOTED_PORT_MM:-}" || fail "print --port's figure moved"
 
 "$mmprint" print -q "$part" --sim --fast --firmware "$elf" --config "$config" --truth-log "$work/fw.truth.csv" > "$work/fw.out" 2>&1 ||
   fail "print --sim --firmware exited with $?"
 "$py" "$checker" truth "$part" "$work/fw.truth.csv" --config "$work/config.yaml" > "$work/fw.check.out" ||
   fail "print --sim --firmware: $(grep -E 'FAIL|RESULT' "$work/fw.check.out")"
 echo "print --sim --firmware: $(grep -E '^FIGURE' "$work/fw.check.out")"
+quoted "print --sim --firmware" "$work/fw.check.out" "${QUOTED_FIRMWARE_MM:-}" || fail "print --sim --firmware's figure moved"
 # 3. replay: a dry-run's bytes and its e, open loop — the extruder follows the CSV's e.
 "$mmprint" dry-run -q "$part" --config "$config" -o "$work/traj.csv" > /dev/null
 start_sim replay --config "$config"

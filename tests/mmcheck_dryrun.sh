@@ -1,6 +1,6 @@
 #!/bin/sh
 # mmcheck_dryrun.sh MMPRINT MMCHECK LINES_CHECKER PART.gcode OUT.csv [follower|lines-only]
-# Runs `mmprint dry-run` and checks its CSV: with ../shared's mmcheck.py dryrun (unless
+# Runs `mmprint dry-run` and checks its CSV: with the independent checker (MMCHECK) dryrun (unless
 # lines-only: its nearest-point follower cannot decide paths that turn back on themselves,
 # such as PrusaSlicer's wipes or a nozzle lowered where it was lifted), and with
 # check_dryrun_lines.py, which matches every row against its own G-code line. Exit 77 = skipped.

@@ -4,3 +4,15 @@ if [ ! -f "$checker" ]; then echo "skipped: no checker at $checker"; exit 77; fi
 py=/usr/bin/python3
 [ -x "$py" ] || py=python3
 if ! "$py" -c 'import yaml' 2>/dev/null; then echo "skipped: PyYAML missing"; exit 77; fi
+# quoted NAME CHECKER_OUTPUT QUOTED_MM: the checker's RMS (its FIGURE line) within 25 % of the
+# figure the docs quote for it (nothing to compare when QUOTED_MM is empty).
+quoted() {
+  [ -n "$3" ] || return 0
+  local rms
+  rms=$(grep -Eo 'FIGURE rms_mm=[0-9.]+' "$2" | grep -Eo '[0-9.]+$')
+  "$py" -c "import sys; r, q = float('$rms'), float('$3'); sys.exit(0 if abs(r - q) <= 0.25 * q else 1)" || {
+    echo "FAIL: $1: the nozzle's RMS is $rms mm, the docs quote $3 mm (more than 25 % apart): quote it anew, or find out why it moved" >&2
+    return 1
+  }
+  echo "$1: $rms mm RMS, the docs quote $3 mm"
+}

@@ -1,5 +1,6 @@
 // G2/G3 against the geometry of the circle: every vertex on it, every chord within the
 // sagitta tolerance, no more chords than needed, the end point exact, filament exact.
+#include <numbers>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +13,7 @@ using mmprint::testing::run;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 std::vector<Move> arc_moves(const std::string& text, const Config& c = mmprint::testing::machine_frame_config()) {
   std::vector<Move> out;

@@ -8,7 +8,7 @@
 #include <random>
 
 #include "mmprint/control/arm_control.hpp"
-#include "mmprint/control/motor_model.hpp"
+#include "mmprint/control/arm_loads.hpp"
 #include "mmprint/kinematics/newton_euler.hpp"
 
 using namespace mmprint;
@@ -117,13 +117,13 @@ TEST(ArmNmpc, TracksAndItsUncertaintyEstimateRemovesAConstantDisturbance) {
     return std::make_pair(worst, (s.q - q1).cwiseAbs().maxCoeff());
   };
   const auto [track, end] = run(5.0, Eigen::Vector3d::Zero());
-  EXPECT_LT(track, 1e-4);
-  EXPECT_LT(end, 1e-6);
+  EXPECT_LT(track, 4.7e-5);  // measured 37.5 µm (or µrad) at worst
+  EXPECT_LT(end, 1e-12);     // exact to the rounding (1e-17)
   const auto [track_d, end_d] = run(0.0, push);  // no estimate: a steady error
-  EXPECT_GT(end_d, 1e-3);
+  EXPECT_GT(end_d, 8.9e-3);  // measured 11.1 mm
   const auto [track_e, end_e] = run(5.0, push);  // with it: gone
-  EXPECT_LT(end_e, 1e-5);
-  EXPECT_LT(track_e, track_d);
+  EXPECT_LT(end_e, 1e-12);   // exact to the rounding (2e-16)
+  EXPECT_LT(track_e, track_d);  // measured 8.3 against 13.8 mm
 }
 
 // Holding against a constant drift (a joint that creeps under load): the proportional part
@@ -141,5 +141,5 @@ TEST(ArmPi, IntegralRemovesAStandingError) {
   };
   const Eigen::Vector3d p_only = hold(0.0), pi = hold(2.0);
   for (int j = 0; j < 3; ++j) EXPECT_NEAR(p_only[j], drift[j] / 5.0, 1e-9);  // kp·e = drift
-  EXPECT_LT(pi.cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_LT(pi.cwiseAbs().maxCoeff(), 1.2e-9);  // measured 0.97 nm (or nrad): decaying
 }

@@ -2,6 +2,7 @@
 // (sim::ChessboardViews) give the cameras back — intrinsics, distortion, the right camera's
 // place — through the library and through `mmprint calibrate-cameras`, from image files and
 // live from recordings; the configuration file keeps its other keys.
+#include <numbers>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -17,9 +18,9 @@
 #include <random>
 
 #include "mmprint/core/error.hpp"
-#include "mmprint/sim/camera_renderer.hpp"
-#include "mmprint/sim/chessboard_views.hpp"
-#include "mmprint/sim/sim_frames.hpp"
+#include "mmprint/sim_camera/camera_renderer.hpp"
+#include "mmprint/sim_camera/chessboard_views.hpp"
+#include "mmprint/sim_camera/sim_frames.hpp"
 #include "mmprint/vision/stereo_pose.hpp"
 #include "mmprint/vision/calibration.hpp"
 #include "mmprint/vision/stereo_rig.hpp"
@@ -171,9 +172,9 @@ TEST(Calibration, CameraAxesAndTheirAnglesRoundTrip) {
     EXPECT_NEAR(a.determinant(), 1.0, 1e-12);
     const Eigen::Vector3d back = vision::axes_angles(a);
     EXPECT_LT((vision::camera_axes(back(0), back(1), back(2)) - a).norm(), 1e-9);
-    EXPECT_NEAR(std::remainder(back(0) - yaw, 2 * M_PI), 0, 1e-9);
+    EXPECT_NEAR(std::remainder(back(0) - yaw, 2 * std::numbers::pi), 0, 1e-9);
     EXPECT_NEAR(back(1), pitch, 1e-9);
-    EXPECT_NEAR(std::remainder(back(2) - roll, 2 * M_PI), 0, 1e-9);
+    EXPECT_NEAR(std::remainder(back(2) - roll, 2 * std::numbers::pi), 0, 1e-9);
   }
   // Roll turns the image about the optical axis: the axis stays, x turns towards y.
   const Eigen::Matrix3d level = vision::camera_axes(0.3, 0.2), turned = vision::camera_axes(0.3, 0.2, 0.1);
@@ -189,8 +190,8 @@ TEST(Calibration, FindsTheBoardsCornersToAFewHundredthsOfAPixel) {
   find_all(c, board, 8, 11, &worst, &rms);
   RecordProperty("corner_rms_px", std::to_string(rms));
   std::printf("corners: %.4f px RMS, %.4f px at worst\n", rms, worst);
-  EXPECT_LT(rms, 0.035);
-  EXPECT_LT(worst, 0.12);
+  EXPECT_LT(rms, 0.025);   // measured 0.0199 px
+  EXPECT_LT(worst, 0.08);  // measured 0.0641 px
   // A picture without the board: nothing.
   cv::Mat blank(480, 640, CV_8UC1, cv::Scalar(128));
   EXPECT_FALSE(vision::find_chessboard(blank, board));
@@ -202,9 +203,9 @@ TEST(Calibration, RecoversTheCamerasAndTheRightCamerasPlace) {
   const Rendered r = find_all(truth, board, 15, 5);
   const vision::StereoCalibration cal = vision::calibrate_stereo(r.left, r.right, board, {640, 480});
   EXPECT_EQ(cal.views, 15);
-  EXPECT_LT(cal.left.rms, 0.04);
-  EXPECT_LT(cal.right.rms, 0.04);
-  EXPECT_LT(cal.rms, 0.04);
+  EXPECT_LT(cal.left.rms, 0.028);   // measured 0.0222 px
+  EXPECT_LT(cal.right.rms, 0.024);  // measured 0.0188 px
+  EXPECT_LT(cal.rms, 0.027);        // measured 0.0212 px
   EXPECT_EQ(cal.left.view_rms.size(), 15u);
   // The calibration into a configuration whose right camera is wrong: it comes out right.
   Config c = default_config();
@@ -212,7 +213,8 @@ TEST(Calibration, RecoversTheCamerasAndTheRightCamerasPlace) {
   c.vision.right.direction[0] = 0;
   vision::apply_calibration(cal, c.vision);
   expect_recovered(c.vision, truth.vision, 1.5);
-  expect_localises(truth, c.vision, 0.8e-3, 0.8e-3);
+  // Measured 0.421 mm, 0.493 mrad (gcc's build), 0.356 mm, 0.407 mrad (clang's).
+  expect_localises(truth, c.vision, 0.53e-3, 0.62e-3);
   EXPECT_NO_THROW(validate(c));
   // Too few views.
   try {
@@ -283,7 +285,8 @@ TEST(Calibration, TheCommandCalibratesFromImagesIntoTheConfigurationFile) {
       << r.err;
   const Config got = load_config(cfg);
   expect_recovered(got.vision, truth.vision, 1.5);
-  expect_localises(truth, got.vision, 0.8e-3, 0.8e-3);
+  // Measured 0.222 mm, 0.306 mrad (gcc's build), 0.287 mm, 0.429 mrad (clang's, the sanitizers').
+  expect_localises(truth, got.vision, 0.36e-3, 0.54e-3);
   EXPECT_DOUBLE_EQ(got.part.origin[1], -0.275);  // the file's own key, kept
   EXPECT_TRUE(fs::exists(pictures / "view_14.png"));
   EXPECT_EQ(cv::imread((pictures / "view_01.png").string()).cols, 1280);
@@ -355,7 +358,9 @@ TEST(Calibration, TheCommandTakesItsViewsLiveFromTheCameras) {
   const Config got = load_config(out);
   // Through JPEG, seven views: a little looser than from the PNGs.
   expect_recovered(got.vision, truth.vision, 3.0);
-  expect_localises(truth, got.vision, 1e-3, 1e-3);
+  // Measured 0.196 … 0.453 mm, 0.250 … 0.384 mrad (live: the views the capture happens to take,
+  // across runs and builds).
+  expect_localises(truth, got.vision, 0.57e-3, 0.48e-3);
   EXPECT_EQ(got.vision.left.source, left_source);  // the file's own keys, kept
   // More views than the recording has (one pose): the command gives up, naming the cameras.
   ASSERT_NO_FATAL_FAILURE(record("one_pose", 1, one_pose_cfg, unused));
@@ -391,12 +396,13 @@ TEST(Calibration, FindsTheSimulatorsTrueCamerasWhereTheyAreNotTheConfiguredOnes)
   truth_config.vision = truth;
   const auto [off, off_heading] = localise(truth_config, calibrated.vision);
   EXPECT_NEAR(off, 0.0025, 0.8e-3);
-  EXPECT_LT(off_heading, 0.8e-3);
+  EXPECT_LT(off_heading, 0.32e-3);  // measured 0.251 mrad
   // With the left camera measured where it truly is, the pose is right.
   Config measured = c;
   for (int i = 0; i < 3; ++i) measured.vision.left.position[i] = truth.left.position[i];
   vision::apply_calibration(cal, measured.vision);
-  expect_localises(truth_config, measured.vision, 0.8e-3, 0.8e-3);
+  // Measured 0.173 mm, 0.244 mrad (gcc's build), 0.257 mm, 0.203 mrad (clang's).
+  expect_localises(truth_config, measured.vision, 0.32e-3, 0.31e-3);
   // Another resolution than the calibration's: refused where the frames would reach the host.
   Config other = default_config();
   other.sim.camera.resolution[0] = 800;

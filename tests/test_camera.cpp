@@ -19,9 +19,9 @@
 
 #include "mmprint/camera/video_frames.hpp"
 #include "mmprint/core/error.hpp"
-#include "mmprint/sim/camera_renderer.hpp"
-#include "mmprint/sim/camera_stream.hpp"
-#include "mmprint/sim/mjpeg_server.hpp"
+#include "mmprint/sim_camera/camera_renderer.hpp"
+#include "mmprint/sim_camera/camera_stream.hpp"
+#include "mmprint/sim_camera/mjpeg_server.hpp"
 #include "mmprint/vision/stereo_pose.hpp"
 
 using namespace mmprint;

@@ -212,6 +212,21 @@ TEST(Cli, DryRunAtAnotherRate) {
   EXPECT_FALSE(fs::exists(temp("r0.csv")));
 }
 
+// One plan for every command: print refuses what dry-run refuses, at the same line — after
+// the moves before it ran, every motor stopped.
+TEST(Cli, PrintRefusesAMoveOutOfReachAsDryRunDoes) {
+  const fs::path bad = temp("high.gcode"), truth = temp("high_truth.csv");
+  std::ofstream(bad) << "G1 Z1 F600\nG1 X5 E1\nG1 Z160\nG1 X0\n";  // above the 150 mm stroke
+  const Result r = sh("print -q --sim --fast --no-vision " + bad.string() + " --truth-log " +
+                      truth.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(bad.string() + ":3:1: error: the nozzle cannot reach z = 160.000 mm"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("all motors stopped"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(truth));  // the logs of what did run are written
+}
+
 TEST(Cli, DryRunOfBadGcodeLeavesNothing) {
   const fs::path bad = temp("bad.gcode"), csv = temp("bad.csv");
   std::ofstream(bad) << "G1 X1 F600\nG1 X2 Y3 E0.1\nG1 X1..2\n";
@@ -315,7 +330,7 @@ TEST(Cli, PrintOnTheSimulatorSeesWithItsCameras) {
 }
 
 TEST(Cli, MmprintItselfLoadsNoImageLibrary) {
-  // DESIGN.md: OpenCV is for the commands that draw (mmprint-plot) or see (mmprint-vision);
+  // OpenCV is for the commands that draw (mmprint-plot) or see (mmprint-vision);
   // every other command would load its twenty-odd libraries at start-up. (Issue 6's replay
   // had pulled it in through the plot's CSV reader.)
   const std::string cmd = "ldd " + std::string(MMPRINT_BINARY);
@@ -327,6 +342,7 @@ TEST(Cli, MmprintItselfLoadsNoImageLibrary) {
   ASSERT_EQ(::pclose(p), 0) << out;
   EXPECT_NE(out.find("libc.so"), std::string::npos) << out;  // ldd did list the libraries
   EXPECT_EQ(out.find("libopencv"), std::string::npos) << out;
+  EXPECT_EQ(out.find("libcairo"), std::string::npos) << out;  // the plots are mmprint-plot's
   const std::string vision = fs::path(MMPRINT_BINARY).parent_path() / "mmprint-vision";
   EXPECT_TRUE(fs::exists(vision)) << "print --sim hands over to " << vision;
 }

@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <set>
+
 #include "mmprint/core/config.hpp"
 #include "mmprint/core/error.hpp"
 
@@ -191,4 +195,75 @@ TEST(Config, CamerasAndTargetMapAreChecked) {
   EXPECT_NE(error_of("vision:\n  cameras:\n    left: {resolution: [640.5, 480]}\n")
                 .find("expected an integer"),
             std::string::npos);
+}
+
+// `config show` writes each key once, in one mapping per section, and what it writes reads back
+// as exactly the configuration it showed — for every key of every section, changed from its
+// default one at a time (a value with all of a double's digits, another integer, a text that
+// needs quoting, another target map).
+TEST(Config, ShowReadsBackExactlyForEveryKey) {
+  const std::vector<ConfigEntry>& entries = config_entries();
+  ASSERT_GT(entries.size(), 150u);
+  std::set<std::string> keys;
+  for (const ConfigEntry& e : entries) EXPECT_TRUE(keys.insert(e.key).second) << e.key;
+  int changed = 0;
+  for (const ConfigEntry& e : entries) {
+    bool shown = false;
+    for (const double direction : {1.0, -1.0}) {
+      Config c = default_config();
+      if (e.number) {
+        double* v = e.number(c);
+        for (int i = 0; i < e.count; ++i) {
+          const double step = e.whole ? 1.0 : (e.max - e.min) * 7.391e-7 + std::abs(v[i]) * 3.1e-9;
+          v[i] = std::clamp(v[i] + direction * step, e.min, e.max);
+        }
+      } else if (e.integer) {
+        *e.integer(c) = static_cast<int>(std::clamp(*e.integer(c) + direction, e.min, e.max));
+      } else if (e.text) {
+        *e.text(c) = "http://127.0.0.1:8090/a \"b\" c\\d ü";
+      } else {
+        auto& rows = *e.rows(c);
+        rows.resize(rows.size() / 2);
+        for (auto& r : rows) r[0] += direction * 0.123456789012345;
+      }
+      try {
+        validate(c);
+      } catch (const ConfigError&) {
+        continue;  // this change breaks a cross-key rule: the other direction
+      }
+      const std::string shown_text = to_yaml(c);
+      const Config back = parse_config(shown_text, "shown.yaml");  // refuses a key given twice
+      Config a = c, b = back;
+      if (e.number) {
+        for (int i = 0; i < e.count; ++i) EXPECT_EQ(e.number(a)[i], e.number(b)[i]) << e.key;
+      } else if (e.integer) {
+        EXPECT_EQ(*e.integer(a), *e.integer(b)) << e.key;
+      } else if (e.text) {
+        EXPECT_EQ(*e.text(a), *e.text(b)) << e.key;
+      } else {
+        EXPECT_EQ(*e.rows(a), *e.rows(b)) << e.key;
+      }
+      EXPECT_EQ(to_yaml(back), shown_text) << e.key;  // every other key came back too
+      shown = true;
+      ++changed;
+      break;
+    }
+    EXPECT_TRUE(shown) << e.key << ": no change of it passes validation";
+  }
+  EXPECT_EQ(changed, static_cast<int>(entries.size()));
+}
+
+// A key given twice — a whole section, or a key within one — is an error that names both
+// lines, never a silent choice of one of the two.
+TEST(Config, AKeyGivenTwiceNamesBothLines) {
+  const std::string sections =
+      error_of("control:\n  rate_hz: 100.0\nsim:\n  seed: 2\ncontrol:\n  ik:\n    leash: 0.1\n");
+  EXPECT_NE(
+      sections.find("robot.yaml:5:1: error: control: is given twice, at line 1 and at line 5"),
+      std::string::npos)
+      << sections;
+  const std::string leaf = error_of("sim:\n  seed: 2\n  ideal: 1\n  seed: 3\n");
+  EXPECT_NE(leaf.find("robot.yaml:4:3: error: sim.seed: is given twice, at line 2 and at line 4"),
+            std::string::npos)
+      << leaf;
 }

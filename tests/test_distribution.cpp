@@ -3,6 +3,7 @@
 // zig-zag infill, each with cubic time laws. At every sample: the nozzle within 0.05 mm of its
 // plan, every joint inside its stroke, velocity and acceleration limits, the platform never
 // sideways (eq. 6), and no wheel-speed spike at the corners.
+#include <numbers>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,7 +16,7 @@ using namespace mmprint::kinematics;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 struct Sample {
   Eigen::Vector3d p, v;  // [m], [m/s]
@@ -144,9 +145,10 @@ Figures run(const std::vector<Sample>& path, const char* name) {
   return f;
 }
 
-void expect_good(const Figures& f) {
+// `max_error` [m]: the nozzle's largest error this path may leave.
+void expect_good(const Figures& f, double max_error) {
   const Config c = default_config();
-  EXPECT_LE(f.max_error, 0.05e-3);
+  EXPECT_LE(f.max_error, max_error);
   EXPECT_TRUE(f.limits_ok);
   EXPECT_EQ(f.failed, 0);
   EXPECT_LT(f.max_sideways, 1e-9);
@@ -162,19 +164,19 @@ const double kRate = default_config().control.rate_hz;
 TEST(Distribution, OneMetreSquare) {
   const auto path = polyline({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 0}}, 0.02, kRate);
   const Figures f = run(path, "1.0 m square");
-  expect_good(f);
+  expect_good(f, 0.24e-6);  // measured 0.19 µm
   EXPECT_GT(f.platform_travel, 2.0);  // the platform carried the arm around
 }
 
 TEST(Distribution, TwoMetreLine) {
   const Figures f = run(polyline({{0, 0, 0}, {2, 0, 0}}, 0.03, kRate), "2 m line");
-  expect_good(f);
+  expect_good(f, 0.15e-6);  // measured 0.12 µm
   EXPECT_GT(f.platform_travel, 1.8);
 }
 
 TEST(Distribution, HalfMetreCircle) {
   const Figures f = run(circle({0, 0, 0}, 0.25, 0.02, kRate), "0.5 m circle");
-  expect_good(f);
+  expect_good(f, 0.09e-6);  // measured 0.07 µm
 }
 
 TEST(Distribution, TwentyMillimetreZigZag) {
@@ -185,5 +187,5 @@ TEST(Distribution, TwentyMillimetreZigZag) {
     pts.push_back({k % 2 ? 0.0 : 0.02, y, 0});
   }
   const Figures f = run(polyline(pts, 0.02, kRate), "20 mm zig-zag infill");
-  expect_good(f);
+  expect_good(f, 6.1e-6);  // measured 4.88 µm: the IK's lag at the short legs' corners
 }

@@ -1,5 +1,6 @@
 // The inverse kinematics step: convergence (FK → IK → FK), hard limits under any demand,
 // named singular poses, and no heap allocation inside the cycle.
+#include <numbers>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -35,7 +36,7 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 Q start_pose(const IkOptions& o) {
   Q q = Q::Zero();

@@ -3,16 +3,16 @@
 #include <cmath>
 
 #include "mmprint/core/config.hpp"
-#include "mmprint/host/job_stats.hpp"
+#include "mmprint/runtime/job_stats.hpp"
 #include "testing.hpp"
 
 using namespace mmprint;
-using mmprint::host::TimeEstimate;
+using mmprint::runtime::TimeEstimate;
 
 namespace {
 using mmprint::testing::straight_move;
 MotionLimits roomy() {
-  MotionLimits l = Config::default_motion_limits();
+  MotionLimits l = planner::default_motion_limits();
   l.max_velocity_xy = 10;
   l.max_accel_xy = 100;
   return l;

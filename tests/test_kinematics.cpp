@@ -1,5 +1,6 @@
 // The robot model against independent references: the DH product of Table 1, central
 // differences of the forward kinematics, and the nonholonomic constraint (eq. 6).
+#include <numbers>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +13,7 @@ using namespace mmprint::kinematics;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 Q random_q(std::mt19937& rng) {
   std::uniform_real_distribution<double> pos(-2.0, 2.0), ang(-kPi, kPi), len(0.0, 0.4);

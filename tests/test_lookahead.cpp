@@ -17,7 +17,7 @@ using namespace mmprint::planner;
 namespace {
 
 MotionLimits limits() {
-  MotionLimits l = Config::default_motion_limits();
+  MotionLimits l = planner::default_motion_limits();
   l.max_velocity_xy = 0.2;
   l.max_accel_xy = 2.0;
   l.junction_deviation = 0.05e-3;

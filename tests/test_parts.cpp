@@ -3,7 +3,7 @@
 
 #include <filesystem>
 
-#include "mmprint/host/job_stats.hpp"
+#include "mmprint/runtime/job_stats.hpp"
 #include "testing.hpp"
 
 namespace fs = std::filesystem;
@@ -12,7 +12,7 @@ using namespace mmprint;
 namespace {
 
 struct Summary {
-  host::JobStats stats;
+  runtime::JobStats stats;
   gcode::SlicerInfo info;
   std::size_t warnings = 0;
 };
@@ -23,7 +23,7 @@ Summary read_part(const fs::path& path) {
   o.on_diagnostic = [&s](const gcode::Diagnostic& d) {
     s.warnings += d.severity == gcode::Diagnostic::Severity::warning;
   };
-  gcode::Reader reader(gcode::open_source(path.string()), path.string(), default_config(), o);
+  gcode::Reader reader(open_source(path.string()), path.string(), default_config(), o);
   while (const gcode::Item* it = reader.next()) {
     if (it->type == gcode::Item::Type::move) {
       s.stats.add(it->move);

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "mmprint/control/feedforward.hpp"
-#include "mmprint/host/joint_plan.hpp"
+#include "mmprint/runtime/joint_plan.hpp"
 #include "mmprint/planner/trajectory.hpp"
 #include "testing.hpp"
 
@@ -217,12 +217,10 @@ TEST(Feedforward, TracksASquareAndKeepsTheConstraints) {
     // eq. 6: never sideways; and q moved by η over the period.
     const double th = 0.5 * (q0[2] + q1[2]);
     EXPECT_LT(std::abs(-(q1[0] - q0[0]) * std::sin(th) + (q1[1] - q0[1]) * std::cos(th)), 1e-12);
-    EXPECT_NEAR((q1[3] - q0[3]) / T, st.eta[2], 1e-9);
-    // β sign of the wheels agrees with their speeds.
-    const double wl = st.eta[0] - st.eta[1] * c.platform.track_width / 2;
-    if (std::abs(wl) > 0.01) {
-      EXPECT_GT((st.beta[0] - 128) * wl, 0);
-    }
+    EXPECT_NEAR((q1[3] - q0[3]) / T, st.command.eta[2], 1e-9);
+    // The arm's loads for that motion: the square is flat, so the vertical screw carries the
+    // arm's weight alone (to the few µm/s of z' the IK's corrections leave).
+    EXPECT_NEAR(st.command.loads[1], (c.dynamics.z_mass + c.dynamics.r_mass) * 9.81, 0.05);
   }
   EXPECT_LT(worst, 0.01e-3);  // 10 µm
 }
@@ -230,7 +228,7 @@ TEST(Feedforward, TracksASquareAndKeepsTheConstraints) {
 TEST(JointTrajectory, TheThesisExperiment) {
   // examples/thesis-trajectory.yaml: section 3.2, every piece s(τ) = 3τ² − 2τ³.
   const Config c = default_config();
-  JointTrajectory t = mmprint::host::load_joint_plan(
+  JointTrajectory t = mmprint::runtime::load_joint_plan(
       std::string(MMPRINT_SOURCE_DIR) + "/examples/thesis-trajectory.yaml", c);
   EXPECT_NEAR(t.duration(), 65.0, 1e-12);
   EXPECT_TRUE(t.check(c.limits).empty());

@@ -160,3 +160,33 @@ TEST(OdometryEkf, CountsAddTheirResolutionToTheProcessNoise) {
     EXPECT_LT((f.covariance() - expected).norm(), 1e-18) << travel;
   }
 }
+
+// A platform standing still, and a camera whose pose sits 1 mm off the estimate with 0.1 mm of
+// claimed noise: the wheels add no variance, so without the drift term the covariance stays
+// where it was and the camera is refused for as long as the platform stands. With the default
+// drift (1e-8 m²/s, 0.1 mm a √s) the gate opens once (1 mm)²/(P + R) falls below 16.27, P =
+// 1e-8·(1 + t): at t = 100/16.27 − 2 = 4.15 s (the first pose after it, every 70 ms: 4.20 s),
+// and the estimate follows the camera.
+TEST(PoseFusion, AStandingPlatformHearsTheCamerasAgain) {
+  const Eigen::Matrix3d r = Eigen::Vector3d(1e-8, 1e-8, 1e-8).asDiagonal();
+  const Eigen::Vector3d camera(1e-3, 0, 0);
+  for (const bool drift : {false, true}) {
+    PoseFusion f(kTrack, kNoise, 0.0, 2.0,
+                 drift ? Eigen::Vector2d(1e-8, 1e-8) : Eigen::Vector2d::Zero());
+    f.reset(0, Eigen::Vector3d::Zero(), r);
+    double first = -1;
+    for (int i = 1; i <= 1000; ++i) {  // 10 s standing
+      f.predict(i * kDt, 0, 0);
+      if (i % 7 == 0 && f.correct(i * kDt, camera, r) == PoseFusion::Outcome::applied && first < 0)
+        first = i * kDt;
+    }
+    if (!drift) {
+      EXPECT_LT(first, 0) << "refused as long as the platform stands";
+      EXPECT_EQ(f.pose()[0], 0);
+    } else {
+      EXPECT_GT(first, 4.14);
+      EXPECT_LT(first, 4.22);
+      EXPECT_NEAR(f.pose()[0], camera[0], 0.1e-3);
+    }
+  }
+}

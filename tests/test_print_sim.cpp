@@ -1,14 +1,14 @@
 // The closed loop on the simulated robot: a square printed where the nozzle stands (the
 // platform does not move), on an ideal robot and with the default flaws; the true nozzle
 // against the plan while extruding, the truth log's columns, and determinism for a seed.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fmt/format.h>
 #include <sstream>
 
-#include "mmprint/host/joint_plan.hpp"
-#include "mmprint/host/print.hpp"
+#include "mmprint/runtime/joint_plan.hpp"
+#include "mmprint/runtime/print.hpp"
 #include "testing.hpp"
 
 using namespace mmprint;
@@ -28,17 +28,18 @@ std::string square() {
 Config here(const Config& base) {
   Config c = base;
   const double nozzle_y = -(c.geometry.dbase + c.platform.initial_arm[2]);
-  c.part.origin = {0.0, nozzle_y, c.platform.initial_arm[1] + c.geometry.hplat - c.geometry.ee - 0.3e-3};
+  c.part.origin = {0.0, nozzle_y,
+                   c.platform.initial_arm[1] + c.geometry.hplat - c.geometry.ee - 0.3e-3};
   return c;
 }
 
-host::PrintReport print(const Config& c, const std::string& truth = "") {
+runtime::PrintReport print(const Config& c, const std::string& truth = "") {
   const std::string text = square();
-  gcode::Reader reader(gcode::memory_source(text), "square.gcode", c);
-  host::PrintRun run;
-  run.fast = true;
+  gcode::Reader reader(memory_source(text), "square.gcode", c);
+  runtime::GcodePlan plan(reader, c);
+  runtime::PrintOptions run;
   run.truth_log = truth;
-  return host::print_on_sim(reader, c, run);
+  return runtime::simulate(plan, c, run);
 }
 
 }  // namespace
@@ -47,45 +48,68 @@ TEST(PrintSim, IdealRobotTracksThePlan) {
   Config c = here(default_config());
   c.sim.ideal = 1;
   c.drive.backlash[0] = c.drive.backlash[1] = c.drive.backlash[2] = 0;  // the host knows it
-  const host::PrintReport r = print(c);
-  EXPECT_GT(r.extruding_samples, 100u);
-  // What the loop itself leaves (measured 0.12 mm rms, 0.25 mm max): the link's latency, the
-  // MD25's speed ramp at the square's corners, the quantised bytes and encoders.
-  EXPECT_LT(r.rms, 0.2e-3);
-  EXPECT_LT(r.max, 0.5e-3);
+  const runtime::PrintReport r = print(c);
+  EXPECT_GT(r.samples, 100u);
+  // What the loop itself leaves (measured 0.105 mm rms, 0.265 mm max): the link's latency,
+  // the MD25's speed ramp at the square's corners, the quantised bytes and encoders.
+  EXPECT_LT(r.rms, 0.13e-3);
+  EXPECT_LT(r.max, 0.33e-3);
   EXPECT_FALSE(r.interrupted);
 }
 
 TEST(PrintSim, DefaultFlawsStayWithinAFewTenthsAndAreDeterministic) {
   const Config c = here(default_config());
-  const std::string path = (std::filesystem::temp_directory_path() / "mmprint_test_truth.csv").string();
-  const host::PrintReport a = print(c, path), b = print(c);
-  // Measured 0.14 mm rms, 0.51 mm max: backlash and friction on top of the loop's own.
-  EXPECT_LT(a.rms, 0.25e-3);
-  EXPECT_LT(a.max, 1.0e-3);
+  const std::string path = mmprint::testing::temp_path("truth.csv");
+  const runtime::PrintReport a = print(c, path), b = print(c);
+  // Measured 0.139 mm rms, 0.569 mm max: backlash and friction on top of the loop's own.
+  EXPECT_LT(a.rms, 0.17e-3);
+  EXPECT_LT(a.max, 0.7e-3);
   EXPECT_EQ(a.rms, b.rms);  // the same seed, the same run
   EXPECT_EQ(a.max, b.max);
-  // The truth log: the columns of DESIGN.md, a row per period.
+  // The truth log: the columns scripts rely on, a row per period.
   std::istringstream in(mmprint::testing::read_file(path));
   std::string header, row;
   std::getline(in, header);
   EXPECT_EQ(header, "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e");
   std::size_t rows = 0;
   while (std::getline(in, row)) ++rows;
-  EXPECT_GT(rows, a.extruding_samples);
+  EXPECT_GT(rows, a.samples);
   std::filesystem::remove(path);
 }
 
 // The thesis' 65-s joint-space experiment on the simulated robot: the robot starts where the
-// plan does, and the true nozzle stays near the plan's (measured 0.57 mm rms: the platform
-// rolls 10 cm and turns 10° on odometry alone).
+// plan does, and the true nozzle stays near the plan's (measured 0.474 mm rms, 2.41 mm max:
+// the platform rolls 10 cm and turns 10° on odometry alone).
 TEST(PrintSim, ThesisExperimentOnTheSimulator) {
   const Config c = default_config();
-  planner::JointTrajectory traj =
-      host::load_joint_plan(std::string(MMPRINT_SOURCE_DIR) + "/examples/thesis-trajectory.yaml", c);
-  host::PrintRun run;
-  const host::PrintReport r = host::print_joints_on_sim(traj, c, run);
-  EXPECT_EQ(r.extruding_samples, 6500u);  // every period of the 65 s
-  EXPECT_LT(r.rms, 1.0e-3);
-  EXPECT_LT(r.max, 4.0e-3);
+  planner::JointTrajectory traj = runtime::load_joint_plan(
+      std::string(MMPRINT_SOURCE_DIR) + "/examples/thesis-trajectory.yaml", c);
+  runtime::JointPlan plan(std::move(traj), c);
+  runtime::PrintOptions run;
+  run.every_period = true;
+  const runtime::PrintReport r = runtime::simulate(plan, c, run);
+  EXPECT_EQ(r.samples, 6500u);  // every period of the 65 s
+  EXPECT_LT(r.rms, 0.59e-3);
+  EXPECT_LT(r.max, 3.0e-3);
+}
+
+// The plant's truth is its own: a robot whose arm is 1 mm longer than its drawing (or whose
+// base sits 1 mm further out) prints 1 mm off, and the host — which knows only the drawing —
+// cannot see it. (Before the plant had its own kinematics, no error of the host's geometry
+// could show in any figure.)
+TEST(PrintSim, ATrueArmLongerThanDrawnPrintsThatMuchOff) {
+  const Config c = here(default_config());
+  const runtime::PrintReport drawn = print(c);
+  Config longer = c, wider = c;
+  longer.sim.geometry.reach = 1e-3;
+  wider.sim.geometry.dbase = 1e-3;
+  for (const Config* k : {&longer, &wider}) {
+    const runtime::PrintReport r = print(*k);
+    // Measured 0.139 mm on the drawing, 1.019 mm with either offset (√(0.139² + 1²) = 1.010:
+    // the offset adds to the loop's own error, across it), 0.88 mm more.
+    EXPECT_LT(drawn.rms, 0.17e-3);
+    EXPECT_GT(r.rms, 0.8e-3);
+    EXPECT_LT(r.rms, 1.25e-3);
+    EXPECT_GT(r.rms - drawn.rms, 0.7e-3);
+  }
 }

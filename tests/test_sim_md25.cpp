@@ -2,6 +2,7 @@
 // and stall points, the energy balance of the motor, the encoder's 360 counts per turn, the
 // MD25's byte modes, its acceleration ramp (steps every 25 ms), the 2-s timeout, the 32-bit
 // encoder registers and the speed regulation under load.
+#include <numbers>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,16 +15,19 @@ using namespace mmprint::sim;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 Emg30Params emg30() {
   const Config c = default_config();
   return Emg30Params::from(c.motor, c.sim.motor);
 }
 
+// The board's own speed step, as the simulated robot gives it.
+double true_step(const Config& c) { return c.md25.speed_per_step * (1 + c.sim.md25.speed_per_step_error); }
+
 Md25 board() {
   const Config c = default_config();
-  return Md25(emg30(), c.motor, c.sim.md25);
+  return Md25(emg30(), c.motor, c.sim.md25, true_step(c));
 }
 
 void run(Md25& m, double seconds, double load1 = 0, double load2 = 0) {
@@ -201,20 +205,24 @@ TEST(Md25, BatteryAndCurrentRegisters) {
   EXPECT_EQ(m.read(13), Md25::kRevision);
 }
 
-// Under load the regulator raises the duty until the byte's speed is reached; without it the
-// motor slows down with the load.
+// Under load the regulator raises the duty until the byte's speed is reached (its steps times
+// the board's speed per step); without it the byte is a duty, and the motor slows down with
+// the load.
 TEST(Md25, SpeedRegulationHoldsTheByteSpeedUnderLoad) {
   const Config c = default_config();
-  const double wanted = 64 / 128.0 * c.motor.no_load_speed;  // byte 192
-  Md25 reg = board(), open = board();
+  const double wanted = 64 * true_step(c);  // byte 192
+  Md25 reg = board(), open = board(), idle = board();
   open.write(16, 0x30);
-  for (Md25* m : {&reg, &open}) {
+  idle.write(16, 0x30);
+  for (Md25* m : {&reg, &open, &idle}) {
     m->write(16, 0x32);  // no timeout: nothing else talks to the board here
     m->write(14, 10);
     m->write(0, 192);
-    run(*m, 3.0, 0.1, 0);
+    run(*m, 3.0, m == &idle ? 0.0 : 0.1, 0);
   }
   EXPECT_NEAR(reg.motor(0).speed(), wanted, 0.03 * wanted);
-  EXPECT_LT(open.motor(0).speed(), 0.85 * wanted);
+  // 0.1 N·m is two thirds of the rated torque: measured 9.58 rad/s loaded, 11.47 unloaded.
+  EXPECT_LT(open.motor(0).speed(), 0.87 * idle.motor(0).speed());
   EXPECT_GT(reg.duty(0), open.duty(0));
+  EXPECT_NEAR(open.duty(0), 0.5, 1e-12);  // unregulated: the byte's duty, whatever the load
 }

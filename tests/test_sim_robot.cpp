@@ -4,9 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "mmprint/core/config.hpp"
+#include "mmprint/kinematics/robot_model.hpp"
 #include "mmprint/sim/robot.hpp"
+#include "mmprint/sim/true_geometry.hpp"
 
 using namespace mmprint;
 using namespace mmprint::sim;
@@ -124,11 +127,40 @@ TEST(SimRobot, DeterministicForASeed) {
   EXPECT_NE(a.wheel_slip(0), 0.0);
 }
 
-TEST(SimRobot, NozzleIsTheForwardKinematicsOfTheTrueQ) {
-  const Config c = default_config();
-  Robot r(c);
-  const Geometry& g = c.geometry;
-  const Eigen::Vector3d n = r.nozzle();
-  EXPECT_NEAR(n.x(), g.dbase * std::sin(-g.alpha) + c.platform.initial_arm[2] * std::sin(c.platform.initial_arm[0]), 1e-15);
-  EXPECT_NEAR(n.z(), c.platform.initial_arm[1] + g.hplat - g.ee, 1e-15);
+// The plant's kinematics are its own (frame by frame as the robot is built), not the host's
+// DH chain: on the drawing's geometry the two must agree for any q; each offset of
+// sim.geometry moves the true nozzle by what it says, and nothing else.
+TEST(SimRobot, TrueKinematicsAgreeWithTheDrawingAndFollowItsOffsets) {
+  Config c = default_config();
+  const kinematics::RobotModel host(c.geometry);
+  const TrueGeometry drawn = TrueGeometry::of(c);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int n = 0; n < 500; ++n) {
+    TrueQ q;
+    q << u(rng), u(rng), 3 * u(rng), 1.5 * u(rng), 0.07 + 0.07 * u(rng), 0.17 + 0.12 * u(rng);
+    EXPECT_LT((drawn.nozzle(q) - host.nozzle(q)).norm(), 1e-15) << "case " << n;
+  }
+  TrueQ q;
+  q << 0.3, -0.2, 0.7, 0.4, 0.05, 0.2;
+  const Eigen::Vector3d base = drawn.nozzle(q);
+  const double bearing = q[2] + q[3];  // the arm's direction: (sin, −cos) of it
+  c.sim.geometry.reach = 1e-3;         // the arm 1 mm longer than drawn
+  EXPECT_LT((TrueGeometry::of(c).nozzle(q) - base -
+             1e-3 * Eigen::Vector3d(std::sin(bearing), -std::cos(bearing), 0))
+                .norm(),
+            1e-15);
+  c.sim.geometry.reach = 0;
+  c.sim.geometry.ee = 1e-3;  // the nozzle 1 mm longer
+  EXPECT_LT((TrueGeometry::of(c).nozzle(q) - base - Eigen::Vector3d(0, 0, -1e-3)).norm(), 1e-15);
+  c.sim.geometry.ee = 0;
+  c.sim.geometry.dbase = 1e-3;  // the base 1 mm further from the wheel axis (α = 0: sideways)
+  EXPECT_LT((TrueGeometry::of(c).nozzle(q) - base -
+             1e-3 * Eigen::Vector3d(std::sin(q[2]), -std::cos(q[2]), 0))
+                .norm(),
+            1e-15);
+  // The robot reports the nozzle of its true geometry.
+  const Robot r(c);
+  EXPECT_LT((r.nozzle() - TrueGeometry::of(c).nozzle(r.q())).norm(), 1e-15);
+  EXPECT_GT((r.nozzle() - host.nozzle(r.q())).norm(), 0.99e-3);
 }

@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
-#include "mmprint/host/atomic_file.hpp"
-#include "mmprint/host/trajectory_csv.hpp"
+#include "mmprint/core/atomic_file.hpp"
+#include "mmprint/runtime/trajectory_csv.hpp"
 #include "testing.hpp"
 
-using mmprint::host::TrajectoryCsv;
-using mmprint::host::TrajectoryRow;
-using mmprint::host::write_fixed;
+using mmprint::runtime::TrajectoryCsv;
+using mmprint::runtime::TrajectoryRow;
+using mmprint::runtime::write_fixed;
 
 namespace {
 std::string fixed(double v, int d) {
@@ -83,7 +83,7 @@ TEST(TrajectoryCsv, FixedPointDigitsMatchPrintf) {
 
 TEST(TrajectoryCsv, RepeatedAndFlushedRowsReadBackExactly) {
   const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / "mmprint_test_trajectory.csv";
+      std::filesystem::path(mmprint::testing::temp_path("trajectory.csv"));
   std::vector<TrajectoryRow> rows;
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -136,14 +136,14 @@ TEST(TrajectoryCsv, RepeatedAndFlushedRowsReadBackExactly) {
 // no temporary file behind.
 TEST(AtomicFile, AppearsOnlyWhenCommittedAndReadsBackWhole) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "mmprint_test_atomic_file";
+  const fs::path dir = mmprint::testing::temp_path("atomic_file");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path target = dir / "out.csv";
   std::string chunk(1 << 20, '\0');
   std::uint64_t sum = 0;
   {
-    mmprint::host::AtomicFile out(target.string());
+    mmprint::AtomicFile out(target.string());
     for (int i = 0; i < 40; ++i) {  // 40 MiB: five of the flusher's chunks
       for (std::size_t k = 0; k < chunk.size(); ++k)
         chunk[k] = static_cast<char>('a' + (k * 7 + static_cast<std::size_t>(i)) % 26);
@@ -161,7 +161,7 @@ TEST(AtomicFile, AppearsOnlyWhenCommittedAndReadsBackWhole) {
   EXPECT_EQ(back_sum, sum);
   EXPECT_EQ(back.substr((std::size_t{39} << 20) + 1, 4), chunk.substr(1, 4));
   {
-    mmprint::host::AtomicFile abandoned((dir / "gone.csv").string());
+    mmprint::AtomicFile abandoned((dir / "gone.csv").string());
     for (int i = 0; i < 20; ++i) abandoned.write(chunk);  // the flusher running
   }
   std::size_t files = 0;

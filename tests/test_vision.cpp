@@ -2,6 +2,7 @@
 // and 20 against the rectified projection, the triangulation's covariance against finite
 // differences and a Monte Carlo, the sub-pixel centroid of a rendered disc, the pose from
 // rendered pairs against the true pose, outliers, and the thesis' eq. 19–26.
+#include <numbers>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -11,7 +12,7 @@
 #include <random>
 
 #include "mmprint/core/config.hpp"
-#include "mmprint/sim/camera_renderer.hpp"
+#include "mmprint/sim_camera/camera_renderer.hpp"
 #include "mmprint/vision/disc_detector.hpp"
 #include "mmprint/vision/stereo_pose.hpp"
 #include "mmprint/vision/thesis_stereo.hpp"
@@ -39,7 +40,7 @@ cv::Point2d raw_pixel(const vision::CameraModel& cam, const Eigen::Vector3d& p) 
 }  // namespace
 
 TEST(Vision, CameraAxesAreARotationLookingWhereTheyAreTold) {
-  for (double yaw : {0.0, 1.5707963267948966, -2.0})
+  for (double yaw : {0.0, std::numbers::pi / 2, -2.0})
     for (double pitch : {0.0, 0.3}) {
       const Eigen::Matrix3d r = vision::camera_axes(yaw, pitch);
       EXPECT_LT((r.transpose() * r - Eigen::Matrix3d::Identity()).norm(), 1e-12);
@@ -160,8 +161,8 @@ TEST(Vision, SubPixelCentroidOfARenderedDisc) {
     // draws about half a pixel wider.
     EXPECT_NEAR(d->radius, radius, 1.0);
   }
-  EXPECT_LT(std::sqrt(sum2 / kN), 0.03);
-  EXPECT_LT(worst, 0.08);
+  EXPECT_LT(std::sqrt(sum2 / kN), 0.026);  // measured 0.0212 px
+  EXPECT_LT(worst, 0.072);                 // measured 0.0577 px
   // Nothing there: no disc.
   const cv::Mat blank(240, 320, CV_8UC1, cv::Scalar(150));
   EXPECT_FALSE(vision::find_disc(blank, {100, 100}, 10, 10).has_value());
@@ -195,12 +196,12 @@ TEST(Vision, PoseFromRenderedPairsAgreesWithTheTruthAndItsCovariance) {
     ++n;
   }
   const double rms_xy = std::sqrt(e_xy2 / n), rms_th = std::sqrt(e_th2 / n);
-  EXPECT_LT(rms_xy, 1.0e-3) << "position RMS";
-  EXPECT_LT(rms_th, 2.0e-3) << "heading RMS";
-  // The covariance is honest: the mean normalised error is about its 3 degrees of freedom
-  // (the centroids' true noise is not exactly vision.pixel_noise: within a factor of 2).
-  EXPECT_GT(nees / n, 3.0 / 4) << "covariance too pessimistic";
-  EXPECT_LT(nees / n, 3.0 * 4) << "covariance too optimistic";
+  EXPECT_LT(rms_xy, 0.165e-3) << "position RMS";  // measured 0.132 mm
+  EXPECT_LT(rms_th, 0.28e-3) << "heading RMS";     // measured 0.222 mrad
+  // The covariance errs on the safe side: the mean normalised error, 3 if it were exact, is
+  // measured 1.18 (the centroids' true noise is below vision.pixel_noise's 0.025 px).
+  EXPECT_GT(nees / n, 0.9) << "covariance too pessimistic";
+  EXPECT_LT(nees / n, 1.5) << "covariance too optimistic";
 }
 
 TEST(Vision, AWrongSightingIsRejected) {

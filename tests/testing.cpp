@@ -54,7 +54,7 @@ Run run(std::string_view text, const Config& config, bool strict) {
   gcode::Options o;
   o.strict = strict;
   o.on_diagnostic = [&r](const gcode::Diagnostic& d) { r.diagnostics.push_back(d); };
-  gcode::Reader reader(gcode::memory_source(text), "test.gcode", config, o);
+  gcode::Reader reader(memory_source(text), "test.gcode", config, o);
   while (const gcode::Item* it = reader.next()) r.items.push_back(*it);
   return r;
 }
@@ -127,6 +127,12 @@ std::string trace(const std::vector<gcode::Item>& items) {
     }
   }
   return out;
+}
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("mmprint_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 std::string read_file(const std::string& path) {

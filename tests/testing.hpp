@@ -37,6 +37,10 @@ std::string trace(const std::vector<gcode::Item>& items);
 
 std::string read_file(const std::string& path);
 
+// A path in the temporary directory that is this process's own ("mmprint_PID_NAME"): suites
+// of two builds running at once never write each other's files.
+std::string temp_path(const std::string& name);
+
 // A command line run through the shell with `stdin_text` as its input: its exit status (-1
 // when it did not exit) and what it wrote to each stream.
 struct CommandResult {

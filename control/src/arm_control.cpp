@@ -1,6 +1,6 @@
 #include "mmprint/control/arm_control.hpp"
 
-#include "mmprint/control/motor_model.hpp"
+#include "mmprint/control/arm_loads.hpp"
 
 namespace mmprint::control {
 

@@ -2,53 +2,44 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+
+#include "mmprint/control/arm_loads.hpp"
 
 namespace mmprint::control {
 
 namespace {
-constexpr double kTwoPi = 6.283185307179586;
-std::int32_t counts_since(std::int32_t now, std::int32_t then) {
-  return static_cast<std::int32_t>(static_cast<std::uint32_t>(now) -
-                                   static_cast<std::uint32_t>(then));
-}
+constexpr double kTwoPi = 2 * std::numbers::pi;
 }  // namespace
 
 StateEstimator::StateEstimator(const Config& c)
     : ekf_(c.platform.track_width, c.control.odometry.wheel_noise,
-           kTwoPi * c.platform.wheel_radius / c.motor.encoder_counts) {
-  const double n = c.motor.encoder_counts;
-  per_count_[0] = per_count_[1] = kTwoPi * c.platform.wheel_radius / n;
-  per_count_[2] = kTwoPi / (n * c.drive.worm_ratio);
-  per_count_[3] = c.drive.lead_z / n;
-  per_count_[4] = c.drive.lead_r / n;
+           kTwoPi * c.platform.wheel_radius / c.motor.encoder_counts, 2.0,
+           Eigen::Vector2d(c.control.odometry.drift_noise[0], c.control.odometry.drift_noise[1])) {
   for (int j = 0; j < 3; ++j) backlash_[j] = c.drive.backlash[j];
 }
 
-void StateEstimator::reset(const kinematics::Q& q0, const drivers::Telemetry& t) {
+void StateEstimator::reset(const kinematics::Q& q0, const JointReading& r) {
   q0_ = q0;
-  start_ = last_ = t.encoders;
-  last_time_ = t.time;
-  ekf_.reset(t.time, q0.head<3>());
+  last_ = r;
+  ekf_.reset(r.time, q0.head<3>());
   arm_ = q0.tail<3>();
   arm_rates_.setZero();
 }
 
-void StateEstimator::update(const drivers::Telemetry& t) {
-  const double dt = t.time - last_time_;
+void StateEstimator::update(const JointReading& r) {
+  const double dt = r.time - last_.time;
   if (!(dt > 0)) return;
-  ekf_.predict(t.time, counts_since(t.encoders[0], last_[0]) * per_count_[0],
-               counts_since(t.encoders[1], last_[1]) * per_count_[1]);
+  ekf_.predict(r.time, r.wheel[0] - last_.wheel[0], r.wheel[1] - last_.wheel[1]);
   Eigen::Vector3d arm;
   for (int j = 0; j < 3; ++j) {
-    const double pushed =
-        q0_[3 + j] + counts_since(t.encoders[2 + j], start_[2 + j]) * per_count_[2 + j];
+    const double pushed = q0_[3 + j] + r.arm[j];
     arm[j] = std::clamp(arm_[j], pushed - backlash_[j], pushed);  // through the gap
   }
   const double a = dt / (filter_time_ + dt);
   arm_rates_ += a * ((arm - arm_) / dt - arm_rates_);
   arm_ = arm;
-  last_ = t.encoders;
-  last_time_ = t.time;
+  last_ = r;
 }
 
 PoseFusion::Outcome StateEstimator::vision(const TimedPose& m) {
@@ -65,7 +56,6 @@ Controller::Controller(const Config& c, bool thesis_method)
     : g_(c.geometry),
       limits_(c.limits),
       dynamics_(c.dynamics),
-      motors_(c),
       platform_(thesis_method ? PlatformTracking(PlatformTracking::Law::thesis, c.control.platform)
                               : PlatformTracking::from_config(c)),
       nmpc_(ArmNmpc::from_config(c)),
@@ -87,7 +77,7 @@ Eigen::Vector3d Controller::arm_for(const Eigen::Vector3d& n, const Eigen::Vecto
           std::clamp(std::hypot(dx, dy), limits_.r_q[0], limits_.r_q[1])};
 }
 
-drivers::MotorCommand Controller::step(const JointReference& ref, const StateEstimator& est) {
+JointCommand Controller::step(const JointReference& ref, const StateEstimator& est) {
   const kinematics::Q q = est.q();
   PlatformReference pr;
   pr.pose = ref.q.head<3>();
@@ -123,13 +113,11 @@ drivers::MotorCommand Controller::step(const JointReference& ref, const StateEst
     started_ = true;
   }
 
-  drivers::MotorCommand out;
-  clamped_ = 0;
+  JointCommand out;
   if (thesis_) {
-    // As published: the NMPC's torques through eq. 37 with the planned rates, then eq. 40.
-    const Eigen::Vector3d tau = nmpc_.torques(s, ar);
-    eta_ << pc.v, pc.omega, ar.qd;
-    out.beta = motors_.betas(eta_, tau, &clamped_);
+    // As published: the planned rates, and the NMPC's torques for eq. 37.
+    out.eta << pc.v, pc.omega, ar.qd;
+    out.loads = nmpc_.torques(s, ar);
     return out;
   }
   Eigen::Vector3d rates;
@@ -151,10 +139,10 @@ drivers::MotorCommand Controller::step(const JointReference& ref, const StateEst
     rates[j] = r;
   }
   if (clamped.any()) (law_ == 0 ? nmpc_.unwind(clamped) : pi_.unwind(clamped));
-  eta_ << std::clamp(pc.v, -limits_.velocity.v, limits_.velocity.v),
+  out.eta << std::clamp(pc.v, -limits_.velocity.v, limits_.velocity.v),
       std::clamp(pc.omega, -limits_.velocity.omega, limits_.velocity.omega), rates;
   // The loads at the commanded motion (gravity on the vertical screw, the arm's inertia).
-  out.beta = motors_.betas(eta_, arm_loads(dynamics_, s.q, rates, ar.qdd), &clamped_);
+  out.loads = arm_loads(dynamics_, s.q, rates, ar.qdd);
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "mmprint/control/feedforward.hpp"
 
+#include "mmprint/control/arm_loads.hpp"
+
 namespace mmprint::control {
 
 using namespace kinematics;
@@ -31,7 +33,7 @@ Feedforward::Feedforward(const Config& c, bool thesis_method)
       options_(options_for(c, thesis_method)),
       ik_(model_, options_),
       guide_(model_, options_, GuideOptions::from_config(c)),
-      motors_(c),
+      dynamics_(c.dynamics),
       period_(1.0 / c.control.rate_hz),
       q_(initial_q(c)),
       thesis_(thesis_method) {
@@ -55,11 +57,12 @@ const FeedforwardStep& Feedforward::step(const Eigen::Vector3d& x_d,
   ik_.step(in, o.ik);
   o.q = q_;
   o.nozzle = o.ik.position;  // FK(q), from the IK's own evaluation
-  o.eta = o.ik.eta;
-  o.beta_clamped = 0;
-  o.beta = motors_.betas_for_motion(q_, o.eta, eta_, period_, &o.beta_clamped);
-  q_ = ik_.integrate(q_, *in.heading, o.eta);
-  eta_ = o.eta;
+  const Eta& eta = o.ik.eta;
+  o.command.eta = eta;
+  o.command.loads = arm_loads(dynamics_, q_.tail<3>(), eta.tail<3>(),
+                              (eta.tail<3>() - eta_.tail<3>()) * (1 / period_));
+  q_ = ik_.integrate(q_, *in.heading, eta);
+  eta_ = eta;
   return o;
 }
 

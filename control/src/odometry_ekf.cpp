@@ -8,7 +8,9 @@
 namespace mmprint::control {
 
 OdometryEkf OdometryEkf::from_config(const Config& c) {
-  OdometryEkf f(c.platform.track_width, c.control.odometry.wheel_noise);
+  const OdometryConfig& o = c.control.odometry;
+  OdometryEkf f(c.platform.track_width, o.wheel_noise, 0,
+                Eigen::Vector2d(o.drift_noise[0], o.drift_noise[1]));
   f.reset(c.platform.initial_pose);
   return f;
 }
@@ -36,7 +38,7 @@ void OdometryEkf::jacobians(const Eigen::Vector3d& x, double l, double r, double
       -1 / b, 1 / b;
 }
 
-void OdometryEkf::predict(double l, double r) {
+void OdometryEkf::predict(double l, double r, double dt) {
   Eigen::Matrix3d f;
   Eigen::Matrix<double, 3, 2> g;
   jacobians(x_, l, r, b_, f, g);
@@ -47,6 +49,7 @@ void OdometryEkf::predict(double l, double r) {
                           k_ * std::abs(r) + (u_ > 0 ? quantum(r) : 0.0));
   x_ = motion(x_, l, r, b_);
   p_ = f * p_ * f.transpose() + g * q.asDiagonal() * g.transpose();
+  if (dt > 0) p_.diagonal() += dt * Eigen::Vector3d(drift_[0], drift_[0], drift_[1]);
 }
 
 bool OdometryEkf::update(const Eigen::Vector3d& z, const Eigen::Matrix3d& noise, double gate) {

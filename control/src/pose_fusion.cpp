@@ -12,7 +12,7 @@ void PoseFusion::reset(double t, const Eigen::Vector3d& pose, const Eigen::Matri
 
 void PoseFusion::predict(double t, double left, double right) {
   history_.push_back({t_, t, left, right, ekf_.pose(), ekf_.covariance()});
-  ekf_.predict(left, right);
+  ekf_.predict(left, right, t - t_);
   t_ = t;
   while (!history_.empty() && history_.front().t1 < t - horizon_) history_.pop_front();
 }
@@ -48,7 +48,7 @@ PoseFusion::Outcome PoseFusion::correct(double t, const Eigen::Vector3d& z,
   const double span = it->t1 - it->t0;
   const double a = span > 0 ? std::clamp((t - it->t0) / span, 0.0, 1.0) : 1.0;
   ekf_.reset(it->pose, it->covariance);
-  ekf_.predict(a * it->left, a * it->right);
+  ekf_.predict(a * it->left, a * it->right, a * span);
   if (!ekf_.update(z, r, gate)) {
     ekf_.reset(pose_now, cov_now);
     ++counts_.gated;
@@ -63,12 +63,12 @@ PoseFusion::Outcome PoseFusion::correct(double t, const Eigen::Vector3d& z,
   it->left *= a;
   it->right *= a;
   history_.insert(history_.begin() + static_cast<std::ptrdiff_t>(at) + 1, second);
-  ekf_.predict(second.left, second.right);
+  ekf_.predict(second.left, second.right, second.t1 - second.t0);
   for (std::size_t i = at + 2; i < history_.size(); ++i) {
     Step& s = history_[i];
     s.pose = ekf_.pose();
     s.covariance = ekf_.covariance();
-    ekf_.predict(s.left, s.right);
+    ekf_.predict(s.left, s.right, s.t1 - s.t0);
   }
   ++counts_.applied;
   return Outcome::applied;

@@ -1,4 +1,4 @@
-# The cameras through cv::VideoCapture. videoio loads FFmpeg and GStreamer (DESIGN.md: +63 MB
+# The cameras through cv::VideoCapture. videoio loads FFmpeg and GStreamer (measured: +63 MB
 # and 170 ms before main): only mmprint-vision and the tests link this.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
 find_package(Threads REQUIRED)

@@ -1,6 +1,6 @@
 // The bridge firmware: an Arduino Uno (ATmega328P) or Mega (ATmega2560) at 16 MHz between the
 // host's USB serial line and the three MD25 boards on the I2C bus. All the protocol's logic is
-// protocol::BridgeCore (drivers/protocol, the same source the host's simulator runs); this
+// protocol::BridgeCore (protocol, the same source the host's simulator runs); this
 // file is the hardware under it:
 //
 //   UART0   115200 baud 8N1 (U2X, UBRR 16: 117 647 baud, +2.1 %, inside the 8N1 tolerance),

@@ -1,5 +1,6 @@
 #include "mmprint/gcode/interpreter.hpp"
 
+#include <numbers>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -13,7 +14,7 @@ namespace mmprint::gcode {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 constexpr double kMaxFeed = 600000.0;  // [mm/min] 10 m/s: beyond it a feed is absurd
 constexpr double kMaxE = 1e7;          // [mm] 10 km of filament
 constexpr double kMaxDwell = 86400.0;  // [s]

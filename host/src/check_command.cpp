@@ -9,12 +9,13 @@
 #include "mmprint/core/error.hpp"
 #include "mmprint/core/units.hpp"
 #include "mmprint/gcode/reader.hpp"
-#include "mmprint/host/atomic_file.hpp"
+#include "mmprint/core/atomic_file.hpp"
 #include "mmprint/host/commands.hpp"
+#include "console.hpp"
 #include "mmprint/host/diagnostics.hpp"
-#include "mmprint/host/job_stats.hpp"
-#include "mmprint/host/progress.hpp"
-#include "mmprint/host/text.hpp"
+#include "mmprint/runtime/job_stats.hpp"
+#include "mmprint/core/progress.hpp"
+#include "mmprint/core/text.hpp"
 #include "mmprint/planner/trajectory.hpp"
 
 namespace mmprint::host {
@@ -52,7 +53,7 @@ class MovesCsv {
 
 std::string mm(double metres) { return fmt::format("{:.3f}", units::m_to_mm(metres)); }
 
-void print_report(const gcode::Reader& reader, const JobStats& s, const DiagnosticLog& log,
+void print_report(const gcode::Reader& reader, const runtime::JobStats& s, const DiagnosticLog& log,
                   bool halted, double planned) {
   const gcode::SlicerInfo& info = reader.interpreter().slicer_info();
   std::string title = reader.name();
@@ -136,10 +137,10 @@ int run_check(const CheckOptions& o) {
   options.strict = o.strict;
   options.on_diagnostic = [&log](const gcode::Diagnostic& d) { log.add(d); };
 
-  JobStats stats;
+  runtime::JobStats stats;
   try {
     std::unique_ptr<MovesCsv> csv;
-    gcode::Reader reader(gcode::open_source(o.file), o.file == "-" ? "<stdin>" : o.file, config,
+    gcode::Reader reader(open_source(o.file), o.file == "-" ? "<stdin>" : o.file, config,
                          options);
     if (!o.moves_csv.empty()) csv = std::make_unique<MovesCsv>(o.moves_csv);
     Progress progress("check", reader.size(), !o.quiet && stderr_is_terminal());

@@ -1,8 +1,8 @@
-// `mmprint plot` runs in its own executable, mmprint-plot beside mmprint: the drawing needs
-// OpenCV, whose core alone loads some twenty shared libraries (X11, GLX, LAPACK, TBB …) at
-// start-up, and every other command — `check` of a ten-line file takes 4.5 ms — would pay
-// for them (DESIGN.md: keep such libraries to the commands that use them). mmprint parses and
-// checks the command line, then hands over with exec.
+// `mmprint plot` runs in its own executable, mmprint-plot beside mmprint (built from plot/):
+// the drawing libraries load their own shared libraries at start-up, and every other command —
+// `check` of a ten-line file takes 4.5 ms — would pay for them (keep such libraries
+// to the commands that use them). mmprint parses and checks the command line, then hands over
+// with exec; the arguments' order is mmprint-plot's (plot/main.cpp).
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -29,19 +29,21 @@ bool parse_plot_size(std::string_view text, int& width, int& height) {
   if (ra.ec != std::errc() || ra.ptr != a.data() + a.size() || rb.ec != std::errc() ||
       rb.ptr != b.data() + b.size())
     return false;
-  if (w < kPlotMinWidth || h < kPlotMinHeight || w > kPlotMaxSize || h > kPlotMaxSize) return false;
+  if (w < plot::kMinWidth || h < plot::kMinHeight || w > plot::kMaxSize || h > plot::kMaxSize)
+    return false;
   width = w;
   height = h;
   return true;
 }
 
-int launch_plot(const PlotOptions& o) {
+int launch_plot(const plot::Options& o) {
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  const std::filesystem::path exe = (ec ? std::filesystem::path(".") : self.parent_path()) /
-                                    "mmprint-plot";
-  std::vector<std::string> args = {exe.string(), o.csv, o.output, o.config,
-                                   std::to_string(o.width), std::to_string(o.height), o.truth};
+  const std::filesystem::path exe =
+      (ec ? std::filesystem::path(".") : self.parent_path()) / "mmprint-plot";
+  std::vector<std::string> args = {
+      exe.string(), o.csv, o.output, o.config, std::to_string(o.width), std::to_string(o.height),
+      o.truth};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -1,5 +1,6 @@
 #include "mmprint/kinematics/dls_ik.hpp"
 
+#include <numbers>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -69,7 +70,7 @@ double solve_spd_if_bounded(const Eigen::Matrix<double, M, M>& a,
 }
 
 // Into [−π, π]: the IEEE remainder is exact.
-double wrap_angle(double a) { return std::remainder(a, 2 * 3.14159265358979323846); }
+double wrap_angle(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 
 }  // namespace
 

@@ -1,5 +1,6 @@
 #include "mmprint/kinematics/newton_euler.hpp"
 
+#include <numbers>
 #include <cmath>
 #include <stdexcept>
 
@@ -132,7 +133,7 @@ NewtonEuler arm_dynamics(const Config& config) {
   const ArmDynamics& m = config.dynamics;
   // The arm's base frame is row 8's: with the platform at rest and level, its z axis is
   // vertical (up), so gravity is −9.81 m/s² along it (checked in the tests from rows 1–8).
-  constexpr double h = 3.14159265358979323846 / 2;
+  constexpr double h = std::numbers::pi / 2;
   DhChain arm;
   arm.add({0, 0, 0, 0, DhJoint::revolute, 0});    // row 9: rot_q about the vertical
   arm.add({0, 0, 0, -h, DhJoint::prismatic, 1});  // row 10: z_q up the column

@@ -1,12 +1,13 @@
 #include "mmprint/kinematics/platform_guide.hpp"
 
+#include <numbers>
 #include <algorithm>
 #include <cmath>
 
 namespace mmprint::kinematics {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846, kHalfPi = kPi / 2;
+constexpr double kPi = std::numbers::pi, kHalfPi = kPi / 2;
 // Into [−π, π]: the IEEE remainder is exact (no sines and an arctangent to do it).
 double wrap(double a) { return std::remainder(a, 2 * kPi); }
 }  // namespace

@@ -1,11 +1,12 @@
 #include "mmprint/kinematics/robot_model.hpp"
 
+#include <numbers>
 #include <cmath>
 
 namespace mmprint::kinematics {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 }
 
 RobotModel::RobotModel(const Geometry& geometry)

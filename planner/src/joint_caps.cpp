@@ -1,5 +1,6 @@
 #include "mmprint/planner/joint_caps.hpp"
 
+#include <numbers>
 #include <Eigen/LU>
 #include <cmath>
 
@@ -31,7 +32,7 @@ Gains arm_gains(const Config& c, bool vertical) {
   const kinematics::RobotModel model(c.geometry);
   Gains g;
   constexpr int kRot = 24, kDir = 24;
-  constexpr double kPi = 3.14159265358979323846;
+  constexpr double kPi = std::numbers::pi;
   for (const double r : {c.limits.r_q[0], c.limits.r_q[1]}) {
     for (int i = 0; i <= kRot; ++i) {
       kinematics::Q q = kinematics::Q::Zero();

@@ -1,5 +1,6 @@
 #include "mmprint/vision/stereo_pose.hpp"
 
+#include <numbers>
 #include <fmt/format.h>
 
 #include <Eigen/Cholesky>
@@ -61,7 +62,7 @@ std::vector<StereoLocaliser::Expected> StereoLocaliser::expect(const Eigen::Vect
       auto& pts = k == 0 ? in_left : in_right;
       pts.emplace_back(cam[k].x(), cam[k].y(), cam[k].z());
       for (int j = 0; j < kOutline; ++j) {
-        const double a = 2 * 3.141592653589793 * j / kOutline;
+        const double a = 2 * std::numbers::pi * j / kOutline;
         const Eigen::Vector3d q =
             model.to_camera(p + radius_ * (std::cos(a) * along + std::sin(a) * up));
         pts.emplace_back(q.x(), q.y(), std::max(q.z(), 1e-3));
@@ -174,7 +175,7 @@ std::optional<PoseFix> StereoLocaliser::fit(std::vector<Sighting> seen,
       }
     }
     fix.pose = x;
-    fix.pose.z() = std::remainder(x.z(), 2 * 3.141592653589793);
+    fix.pose.z() = std::remainder(x.z(), 2 * std::numbers::pi);
     fix.covariance = h.inverse();
     for (const Sighting& s : seen) fix.targets.push_back(s.id);
     return fix;

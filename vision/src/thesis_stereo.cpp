@@ -1,5 +1,6 @@
 #include "mmprint/vision/thesis_stereo.hpp"
 
+#include <numbers>
 #include <cmath>
 
 namespace mmprint::vision {
@@ -24,7 +25,7 @@ std::optional<Eigen::Vector3d> thesis_pose(const StereoLocaliser& loc, const Sig
   const double psi = std::atan2(axis.y(), axis.x());
   // Eq. 19: the axis stands square to the wall (at the heading opposite the targets' faces)
   // when ΔZ = 0, and turns away from the farther target.
-  const double theta = loc.target_yaw(s1.id) + 3.141592653589793 - psi - std::asin(ratio);
+  const double theta = loc.target_yaw(s1.id) + std::numbers::pi - psi - std::asin(ratio);
   const double x1 = (s1.left_rect.x - cx) * z1 / f;  // eq. 20
   const double h = std::hypot(x1, z1);               // eq. 21
   const double gamma = std::atan(x1 / z1);           // eq. 22
@@ -35,7 +36,7 @@ std::optional<Eigen::Vector3d> thesis_pose(const StereoLocaliser& loc, const Sig
   const Eigen::Vector3d& o = rig.left().centre;
   const Eigen::Vector2d centre =
       camera - Eigen::Vector2d(c * o.x() - s * o.y(), s * o.x() + c * o.y());
-  return Eigen::Vector3d(centre.x(), centre.y(), std::remainder(theta, 2 * 3.141592653589793));
+  return Eigen::Vector3d(centre.x(), centre.y(), std::remainder(theta, 2 * std::numbers::pi));
 }
 
 double ScalarKalman::update(double z) {

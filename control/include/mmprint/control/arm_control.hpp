@@ -3,7 +3,7 @@
 // + PI baseline to compare against.
 //
 // NMPC. The joints Y = [rot_q, z_q, r_q] obey B(q)·q'' + C(q, q')·q' + g(q) = τ (eq. 27; here
-// B, C·q' and g in the closed form of control/motor_model.hpp's arm_loads, which the tests
+// B, C·q' and g in the closed form of control/arm_loads.hpp, which the tests
 // check against the recursive Newton–Euler). Over the prediction time τ the error is expanded
 // to second order, e(t + s) = e + s·ė + s²/2·ë (eq. 29–30), with ë set by the control (held
 // over the horizon); minimising κ = ½∫₀^τ e(t + s)² ds (eq. 28) over ë gives

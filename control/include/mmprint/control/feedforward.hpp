@@ -1,29 +1,25 @@
 // The feed-forward of a whole-robot motion: a planned nozzle position each control period in,
-// the commanded generalised coordinates q_d, quasi-velocities η_d and the five β bytes out.
+// the commanded generalised coordinates q_d, quasi-velocities η_d and the arm's loads out.
 //
 // Each period k: the platform guide sets the platform's preferred motion, the closed-loop IK
 // (kinematics/dls_ik.hpp) turns the nozzle's velocity over the period — the secant
 // (x_d(t_{k+1}) − x_d(t_k))/T, exact for straight motion — plus K_P times the error into η_k,
-// the motor model (motor_model.hpp) turns η_k and the arm's loads into β_k, and q_{k+1} is
-// q_k moved by η_k over one period (the exact unicycle arc).
+// the arm's loads at that motion come from arm_loads.hpp (η_k and its change over the period),
+// and q_{k+1} is q_k moved by η_k over one period (the exact unicycle arc).
 #pragma once
 
-#include <array>
-#include <cstdint>
 #include <limits>
 
-#include "mmprint/control/motor_model.hpp"
+#include "mmprint/core/joint_space.hpp"
 #include "mmprint/kinematics/platform_guide.hpp"
 
 namespace mmprint::control {
 
 struct FeedforwardStep {
-  kinematics::Q q;                         // at the start of the period (what the row shows)
-  Eigen::Vector3d nozzle;                  // FK(q)
-  kinematics::Eta eta;                     // commanded over the period
-  std::array<std::uint8_t, kMotors> beta;  // the bytes for η (and the loads)
+  kinematics::Q q;          // at the start of the period (what the row shows)
+  Eigen::Vector3d nozzle;   // FK(q)
+  JointCommand command;     // η over the period, and the arm's loads for it
   kinematics::IkResult ik;
-  int beta_clamped = 0;  // motors whose byte hit 0 or 255
 };
 
 class Feedforward {
@@ -49,7 +45,7 @@ class Feedforward {
   kinematics::IkOptions options_;
   kinematics::DlsIk ik_;
   kinematics::PlatformGuide guide_;
-  MotorModel motors_;
+  ArmDynamics dynamics_;
   double period_;
   kinematics::Q q_;
   kinematics::Eta eta_ = kinematics::Eta::Zero();

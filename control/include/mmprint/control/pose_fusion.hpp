@@ -21,8 +21,9 @@ class PoseFusion {
  public:
   enum class Outcome { applied, gated, too_old, too_new };
 
-  PoseFusion(double track_width, double wheel_noise, double count = 0, double horizon = 2.0)
-      : ekf_(track_width, wheel_noise, count), horizon_(horizon) {}
+  PoseFusion(double track_width, double wheel_noise, double count = 0, double horizon = 2.0,
+             Eigen::Vector2d drift = Eigen::Vector2d::Zero())
+      : ekf_(track_width, wheel_noise, count, drift), horizon_(horizon) {}
 
   void reset(double t, const Eigen::Vector3d& pose,
              const Eigen::Matrix3d& covariance = Eigen::Matrix3d::Zero());

@@ -1,49 +1,30 @@
 // The robot's configuration: one YAML file, a complete default built in.
 //
-// Every key is described once, in the schema table of config.cpp (name, unit, range, source);
-// loading, validation and `mmprint config show` all come from that table, so a key cannot be
+// Each library owns its sections — the structs with their defaults and the table of their
+// keys (name, unit, range, source) — in its config/ headers: kinematics (geometry, limits,
+// dynamics, control.ik), drivers (platform, drive, motor, md25, print_head), control
+// (control), gcode (part, gcode), planner (motion), sim (sim), vision (vision). Loading,
+// validation and `mmprint config show` are made of those tables alone, so a key cannot be
 // read under one name and printed under another.
 #pragma once
 
-#include <Eigen/Core>
+#include <array>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "mmprint/control/control_config.hpp"
 #include "mmprint/core/job.hpp"
-#include "mmprint/core/robot_config.hpp"
+#include "mmprint/drivers/drivers_config.hpp"
+#include "mmprint/gcode/gcode_config.hpp"
+#include "mmprint/kinematics/kinematics_config.hpp"
+#include "mmprint/planner/planner_config.hpp"
+#include "mmprint/sim/sim_config.hpp"
+#include "mmprint/vision/vision_config.hpp"
 
 namespace mmprint {
-
-// Where the G-code's origin lands in the world: p_world = origin + Rz(yaw)·p_gcode.
-// By default the robot prints where it stands: the centre of a 200-mm bed (100, 100 mm, where
-// slicers put a part) lands under the nozzle's start, (0, −0.275) m with the default pose and
-// arm, so the bed's origin is at (−0.1, −0.375) and Z = 0 on the floor.
-struct PartPlacement {
-  Eigen::Vector3d origin{-0.1, -0.375, 0.0};  // [m] world
-  double yaw = 0.0;                                  // [rad] about world Z
-};
-
-// G10/G11 firmware retraction (Marlin's M207/M208 set these at run time).
-struct FirmwareRetraction {
-  double length = 0.8e-3;          // [m] filament pulled back by G10
-  double speed = 35e-3;            // [m/s] filament speed of G10
-  double zlift = 0.0;              // [m] nozzle lift with G10, lowered again by G11
-  double unretract_extra = 0.0;    // [m] extra filament pushed by G11
-  double unretract_speed = 35e-3;  // [m/s] filament speed of G11
-  double swap_length = 13e-3;      // [m] G10 S1 (tool-swap) retraction
-};
-
-struct GcodeConfig {
-  double arc_tolerance = 0.01e-3;  // [m] max sagitta of the chords of G2/G3
-  double default_feed = 25e-3;     // [m/s] feed before the first F word (Marlin: 1500 mm/min)
-  int extruders = 1;               // [1] number of tools: T0..T(n-1)
-  double max_coordinate = 100.0;   // [m] |X|, |Y|, |Z|, |I|, |J|, |R| beyond this is absurd
-  double max_hotend_temperature = 300.0;  // [°C]
-  double max_bed_temperature = 130.0;     // [°C]
-  FirmwareRetraction retraction;
-};
 
 struct Config {
   Geometry geometry;
@@ -51,6 +32,7 @@ struct Config {
   JointLimits limits;
   DriveConfig drive;
   MotorConfig motor;
+  Md25Config md25;
   ArmDynamics dynamics;
   ControlConfig control;
   PartPlacement part;
@@ -58,10 +40,28 @@ struct Config {
   PrintHeadConfig print_head;
   SimConfig sim;
   VisionConfig vision;
-  MotionLimits motion = default_motion_limits();
-
-  static MotionLimits default_motion_limits();
+  MotionLimits motion = planner::default_motion_limits();
 };
+
+// One key of the whole configuration: its section's description (ConfigKey) with its path
+// from the top and the way to its value.
+struct ConfigEntry {
+  std::string key;  // "sim.md25.regulation_gain"
+  int count = 1;
+  bool whole = false;  // integers only
+  std::string unit;
+  double min = 0, max = 0;
+  bool min_open = false;
+  std::string source;
+  std::function<double*(Config&)> number;  // exactly one of these four
+  std::function<int*(Config&)> integer;
+  std::function<std::string*(Config&)> text;
+  std::function<std::vector<std::array<double, 4>>*(Config&)> rows;
+  int max_rows = 0;
+};
+
+// Every key, section by section, in the order `config show` writes them.
+const std::vector<ConfigEntry>& config_entries();
 
 // The built-in default configuration (the thesis robot).
 Config default_config();

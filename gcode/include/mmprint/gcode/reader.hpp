@@ -1,7 +1,7 @@
 // The G-code front end in one object: bytes -> lines -> words -> Moves and Actions, pulled
 // one item at a time in constant memory.
 //
-//   gcode::Reader reader(gcode::open_source(path), path, config, options);
+//   gcode::Reader reader(open_source(path), path, config, options);
 //   while (const gcode::Item* item = reader.next()) { ... }
 #pragma once
 
@@ -10,7 +10,7 @@
 
 #include "mmprint/gcode/interpreter.hpp"
 #include "mmprint/gcode/lexer.hpp"
-#include "mmprint/gcode/line_reader.hpp"
+#include "mmprint/core/line_reader.hpp"
 
 namespace mmprint::gcode {
 

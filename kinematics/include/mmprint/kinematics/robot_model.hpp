@@ -2,11 +2,13 @@
 // and two leadscrews, the nozzle at the tip.
 //
 //   q   = [x_q, y_q, θ_q, rot_q, z_q, r_q]   generalised coordinates
-//   η   = [v, ω, rot_q', z_q', r_q']         quasi-velocities, q' = S(q) η (eq. 7–8, errata)
+//   η   = [v, ω, rot_q', z_q', r_q']         quasi-velocities, q' = S(q) η (eq. 7–8; eq. 8's dots are
+//                                            velocities, not accelerations)
 //   ζ   = [x, y, z, yaw]                     nozzle position and yaw (the task)
 //
 // Forward kinematics in closed form, matching the DH table (Table 1) — not eq. 4, whose z has
-// the wrong sign of ee (ERRATA.md):
+// the wrong sign of ee (the last frame's z points down, so ee lowers the nozzle; the product of
+// the table's rows says so, tests/test_kinematics.cpp):
 //   x = x_q + dbase·sin(θ_q − α) + r_q·sin(θ_q + rot_q)
 //   y = y_q − dbase·cos(θ_q − α) − r_q·cos(θ_q + rot_q)
 //   z = z_q + hplat − ee

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "mmprint/core/robot_config.hpp"
+#include "mmprint/core/config.hpp"
 
 namespace mmprint::planner {
 

@@ -1,0 +1,3 @@
+# drivers's sections of the configuration: structs, defaults and the table of their keys,
+# header-only, so that core's reader and writer are made of them without a link to drivers.
+mmprint_config_section(drivers)

@@ -1,0 +1,241 @@
+// The drivers' sections of the configuration: the hardware the host drives — the platform's
+// wheels, the drive trains, the EMG30 motors, the MD25 boards, the print head's extruder. The
+// structs carry their defaults; the tables their keys' units, ranges and sources.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "mmprint/core/config_schema.hpp"
+
+namespace mmprint {
+
+struct PlatformConfig {
+  double wheel_radius = 0.05;  // [m]
+  double track_width = 0.25;   // [m] distance between the wheels' contact points
+  Eigen::Vector3d initial_pose = Eigen::Vector3d::Zero();  // [m, m, rad] x_q, y_q, θ_q at start
+  Eigen::Vector3d initial_arm{0.0, 0.005, 0.175};          // [rad, m, m] rot_q, z_q, r_q at start
+};
+
+// How each motor's output shaft moves its joint.
+struct DriveConfig {
+  double worm_ratio = 30.0;  // [1] motor output turns per turn of the revolute joint
+  double lead_z = 8e-3;      // [m/rev] vertical leadscrew travel per turn
+  double lead_r = 8e-3;      // [m/rev] horizontal leadscrew travel per turn
+  // [rad, m, m] the drives' backlash as measured on the robot: the host's estimate of each
+  // joint keeps the gap between motor and joint (0: none compensated).
+  double backlash[3] = {3e-3, 0.05e-3, 0.05e-3};
+};
+
+// EMG30 gear motor, at its output shaft (after the 30:1 gearbox).
+struct MotorConfig {
+  double voltage = 12.0;             // [V] rated
+  double rated_speed = 17.802358;    // [rad/s] 170 rpm
+  double no_load_speed = 22.619467;  // [rad/s] 216 rpm
+  double rated_torque = 0.1471;      // [N·m] 1.5 kg·cm
+  double stall_current = 2.5;        // [A]
+  double encoder_counts = 360.0;     // [1/rev] counts per output revolution
+};
+
+// The MD25 boards as the host drives them (drivers/md25_interface.hpp).
+struct Md25Config {
+  // [rad/s] output-shaft speed of one step of the speed byte, with the boards' speed
+  // regulation on (thesis eq. 40: 0.02546479 rev/s)
+  double speed_per_step = 0.02546479 * 2 * std::numbers::pi;
+  int regulation = 1;     // [1] 1: the boards regulate each motor's speed from its encoder (the
+                          //     byte is a speed); 0: the byte is the H-bridge's duty
+  int acceleration = 10;  // [1] register 14: steps the applied speed moves per 25 ms, 1 … 10
+  int timeout = 1;        // [1] 1: a board stops its motors after 2 s without communication
+};
+
+// The print head on the bridge: its extruder's stepper (STEP/DIR on the Arduino).
+struct PrintHeadConfig {
+  double extruder_steps = 93000.0;  // [1/m] steps per metre of filament (93 per mm: an MK8-style
+                                    // drive gear at 1/16 microstepping; assumed)
+};
+
+}  // namespace mmprint
+
+namespace mmprint::drivers {
+
+// platform: the wheels, and where the robot stands at the start.
+inline const std::vector<ConfigKey<PlatformConfig>>& platform_keys() {
+  static const std::vector<ConfigKey<PlatformConfig>> keys = {
+      {.name = "wheel_radius",
+       .unit = "m",
+       .min = 0.0,
+       .max = 1.0,
+       .min_open = true,
+       .source = "wheel radius; datasheet: the 100 mm wheels of the EMG30/MD25 drive kit",
+       .number = [](PlatformConfig& s) { return &s.wheel_radius; }},
+      {.name = "track_width",
+       .unit = "m",
+       .min = 0.0,
+       .max = 5.0,
+       .min_open = true,
+       .source = "distance between the wheels' contact lines; assumed for the Rasteirinho "
+                 "platform",
+       .number = [](PlatformConfig& s) { return &s.track_width; }},
+      {.name = "initial_pose",
+       .count = 3,
+       .unit = "m, m, rad",
+       .min = -1e6,
+       .max = 1e6,
+       .source = "x_q, y_q, theta_q of the wheel-axis centre at the start (world frame)",
+       .number = [](PlatformConfig& s) { return &s.initial_pose[0]; }},
+      {.name = "initial_arm",
+       .count = 3,
+       .unit = "rad, m, m",
+       .min = -6.3,
+       .max = 6.3,
+       .source = "rot_q, z_q, r_q of the arm at the start (inside their strokes); assumed: the "
+                 "preferred posture, the nozzle 5 mm above the floor",
+       .number = [](PlatformConfig& s) { return &s.initial_arm[0]; }},
+  };
+  return keys;
+}
+
+// drive: how each motor moves its joint.
+inline const std::vector<ConfigKey<DriveConfig>>& drive_keys() {
+  static const std::vector<ConfigKey<DriveConfig>> keys = {
+      {.name = "worm_ratio",
+       .unit = "1",
+       .min = 0.0,
+       .max = 1e4,
+       .min_open = true,
+       .source = "motor turns per turn of the revolute joint (thesis: a worm-and-wheel set); "
+                 "assumed 30:1",
+       .number = [](DriveConfig& s) { return &s.worm_ratio; }},
+      {.name = "lead_z",
+       .unit = "m/rev",
+       .min = 0.0,
+       .max = 0.1,
+       .min_open = true,
+       .source = "travel per turn of the vertical leadscrew; assumed: a T8 screw of 8 mm lead",
+       .number = [](DriveConfig& s) { return &s.lead_z; }},
+      {.name = "lead_r",
+       .unit = "m/rev",
+       .min = 0.0,
+       .max = 0.1,
+       .min_open = true,
+       .source = "travel per turn of the horizontal leadscrew; assumed: as lead_z",
+       .number = [](DriveConfig& s) { return &s.lead_r; }},
+      {.name = "backlash",
+       .count = 3,
+       .unit = "rad, m, m",
+       .min = 0.0,
+       .max = 0.1,
+       .source =
+           "backlash of the revolute drive and the two leadscrews as measured on the robot: "
+           "the host estimates each joint through this gap (0 = not compensated); the simulator's "
+           "own gap is sim.joints.backlash",
+       .number = [](DriveConfig& s) { return &s.backlash[0]; }},
+  };
+  return keys;
+}
+
+// motor: the EMG30, at its output shaft.
+inline const std::vector<ConfigKey<MotorConfig>>& motor_keys() {
+  static const std::vector<ConfigKey<MotorConfig>> keys = {
+      {.name = "voltage",
+       .unit = "V",
+       .min = 0.0,
+       .max = 100.0,
+       .min_open = true,
+       .source = "EMG30 rated voltage (datasheet)",
+       .number = [](MotorConfig& s) { return &s.voltage; }},
+      {.name = "rated_speed",
+       .unit = "rad/s",
+       .min = 0.0,
+       .max = 1000.0,
+       .min_open = true,
+       .source = "EMG30 rated output speed, 170 rpm (datasheet)",
+       .number = [](MotorConfig& s) { return &s.rated_speed; }},
+      {.name = "no_load_speed",
+       .unit = "rad/s",
+       .min = 0.0,
+       .max = 1000.0,
+       .min_open = true,
+       .source = "EMG30 no-load output speed, 216 rpm (datasheet)",
+       .number = [](MotorConfig& s) { return &s.no_load_speed; }},
+      {.name = "rated_torque",
+       .unit = "N*m",
+       .min = 0.0,
+       .max = 100.0,
+       .min_open = true,
+       .source = "EMG30 rated torque, 1.5 kg*cm (datasheet)",
+       .number = [](MotorConfig& s) { return &s.rated_torque; }},
+      {.name = "stall_current",
+       .unit = "A",
+       .min = 0.0,
+       .max = 100.0,
+       .min_open = true,
+       .source = "EMG30 stall current (datasheet)",
+       .number = [](MotorConfig& s) { return &s.stall_current; }},
+      {.name = "encoder_counts",
+       .unit = "1/rev",
+       .min = 0.0,
+       .max = 1e6,
+       .min_open = true,
+       .source = "EMG30 encoder counts per output revolution (datasheet)",
+       .number = [](MotorConfig& s) { return &s.encoder_counts; }},
+  };
+  return keys;
+}
+
+// md25: the boards as the host drives them.
+inline const std::vector<ConfigKey<Md25Config>>& md25_keys() {
+  static const std::vector<ConfigKey<Md25Config>> keys = {
+      {.name = "speed_per_step",
+       .unit = "rad/s",
+       .min = 0.0,
+       .max = 10.0,
+       .min_open = true,
+       .source = "output-shaft speed of one step of the MD25's speed byte with its regulation on; "
+                 "thesis eq. 40: 0.02546479 rev/s (MD25 mode 0: offset binary, 128 ± steps)",
+       .number = [](Md25Config& s) { return &s.speed_per_step; }},
+      {.name = "regulation",
+       .unit = "1",
+       .min = 0,
+       .max = 1,
+       .source =
+           "1: the boards regulate each motor's speed from its encoder, the byte is a speed "
+           "(the MD25's default); 0: the byte is the H-bridge's duty, and the arm's loads are fed "
+           "forward as voltage (eq. 37)",
+       .integer = [](Md25Config& s) { return &s.regulation; }},
+      {.name = "acceleration",
+       .unit = "1",
+       .min = 1,
+       .max = 10,
+       .source = "register 14: the applied speed moves this many steps every 25 ms (MD25 "
+                 "documentation: 1 slowest … 10 fastest)",
+       .integer = [](Md25Config& s) { return &s.acceleration; }},
+      {.name = "timeout",
+       .unit = "1",
+       .min = 0,
+       .max = 1,
+       .source = "1: each board stops its motors after 2 s without communication (the MD25's "
+                 "default)",
+       .integer = [](Md25Config& s) { return &s.timeout; }},
+  };
+  return keys;
+}
+
+// print_head: the extruder's stepper on the bridge.
+inline const std::vector<ConfigKey<PrintHeadConfig>>& print_head_keys() {
+  static const std::vector<ConfigKey<PrintHeadConfig>> keys = {
+      {.name = "extruder_steps",
+       .unit = "1/m",
+       .min = 1.0,
+       .max = 1e7,
+       .source = "extruder steps per metre of filament (93 per mm: an MK8-style drive gear at "
+                 "1/16 microstepping; assumed)",
+       .number = [](PrintHeadConfig& s) { return &s.extruder_steps; }},
+  };
+  return keys;
+}
+
+}  // namespace mmprint::drivers

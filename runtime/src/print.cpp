@@ -1,0 +1,388 @@
+#include "mmprint/runtime/print.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <numbers>
+#include <optional>
+#include <vector>
+
+#include "mmprint/control/closed_loop.hpp"
+#include "mmprint/core/error.hpp"
+#include "mmprint/core/units.hpp"
+#include "mmprint/drivers/md25_interface.hpp"
+#include "mmprint/runtime/extruder_steps.hpp"
+#include "mmprint/runtime/number_csv.hpp"
+
+namespace mmprint::runtime {
+
+namespace {
+
+// The nozzle error's distribution in constant memory: exact RMS and maximum, the 95th
+// percentile from 1-µm bins up to 20 mm (beyond: the last bin).
+class ErrorStats {
+ public:
+  void add(double e) {
+    ++n_;
+    sum2_ += e * e;
+    max_ = std::max(max_, e);
+    bins_[std::min<std::size_t>(kBins - 1, static_cast<std::size_t>(e * 1e6))]++;
+  }
+  std::uint64_t count() const { return n_; }
+  double rms() const { return n_ ? std::sqrt(sum2_ / static_cast<double>(n_)) : 0.0; }
+  double max() const { return max_; }
+  double p95() const {
+    const auto want = static_cast<std::uint64_t>(std::ceil(0.95 * static_cast<double>(n_)));
+    std::uint64_t seen = 0;
+    for (std::size_t i = 0; i < kBins; ++i)
+      if ((seen += bins_[i]) >= want && want > 0) return (static_cast<double>(i) + 1) * 1e-6;
+    return 0;
+  }
+
+ private:
+  static constexpr std::size_t kBins = 20000;
+  std::vector<std::uint64_t> bins_ = std::vector<std::uint64_t>(kBins, 0);
+  std::uint64_t n_ = 0;
+  double sum2_ = 0, max_ = 0;
+};
+
+// The boards as a method drives them: the thesis' computes eq. 37's voltage, which only a
+// board that does not regulate speed applies as such.
+Config board_config(const Config& config, bool thesis_method) {
+  Config c = config;
+  if (thesis_method) c.md25.regulation = 0;
+  return c;
+}
+
+// The closed loop, fed one planned period at a time. It runs a period when it holds three
+// (now, one on, two on: the controller leads by one).
+class ClosedLoop {
+ public:
+  ClosedLoop(const Config& config, const PrintOptions& o, Machine& machine, const Operator& op)
+      : every_(o.every_period),
+        T_(1.0 / config.control.rate_hz),
+        machine_(machine),
+        op_(op),
+        estimate_(config),
+        controller_(config, o.thesis_method),
+        md25_(board_config(config, o.thesis_method)),
+        model_(config.geometry),
+        extruder_(config.print_head.extruder_steps, 0.0) {
+    machine_.connect(md25_.settings(), &tel_);
+    md25_.reset(tel_);
+    estimate_.reset(control::Feedforward::initial_q(config), md25_.reading(tel_));
+    if (o.cameras) vision_ = o.cameras(machine_);
+    rep_.truth = machine_.truth().has_value();
+    if (!o.truth_log.empty() && rep_.truth)
+      truth_.emplace(o.truth_log, "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e");
+    if (!o.log.empty())
+      log_.emplace(o.log,
+                   "t,line,x_q,y_q,theta_q,rot_q,z_q,r_q,x_qd,y_qd,theta_qd,rot_qd,z_qd,r_qd,v,"
+                   "omega,rot_dot,z_dot,r_dot,beta_left,beta_right,beta_rot,beta_z,beta_r,battery");
+    wall_start_ = std::chrono::steady_clock::now();
+  }
+
+  // Takes the next planned period and runs every control period it completes.
+  //
+  // Pause and resume: the plan's clock advances by s·T each control period, and s ramps from
+  // 1 to 0 (pause) or back (resume) in kRamp, so the nozzle slows to a stop along its path and
+  // speeds up again, its acceleration v/kRamp (32 mm/s² from 16 mm/s: within the limits).
+  // Unpaused, s = 1 and the periods are the plan's own, unchanged.
+  void push(const PlanPoint& p) {
+    buf_.push_back(p);
+    for (;;) {
+      controls();
+      if (stopping()) return;
+      // Three points, s apart, must be there: now, one period on, two on.
+      if (static_cast<double>(buf_.size()) < std::ceil(phase_ + 2 * s_) + 1 && s_ > 0) return;
+      period(at(phase_), at(phase_ + s_), at(phase_ + 2 * s_));
+      phase_ += s_;
+      while (phase_ >= 1 && buf_.size() > 1) {
+        phase_ -= 1;
+        buf_.pop_front();
+      }
+    }
+  }
+  bool paused() const { return pause_ && s_ == 0; }
+  bool pausing() const { return pause_; }
+  // Every motor stops at once: the operator's key, the file's M112.
+  void emergency_stop(std::string why) {
+    estop_ = true;
+    if (failure_.empty()) failure_ = std::move(why);
+    machine_.emergency_stop();
+  }
+  // The file is bad at this point: the robot stops where it is.
+  void refuse(std::string why) {
+    failure_ = std::move(why);
+    rep_.bad_input = true;
+  }
+  // Why the print must stop now ("" while it can go on).
+  bool stopping() {
+    if (failure_.empty()) failure_ = machine_.failure();
+    return op_.interrupted() || !failure_.empty() || estop_;
+  }
+
+  // The last period (standing at the end), the stop, the logs; the report.
+  PrintReport finish() {
+    const bool early = stopping();
+    if (!early && !buf_.empty()) push(buf_.back());  // the last point once more: reached
+    rep_.interrupted = stopping();
+    rep_.failure = failure_;
+    // Stopping: the boards ramp every motor down (their acceleration register), then stop.
+    machine_.stop(rep_.interrupted);
+    machine_.settle();
+    rep_.duration = machine_.time();
+    rep_.machine = machine_.summary();
+    rep_.rms = err_.rms();
+    rep_.p95 = err_.p95();
+    rep_.max = err_.max();
+    rep_.samples = err_.count();
+    if (pose_n_ > 0) {
+      rep_.pose_rms = std::sqrt(pose_sum2_ / static_cast<double>(pose_n_));
+      rep_.heading_rms = std::sqrt(heading_sum2_ / static_cast<double>(pose_n_));
+    }
+    if (vision_) {
+      rep_.vision = vision_->summary();
+      rep_.vision_applied = estimate_.fusion().counts().applied;
+      rep_.vision_gated = estimate_.fusion().counts().gated;
+    }
+    rep_.wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    if (truth_) truth_->commit();
+    if (log_) log_->commit();
+    return rep_;
+  }
+  std::uint64_t last_line() const { return rep_.last_line; }
+  static constexpr double kRamp = 0.5;  // [s] from full speed to standing, and back
+
+ private:
+  // The plan at `x` periods from the buffer's front, its rates those of the scaled clock.
+  PlanPoint at(double x) const {
+    const auto i = std::min(static_cast<std::size_t>(x), buf_.size() - 1);
+    const double f = std::min(x - static_cast<double>(i), 1.0);
+    const PlanPoint& a = buf_[i];
+    const PlanPoint& b = buf_[std::min(i + 1, buf_.size() - 1)];
+    PlanPoint r = a;
+    if (f > 0) {
+      r.t = a.t + f * (b.t - a.t);
+      r.nozzle = a.nozzle + f * (b.nozzle - a.nozzle);
+      r.e = a.e + f * (b.e - a.e);
+      r.q = a.q + f * (b.q - a.q);
+      r.command.eta = a.command.eta + f * (b.command.eta - a.command.eta);
+    }
+    r.command.eta *= s_;
+    return r;
+  }
+  // The operator's requests; the pause's ramp.
+  void controls() {
+    for (int n = op_.pause_toggles(); n > 0; --n) pause_ = !pause_;
+    if (op_.emergency_stop()) emergency_stop("emergency stop (the x key)");
+    const double step = T_ / kRamp;
+    s_ = pause_ ? std::max(0.0, s_ - step) : std::min(1.0, s_ + step);
+  }
+
+  void period(const PlanPoint& a, const PlanPoint& b, const PlanPoint& c) {
+    control::JointReference ref;
+    ref.q = a.q;
+    ref.eta = a.command.eta;
+    ref.eta_previous = eta_previous_;
+    ref.nozzle = a.nozzle;
+    ref.nozzle_next = b.nozzle;
+    ref.nozzle_ahead = c.nozzle;
+    eta_previous_ = a.command.eta;
+    if (machine_.read(tel_)) {
+      estimate_.update(md25_.reading(tel_));
+      device_clock_ = tel_.time - machine_.time();  // the encoders' clock against the machine's
+    }
+    if (vision_) {
+      poses_.clear();
+      vision_->poll(machine_.time(), estimate_.q().head<3>(), poses_);
+      for (TimedPose& m : poses_) {
+        m.time += device_clock_;  // the exposure in the clock of the odometry
+        estimate_.vision(m);
+      }
+    }
+    const JointCommand joints = controller_.step(ref, estimate_);
+    drivers::MotorCommand cmd = md25_.command(joints);
+    cmd.extruder = extruder_.to(b.e);
+    machine_.write(cmd);
+    rep_.beta_clamped += static_cast<std::uint64_t>(md25_.clamped());
+    machine_.end_period(T_);
+    // The nozzle at the end of the period against the plan there; while extruding (or, for a
+    // plan without extrusion, always): the true one on the simulator, the measured one (FK
+    // of the estimate) on a real robot.
+    const std::optional<TrueState> truth = machine_.truth();
+    const Eigen::Vector3d nozzle = truth ? truth->nozzle : model_.nozzle(estimate_.q());
+    if (truth) {  // the estimate against the truth
+      const kinematics::Q qh = estimate_.q();
+      const double e = (qh.head<2>() - truth->q.head<2>()).norm();
+      const double h = std::remainder(qh[2] - truth->q[2], 2 * std::numbers::pi);
+      pose_sum2_ += e * e;
+      heading_sum2_ += h * h;
+      ++pose_n_;
+      rep_.pose_max = std::max(rep_.pose_max, e);
+    }
+    if (every_ || a.e > e_before_ + 1e-12) err_.add((nozzle - b.nozzle).norm());
+    e_before_ = a.e;
+    if (truth_) {
+      const auto& q = truth->q;
+      truth_->row({truth->time, q[0], q[1], q[2], q[3], q[4], q[5], nozzle.x(), nozzle.y(),
+                   nozzle.z(), units::m_to_mm(truth->extruded.value_or(b.e))});
+    }
+    if (log_) {
+      const kinematics::Q qh = estimate_.q();
+      const QuasiVelocity& u = joints.eta;
+      log_->row({machine_.time(),
+                 static_cast<double>(a.line),
+                 qh[0],
+                 qh[1],
+                 qh[2],
+                 qh[3],
+                 qh[4],
+                 qh[5],
+                 ref.q[0],
+                 ref.q[1],
+                 ref.q[2],
+                 ref.q[3],
+                 ref.q[4],
+                 ref.q[5],
+                 u[0],
+                 u[1],
+                 u[2],
+                 u[3],
+                 u[4],
+                 static_cast<double>(cmd.beta[0]),
+                 static_cast<double>(cmd.beta[1]),
+                 static_cast<double>(cmd.beta[2]),
+                 static_cast<double>(cmd.beta[3]),
+                 static_cast<double>(cmd.beta[4]),
+                 tel_.battery});
+    }
+    rep_.last_line = a.line;
+    rep_.final_error = (nozzle - b.nozzle).norm();
+  }
+
+  bool every_;
+  double T_;
+  Machine& machine_;
+  const Operator& op_;
+  control::StateEstimator estimate_;
+  control::Controller controller_;
+  drivers::Md25Interface md25_;
+  kinematics::RobotModel model_;
+  drivers::Telemetry tel_;
+  std::optional<NumberCsv> truth_, log_;
+  ErrorStats err_;
+  PrintReport rep_;
+  QuasiVelocity eta_previous_ = QuasiVelocity::Zero();
+  std::deque<PlanPoint> buf_;  // planned periods from the one under way
+  double phase_ = 0;           // [periods] the plan's clock, from buf_'s front
+  double s_ = 1;               // the plan's clock rate (1: as planned, 0: paused)
+  bool pause_ = false, estop_ = false;
+  std::string failure_;
+  double e_before_ = 0;
+  ExtruderSteps extruder_;  // the plan's E, from 0
+  std::chrono::steady_clock::time_point wall_start_;
+  std::unique_ptr<PoseSource> vision_;
+  std::vector<TimedPose> poses_;
+  double device_clock_ = 0;  // [s] the telemetry's time less the machine's
+  double pose_sum2_ = 0, heading_sum2_ = 0;
+  std::uint64_t pose_n_ = 0;
+};
+
+// `print --sim` in real time: the simulated cameras as `mmprint sim` serves them (MJPEG on
+// 127.0.0.1, a free port), read back through the capture code of a real robot's cameras —
+// the same path as theirs. Each period gives the cameras the true pose and takes what they
+// delivered.
+class StreamedCameras final : public PoseSource {
+ public:
+  StreamedCameras(const Cameras& cameras, const Config& config, const Machine& machine)
+      : machine_(machine) {
+    Config served = config;
+    served.sim.camera.stream_port = 0;  // any free port: never another sim's
+    streams_ = cameras.served(served);
+    set_pose();  // the cameras run before the capture reads its first frames
+    Config read = config;
+    read.vision.left.source = streams_->url(0);
+    read.vision.right.source = streams_->url(1);
+    capture_ = cameras.captured(read);
+  }
+  void poll(double now, const Eigen::Vector3d& estimate, std::vector<TimedPose>& out) override {
+    set_pose();
+    capture_->poll(now, estimate, out);
+  }
+  std::string summary() const override {
+    const std::string url = streams_->url(0);
+    return capture_->summary() + fmt::format(" (through {})", url.substr(0, url.rfind('/')));
+  }
+
+ private:
+  void set_pose() { streams_->set_pose(machine_.truth()->q.head<3>()); }
+  const Machine& machine_;
+  std::unique_ptr<CameraStreams> streams_;
+  std::unique_ptr<PoseSource> capture_;
+};
+
+}  // namespace
+
+PrintReport print(Plan& plan, Machine& machine, const Config& config, const PrintOptions& o,
+                  const Operator& op, const std::function<void(const PrintProgress&)>& progress) {
+  ClosedLoop loop(config, o, machine, op);
+  PlanPoint p;
+  PrintProgress where;
+  for (;;) {
+    try {
+      if (!plan.next(p)) break;
+    } catch (const InputError& e) {
+      loop.refuse(e.what());
+      break;
+    }
+    loop.push(p);
+    if (progress) {
+      where.bytes_read = plan.bytes_read();
+      where.line = loop.last_line();
+      where.layer = plan.layer();
+      where.pausing = loop.pausing();
+      where.paused = loop.paused();
+      progress(where);
+    }
+    if (loop.stopping()) break;
+  }
+  if (const std::uint64_t line = plan.emergency_line(); line > 0 && !loop.stopping())
+    loop.emergency_stop(fmt::format("M112 at line {}: emergency stop", line));
+  return loop.finish();
+}
+
+PrintReport simulate(Plan& plan, const Config& config, const PrintOptions& options) {
+  const Config start = starting_at(config, plan.start());
+  MachineOptions m;
+  m.fast = true;
+  const Operator op;
+  const std::unique_ptr<Machine> machine = make_machine(start, m, op);
+  return print(plan, *machine, start, options, op);
+}
+
+std::function<std::unique_ptr<PoseSource>(const Machine&)> print_cameras(const Cameras& cameras,
+                                                                         const Config& config,
+                                                                         bool simulated,
+                                                                         bool fast) {
+  if (simulated) {
+    if (!cameras.simulated) return nullptr;
+    return [&cameras, &config, fast](const Machine& m) -> std::unique_ptr<PoseSource> {
+      // In real time through the cameras' streams, as a real robot's are read; fast has no
+      // real time to stream in: the frames go to the pipeline in process.
+      if (!fast) return std::make_unique<StreamedCameras>(cameras, config, m);
+      return cameras.simulated(
+          config, [&m] { return Eigen::Vector3d(m.truth()->q.head<3>()); }, fast);
+    };
+  }
+  if (!cameras.captured) return nullptr;
+  // The cameras before the robot: a camera that cannot be opened stops the print here.
+  auto opened = std::make_shared<std::unique_ptr<PoseSource>>(cameras.captured(config));
+  return [opened](const Machine&) { return std::move(*opened); };
+}
+
+}  // namespace mmprint::runtime

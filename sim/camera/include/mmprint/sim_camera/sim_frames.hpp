@@ -1,0 +1,48 @@
+// The simulated cameras as a frame source: every 1/sim.camera.fps both cameras expose at the
+// true pose; the pair arrives sim.camera.latency later. The host sees only the arrival: it
+// stamps the exposure as arrival − vision.latency, as it must with real cameras (set the two
+// apart to see what a wrong latency costs).
+#pragma once
+
+#include <deque>
+#include <functional>
+
+#include "mmprint/sim_camera/camera_renderer.hpp"
+#include "mmprint/vision/camera_pose_source.hpp"
+
+namespace mmprint::sim {
+
+class SimFrames : public vision::FrameSource {
+ public:
+  // `truth`: the platform's true pose (x_q, y_q, θ_q) now, in the simulator's clock `now`.
+  // `regions_only`: blur and noise only where the targets are (CameraRenderer's second
+  // render): what the tracking search reads, for --fast.
+  SimFrames(const Config& config, std::function<Eigen::Vector3d()> truth,
+            bool regions_only = false);
+  bool next(double now, vision::FramePair& out) override;
+
+ private:
+  struct InFlight {
+    double arrival;
+    vision::FramePair pair;
+  };
+  CameraRenderer renderer_;
+  vision::StereoLocaliser expect_;  // where the targets are, for the regions
+  bool regions_only_;
+  double gate_;
+  std::function<Eigen::Vector3d()> truth_;
+  double period_, latency_, host_latency_;
+  double next_exposure_ = 0;
+  std::uint64_t frame_ = 0;
+  std::deque<InFlight> in_flight_;
+};
+
+}  // namespace mmprint::sim
+
+namespace mmprint::sim {
+// The simulated robot's cameras as the print's pose source; `truth`: the platform's true pose
+// (x_q, y_q, θ_q) now.
+std::unique_ptr<vision::CameraPoseSource> make_sim_cameras(const Config& config,
+                                                           std::function<Eigen::Vector3d()> truth,
+                                                           bool regions_only = false);
+}  // namespace mmprint::sim

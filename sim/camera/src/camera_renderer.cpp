@@ -1,0 +1,250 @@
+#include "mmprint/sim_camera/camera_renderer.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+namespace mmprint::sim {
+
+namespace {
+constexpr double kWhite = 220, kBlack = 30, kWall = 150;  // grey levels at exposure 1
+
+// A flat polygon in the plane of a target: centre c, its face looking towards `yaw`, `pts`
+// given as (along the wall, up) offsets.
+std::vector<Eigen::Vector3d> on_wall(const Eigen::Vector3d& c, double yaw,
+                                     const std::vector<Eigen::Vector2d>& pts) {
+  const Eigen::Vector3d along(std::sin(yaw), -std::cos(yaw), 0), up(0, 0, 1);
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(pts.size());
+  for (const auto& p : pts) out.push_back(c + p.x() * along + p.y() * up);
+  return out;
+}
+
+std::vector<Eigen::Vector2d> circle(double r, int n = 64) {
+  std::vector<Eigen::Vector2d> pts;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * std::numbers::pi * i / n;
+    pts.emplace_back(r * std::cos(a), r * std::sin(a));
+  }
+  return pts;
+}
+
+// A rectangle's outline with each side cut in `k` (the lens bends straight edges).
+std::vector<Eigen::Vector2d> rectangle(double w, double h, int k = 8) {
+  const Eigen::Vector2d corner[4] = {
+      {-w / 2, -h / 2}, {w / 2, -h / 2}, {w / 2, h / 2}, {-w / 2, h / 2}};
+  std::vector<Eigen::Vector2d> pts;
+  for (int s = 0; s < 4; ++s)
+    for (int i = 0; i < k; ++i)
+      pts.push_back(corner[s] + (corner[(s + 1) % 4] - corner[s]) * (static_cast<double>(i) / k));
+  return pts;
+}
+}  // namespace
+
+VisionConfig true_cameras(const Config& config) {
+  VisionConfig v = config.vision;
+  const SimCameraConfig& s = config.sim.camera;
+  for (CameraConfig* c : {&v.left, &v.right}) {
+    const double w0 = c->resolution[0];
+    if (s.resolution[0] > 0 && s.resolution[1] > 0) {
+      // The same lens on another sensor size: the focal length in pixels scales with it.
+      const double scale = s.resolution[0] / w0;
+      c->intrinsics[0] *= scale;
+      c->intrinsics[1] *= scale;
+      c->resolution[0] = s.resolution[0];
+      c->resolution[1] = s.resolution[1];
+      c->intrinsics[2] = 0.5 * (s.resolution[0] - 1);
+      c->intrinsics[3] = 0.5 * (s.resolution[1] - 1);
+    }
+    if (s.fov > 0) {
+      const double f = 0.5 * c->resolution[0] / std::tan(0.5 * s.fov);
+      c->intrinsics[1] *= f / c->intrinsics[0];
+      c->intrinsics[0] = f;
+    }
+  }
+  if (s.baseline > 0) {
+    Eigen::Vector3d l(v.left.position[0], v.left.position[1], v.left.position[2]);
+    Eigen::Vector3d r(v.right.position[0], v.right.position[1], v.right.position[2]);
+    const Eigen::Vector3d mid = 0.5 * (l + r), u = (r - l).normalized();
+    l = mid - 0.5 * s.baseline * u;
+    r = mid + 0.5 * s.baseline * u;
+    for (int i = 0; i < 3; ++i) {
+      v.left.position[i] = l(i);
+      v.right.position[i] = r(i);
+    }
+  }
+  return v;
+}
+
+namespace {
+std::array<vision::CameraModel, 2> cameras_of(const VisionConfig& v) {
+  return {vision::CameraModel::from_config(v.left), vision::CameraModel::from_config(v.right)};
+}
+}  // namespace
+
+CameraRenderer::CameraRenderer(const Config& config)
+    : cameras_{cameras_of(true_cameras(config))},
+      wall_level_(kWall),
+      c_(config.sim.camera),
+      seed_(static_cast<std::uint64_t>(config.sim.seed)) {
+  const VisionConfig& v = config.vision;
+  const double d = v.target_diameter;
+  std::mt19937_64 rng(seed_ * 7919 + 17);
+  std::uniform_real_distribution<double> u(0, 1);
+  // The clutter: on the walls of the targets, between them, never over a card.
+  if (!v.targets.empty()) {
+    for (int i = 0; i < c_.clutter; ++i) {
+      const auto& t = v.targets[static_cast<std::size_t>(rng() % v.targets.size())];
+      const Eigen::Vector3d base(t[0], t[1], t[2]);
+      for (int attempt = 0; attempt < 20; ++attempt) {
+        const double along = (u(rng) - 0.5) * 0.4, up = (u(rng) - 0.5) * 0.5;
+        const bool decoy = u(rng) < 0.25;  // a dark disc of a target's size
+        const double w = decoy ? d : 0.01 + 0.08 * u(rng), h = decoy ? d : 0.01 + 0.08 * u(rng);
+        // Clear of every card (1.5 d square) by a margin.
+        const Eigen::Vector3d at = on_wall(base, t[3], {{along, up}})[0];
+        bool clear = true;
+        for (const auto& o : v.targets) {
+          const Eigen::Vector3d oc(o[0], o[1], o[2]);
+          const double dz = std::abs(at.z() - oc.z()), dh = (at - oc).head<2>().norm();
+          if (dh < 0.75 * d + w / 2 + 0.01 && dz < 0.75 * d + h / 2 + 0.01) clear = false;
+        }
+        if (!clear) continue;
+        // Slightly in front of the wall, so that it draws over it.
+        const Eigen::Vector3d front(std::cos(t[3]) * 1e-4, std::sin(t[3]) * 1e-4, 0);
+        shapes_.push_back({on_wall(at + front, t[3], decoy ? circle(d / 2) : rectangle(w, h)),
+                           decoy ? kBlack + 10 * u(rng) : 20 + 220 * u(rng)});
+        break;
+      }
+    }
+  }
+  for (const auto& t : v.targets) {
+    const Eigen::Vector3d c(t[0], t[1], t[2]);
+    shapes_.push_back({on_wall(c, t[3], rectangle(1.5 * d, 1.5 * d)), kWhite});
+    shapes_.push_back({on_wall(c, t[3], circle(d / 2)), kBlack});
+  }
+  for (Shape& sh : shapes_) {  // each shape's bounding sphere, for the culling
+    sh.centre.setZero();
+    for (const auto& p : sh.outline) sh.centre += p;
+    sh.centre /= static_cast<double>(sh.outline.size());
+    for (const auto& p : sh.outline) sh.radius = std::max(sh.radius, (p - sh.centre).norm());
+  }
+  // The noise tile: twice the image each way, so that any offset gives a whole frame.
+  const cv::Size size = cameras_[0].size;
+  noise_.create(2 * size.height, 2 * size.width, CV_16S);
+  cv::RNG cv_rng(seed_ * 104729 + 3);
+  cv_rng.fill(noise_, cv::RNG::NORMAL, 0.0, c_.noise);
+}
+
+void CameraRenderer::draw(int camera, const Eigen::Vector3d& pose, cv::Mat& img) const {
+  const vision::CameraModel& cam = cameras_[camera];
+  const double e = c_.exposure;
+  img.create(cam.size, CV_8UC1);
+  img.setTo(cv::Scalar(std::min(255.0, wall_level_ * e)));
+  const double c = std::cos(pose.z()), s = std::sin(pose.z());
+  std::vector<cv::Point3d> pts;
+  std::vector<cv::Point2d> px;
+  std::vector<cv::Point> poly;
+  constexpr int kShift = 4;  // 1/16-pixel vertices
+  // The lens model's field, with a margin for the distortion: a shape whose bounding sphere
+  // lies outside it (or behind) is not projected at all.
+  const double fx = cam.k(0, 0), fy = cam.k(1, 1), cx = cam.k(0, 2), cy = cam.k(1, 2);
+  for (const Shape& sh : shapes_) {
+    {
+      const double dx = sh.centre.x() - pose.x(), dy = sh.centre.y() - pose.y();
+      const Eigen::Vector3d q =
+          cam.to_camera(Eigen::Vector3d(c * dx + s * dy, -s * dx + c * dy, sh.centre.z()));
+      if (q.z() < 0.05 + sh.radius) continue;
+      const double u = cx + fx * q.x() / q.z(), v = cy + fy * q.y() / q.z();
+      const double margin = 1.3 * fx * sh.radius / q.z() + 0.25 * cam.size.width;
+      if (u < -margin || v < -margin || u > cam.size.width + margin || v > cam.size.height + margin)
+        continue;
+    }
+    pts.clear();
+    bool visible = true;
+    for (const Eigen::Vector3d& w : sh.outline) {
+      const double dx = w.x() - pose.x(), dy = w.y() - pose.y();
+      const Eigen::Vector3d p(c * dx + s * dy, -s * dx + c * dy, w.z());
+      const Eigen::Vector3d q = cam.to_camera(p);
+      if (q.z() < 0.05) {
+        visible = false;
+        break;
+      }
+      pts.emplace_back(q.x(), q.y(), q.z());
+    }
+    if (!visible) continue;
+    cam.project(pts, px);
+    poly.clear();
+    bool near = false;
+    for (const cv::Point2d& p : px) {
+      near = near ||
+             (p.x > -50 && p.y > -50 && p.x < cam.size.width + 50 && p.y < cam.size.height + 50);
+      // Far outside, the lens model folds back: clip there.
+      poly.emplace_back(
+          static_cast<int>(std::lround(std::clamp(p.x, -4000.0, 4000.0) * (1 << kShift))),
+          static_cast<int>(std::lround(std::clamp(p.y, -4000.0, 4000.0) * (1 << kShift))));
+    }
+    if (!near) continue;
+    cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly},
+                 cv::Scalar(std::min(255.0, sh.level * e)), cv::LINE_AA, kShift);
+  }
+}
+
+cv::Rect CameraRenderer::noise_offset(int camera, std::uint64_t frame) const {
+  // Each frame and camera reads the tile from its own place.
+  const cv::Size size = cameras_[camera].size;
+  std::mt19937_64 pick(seed_ ^ (frame * 2654435761ULL + static_cast<std::uint64_t>(camera) * 97));
+  const int ox = static_cast<int>(pick() % static_cast<std::uint64_t>(size.width));
+  const int oy = static_cast<int>(pick() % static_cast<std::uint64_t>(size.height));
+  return {ox, oy, size.width, size.height};
+}
+
+void CameraRenderer::render(int camera, const Eigen::Vector3d& pose, std::uint64_t frame,
+                            cv::Mat& out) const {
+  cv::Mat img;
+  draw(camera, pose, img);
+  if (c_.blur > 0) cv::GaussianBlur(img, img, cv::Size(0, 0), c_.blur);
+  if (c_.noise > 0) {
+    cv::Mat wide;
+    img.convertTo(wide, CV_16S);
+    wide += noise_(noise_offset(camera, frame));
+    wide.convertTo(out, CV_8U);
+  } else {
+    out = img;
+  }
+}
+
+void CameraRenderer::render(int camera, const Eigen::Vector3d& pose, std::uint64_t frame,
+                            cv::Mat& out, const std::vector<cv::Rect>& regions) const {
+  cv::Mat img;
+  draw(camera, pose, img);
+  out = img.clone();
+  const cv::Rect all(0, 0, img.cols, img.rows);
+  const cv::Rect tile = noise_offset(camera, frame);
+  const int pad = static_cast<int>(std::ceil(4 * c_.blur)) + 1;  // the blur's reach
+  cv::Mat blurred, wide;
+  for (const cv::Rect& r0 : regions) {
+    const cv::Rect r = r0 & all;
+    if (r.empty()) continue;
+    // Blurred from the scene around it (the kernel reaches past the region's edge), so that
+    // the region is what the whole frame's blur gives there.
+    const cv::Rect outer =
+        cv::Rect(r.x - pad, r.y - pad, r.width + 2 * pad, r.height + 2 * pad) & all;
+    if (c_.blur > 0)
+      cv::GaussianBlur(img(outer), blurred, cv::Size(0, 0), c_.blur);
+    else
+      blurred = img(outer).clone();
+    const cv::Rect inner(r.x - outer.x, r.y - outer.y, r.width, r.height);
+    if (c_.noise > 0) {
+      blurred(inner).convertTo(wide, CV_16S);
+      wide += noise_(cv::Rect(tile.x + r.x, tile.y + r.y, r.width, r.height));
+      wide.convertTo(out(r), CV_8U);
+    } else {
+      blurred(inner).copyTo(out(r));
+    }
+  }
+}
+
+}  // namespace mmprint::sim
