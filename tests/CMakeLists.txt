@@ -215,8 +215,12 @@ add_test(NAME link_truth
                  ${CMAKE_CURRENT_SOURCE_DIR}/parts/here.yaml ${CMAKE_CURRENT_BINARY_DIR}/link_truth)
 # Real time and judged by its accuracy: alone, so that no other test takes its CPU.
 set_tests_properties(link_truth PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
-if(NOT MMPRINT_SANITIZE)  # README.md's figures (measured 0.073 and 0.088 mm)
-  set_tests_properties(link_truth PROPERTIES ENVIRONMENT "QUOTED_PORT_MM=0.07;QUOTED_FIRMWARE_MM=0.09")
+# README.md's figures. print --port runs in real time in two processes, so its figure moves with
+# the machine's load: measured 0.069 … 0.074 mm over 8 runs on an idle machine, 0.073 … 0.082
+# with both cores busy, 0.096 once in a fresh clone's CI: quoted as the range 0.07-0.10. The
+# firmware's run is --fast (measured 0.088 mm).
+if(NOT MMPRINT_SANITIZE)
+  set_tests_properties(link_truth PROPERTIES ENVIRONMENT "QUOTED_PORT_MM=0.07-0.10;QUOTED_FIRMWARE_MM=0.09")
 endif()
 # The simulator's cameras as MJPEG streams on 127.0.0.1, read by print --port's capture code.
 add_test(NAME link_cameras
