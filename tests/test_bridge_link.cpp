@@ -97,6 +97,7 @@ struct Rig {
   Line down, up;
   int now = 0;
   bool host_alive = true;
+  std::vector<std::uint8_t> sent;  // every byte the host put on the line
 
   explicit Rig(const Faults& f = {}, unsigned seed = 1)
       : setup{{1, 2, 3}, 200}, link(), down(f, seed, 1), up(f, seed + 7, 1) {
@@ -110,6 +111,7 @@ struct Rig {
       while (!down.busy(now)) {
         const std::size_t n = link.output(out, sizeof out, static_cast<std::uint32_t>(now));
         if (n == 0) break;
+        sent.insert(sent.end(), out, out + n);
         down.send(out, n, now);
       }
     }
@@ -252,14 +254,51 @@ TEST(BridgeLink, WatchdogStopsTheMotorsWhenTheHostFallsSilent) {
     EXPECT_EQ(r.bus.reg[b][1], 128);
   }
   EXPECT_EQ(r.bridge->stats().watchdog_stops, 1u);
-  // While the host waits (no commands), its heartbeats keep the watchdog from firing.
-  Rig w;
+}
+
+// The watchdog is fed by new commands, not by traffic: a host that is alive but sends no
+// command (stuck between two rows, its link still sending heartbeats and acks every 50 ms), or
+// a command frame heard over and over, stops the motors 200 ms after the last new command.
+TEST(BridgeLink, OnlyANewCommandFeedsTheWatchdog) {
+  drivers::MotorCommand go;
+  go.beta = {200, 60, 140, 150, 110};
+  Rig w;  // alive: heartbeats, statuses and acks, no command
   w.link.configure({});
   w.run(50);
   w.link.write(go);
-  w.run(2000);
+  w.run(20);
+  ASSERT_EQ(w.bus.reg[0][0], 200);
+  const int commanded = w.now;
+  const std::size_t before = w.sent.size();
+  while (w.bus.reg[0][0] != 128 && w.now < commanded + 2000) w.run(1);
+  EXPECT_GE(w.now - commanded, 180);
+  EXPECT_LE(w.now - commanded, 230);
+  EXPECT_GT(w.sent.size(), before + 3) << "the host sent nothing: this tests nothing";
+  EXPECT_EQ(w.bridge->stats().watchdog_stops, 1u);
+  w.link.write(go);  // a new command moves it again
+  w.run(20);
   EXPECT_EQ(w.bus.reg[0][0], 200);
-  EXPECT_EQ(w.bridge->stats().watchdog_stops, 0u);
+
+  Rig d;  // a command frame replayed to the bridge every 20 ms
+  d.link.configure({});
+  d.run(50);
+  d.sent.clear();
+  d.link.write(go);
+  d.run(5);
+  const std::vector<std::uint8_t> frame = d.sent;  // the command's frame, as it went out
+  d.run(15);
+  ASSERT_EQ(d.bus.reg[0][0], 200);
+  ASSERT_FALSE(frame.empty());
+  d.host_alive = false;
+  const int last = d.now;
+  while (d.bus.reg[0][0] != 128 && d.now < last + 2000) {
+    if ((d.now - last) % 20 == 0)
+      for (const std::uint8_t b : frame) d.bridge->receive(b, static_cast<std::uint32_t>(d.now));
+    d.run(1);
+  }
+  EXPECT_LE(d.now - last, 230);
+  EXPECT_EQ(d.bridge->stats().commands, 1u) << "the replayed frame was applied again";
+  EXPECT_EQ(d.bridge->stats().watchdog_stops, 1u);
 }
 
 TEST(BridgeLink, ABridgeThatRestartsIsNoticedAndTheLinkComesBack) {

@@ -98,6 +98,10 @@ void BridgeCore::apply(const SetBeta& m, uint32_t now_ms) {
   }
   commanded_ = true;
   last_command_ = now_ms;
+  // The watchdog is fed here alone: by a new command (the session hands each sequence number
+  // over once), not by heartbeats, statuses, acks or a frame heard again.
+  last_good_ = now_ms;
+  watchdog_tripped_ = false;
   if (extruder_) extruder_->add_steps(m.extruder, static_cast<uint16_t>((period_x16_ + 8) / 16));
   if (!bus_.write(0, 0, wheels, 2)) ok = false, failed = 0;
   if (!bus_.write(1, 0, rot, 1)) ok = false, failed = 1;
@@ -233,8 +237,6 @@ void BridgeCore::handle(const Frame& f, uint32_t now_ms) {
 void BridgeCore::receive(uint8_t byte, uint32_t now_ms) {
   if (!decoder_.push(byte)) return;
   const Frame& f = decoder_.frame();
-  last_good_ = now_ms;
-  watchdog_tripped_ = false;
   switch (session_.receive(f, now_ms)) {
     case Session::Event::data:
       handle(f, now_ms);

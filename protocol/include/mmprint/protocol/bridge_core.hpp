@@ -9,9 +9,10 @@
 //   3 vertical screw   2       0            2                  11
 //   4 horizontal       2       1            6                  12
 //
-// Safety: when no good frame has arrived for the configured watchdog time (200 ms by
-// default), every motor and the extruder are set to stop (β = 128) and kept there until a
-// command comes; an
+// Safety: when no new speed command (a fresh sequence number, applied) has arrived for the
+// configured watchdog time (200 ms by default), every motor and the extruder are set to stop
+// (β = 128) and kept there until one comes — heartbeats, statuses, acks and a frame heard
+// again do not feed it; an
 // emergency stop latches until the next `configure`. Each MD25's own 2-s timeout stays on
 // as the last line of defence (the bridge itself hung).
 //
@@ -108,8 +109,8 @@ class BridgeCore {
   Session session_;
   FrameDecoder decoder_;
   uint16_t watchdog_ms_;
-  uint32_t last_good_ = 0;         // [ms] the last good frame
-  bool watchdog_tripped_ = false;  // the watchdog has stopped the motors; no frame since
+  uint32_t last_good_ = 0;         // [ms] the last new speed command applied
+  bool watchdog_tripped_ = false;  // the watchdog has stopped the motors; no command since
   bool watchdog_event_ = false;    // … while they ran, not yet reported in `status`
   bool moving_ = false;            // a speed other than stop was applied since the last stop
   bool estop_ = false;
