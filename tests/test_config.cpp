@@ -1,11 +1,15 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <set>
 
 #include "mmprint/core/config.hpp"
 #include "mmprint/core/error.hpp"
+#include "testing.hpp"
 
 using namespace mmprint;
 
@@ -138,6 +142,51 @@ TEST(Config, MissingFile) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
   }
+}
+
+// A configuration is a regular file of bounded size: a directory is not "the defaults", and
+// /dev/zero or a FIFO is refused before a byte is read (they would be read without end, or
+// block); a file beyond the bound is refused without reading it all.
+TEST(Config, OnlyARegularFileOfBoundedSizeIsRead) {
+  namespace fs = std::filesystem;
+  const auto message = [](const fs::path& p) {
+    try {
+      load_config(p);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const fs::path dir = mmprint::testing::temp_path("config_files");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  EXPECT_NE(message(dir).find("is a directory, not a configuration file"), std::string::npos)
+      << message(dir);
+  EXPECT_NE(message("/dev/zero").find("is not a regular file"), std::string::npos)
+      << message("/dev/zero");
+  const fs::path fifo = dir / "robot.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(message(fifo).find("is not a regular file"), std::string::npos);  // no block
+  const fs::path big = dir / "big.yaml";
+  {
+    std::ofstream out(big);
+    const std::string comment = "# " + std::string(1 << 20, 'x') + "\n";
+    for (std::size_t i = 0; i <= kMaxConfigBytes >> 20; ++i) out << comment;
+  }
+  EXPECT_NE(message(big).find("is larger than 16 MiB"), std::string::npos) << message(big);
+  fs::remove_all(dir);
+}
+
+// Messages quote at most a line, 60 characters, of the value at fault.
+TEST(Config, MessagesQuoteAtMostALineOfTheValue) {
+  const std::string huge = std::string(10 << 20, '7');
+  const std::string e = error_of("limits:\n  velocity:\n    v: 1" + huge + "\n");
+  EXPECT_LT(e.size(), 400u) << e.size();
+  EXPECT_NE(e.find("'1777"), std::string::npos) << e;
+  EXPECT_NE(e.find("…' (10485761 characters)"), std::string::npos) << e;
+  const std::string t = error_of("limits:\n  velocity:\n    v: \"a\\nb" + huge + "\"\n");
+  EXPECT_LT(t.size(), 400u) << t.size();
+  EXPECT_NE(t.find("'a…'"), std::string::npos) << t;
 }
 
 TEST(Config, CamerasAndTargetMap) {

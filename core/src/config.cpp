@@ -107,8 +107,19 @@ SourceLocation mark_of(const YAML::Node& n, const std::string& file) {
   return {file, static_cast<std::uint64_t>(m.line + 1), static_cast<std::uint32_t>(m.column + 1)};
 }
 
+// A value as a message quotes it (between single quotes unless `quote` is false): its first
+// line, at most 60 characters — a whole 10-MB value would bury the message.
+std::string quoted(const std::string& s, bool quote = true) {
+  constexpr std::size_t kMost = 60;
+  const char* q = quote ? "'" : "";
+  std::size_t n = std::min({s.size(), s.find_first_of("\r\n"), kMost});
+  if (n == s.size()) return fmt::format("{}{}{}", q, s, q);
+  while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) --n;  // not mid-character
+  return fmt::format("{}{}…{} ({} characters)", q, s.substr(0, n), q, s.size());
+}
+
 std::string describe(const YAML::Node& n) {
-  if (n.IsScalar()) return fmt::format("'{}'", n.Scalar());
+  if (n.IsScalar()) return quoted(n.Scalar());
   if (n.IsSequence()) return fmt::format("a list of {}", n.size());
   if (n.IsMap()) return "a mapping";
   return "nothing";
@@ -142,9 +153,10 @@ double read_number(const YAML::Node& n, const ConfigEntry& f, const std::string&
                       fmt::format("expected an integer, got {}", describe(n)));
   const bool below = f.min_open ? v <= f.min : v < f.min;
   if (below || v > f.max) {
-    throw ConfigError(mark_of(n, file), name,
-                      fmt::format("{} [{}] is out of range: must be {} {} and <= {}", n.Scalar(),
-                                  f.unit, f.min_open ? ">" : ">=", f.min, f.max));
+    throw ConfigError(
+        mark_of(n, file), name,
+        fmt::format("{} [{}] is out of range: must be {} {} and <= {}", quoted(n.Scalar(), false),
+                    f.unit, f.min_open ? ">" : ">=", f.min, f.max));
   }
   return v;
 }
@@ -303,11 +315,33 @@ Config parse_config_unchecked(std::string_view yaml_text, const std::string& nam
 }  // namespace
 
 Config load_config(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(file, ec);
+  if (ec || !std::filesystem::exists(st))
+    throw ConfigError(
+        {name, 0, 0}, "(file)",
+        fmt::format("cannot open the file: {}", ec ? ec.message() : std::string("no such file")));
+  if (!std::filesystem::is_regular_file(st))
+    throw ConfigError({name, 0, 0}, "(file)",
+                      std::filesystem::is_directory(st)
+                          ? "is a directory, not a configuration file"
+                          : "is not a regular file (a device, a FIFO, a socket): a configuration "
+                            "is read from a file");
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw ConfigError({file.string(), 0, 0}, "(file)", "cannot open the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_config(ss.str(), file.string());
+  if (!in) throw ConfigError({name, 0, 0}, "(file)", "cannot open the file");
+  // Read with a bound, not trusting the size stat gave (a file may grow as it is read).
+  std::string text;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxConfigBytes)
+      throw ConfigError(
+          {name, 0, 0}, "(file)",
+          fmt::format("is larger than {} MiB: not a configuration file", kMaxConfigBytes >> 20));
+  }
+  if (in.bad()) throw ConfigError({name, 0, 0}, "(file)", "cannot read the file");
+  return parse_config(text, name);
 }
 
 void validate(const Config& c) {

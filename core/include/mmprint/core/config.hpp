@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -66,8 +67,13 @@ const std::vector<ConfigEntry>& config_entries();
 // The built-in default configuration (the thesis robot).
 Config default_config();
 
+// The largest configuration file read: far above the largest real one (a map of 100 000
+// targets, the most vision.targets takes, is about 5 MB).
+inline constexpr std::size_t kMaxConfigBytes = std::size_t{16} << 20;
+
 // Reads a YAML file over the built-in defaults: keys that are absent keep their default (a
-// key given without a value is an error).
+// key given without a value is an error). The file must be a regular one (not a directory, a
+// device or a FIFO) of at most kMaxConfigBytes.
 // Throws ConfigError naming the file place and the key for unknown keys, wrong types,
 // out-of-range or inconsistent values.
 Config load_config(const std::filesystem::path& file);
