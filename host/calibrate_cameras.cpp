@@ -304,7 +304,9 @@ int run_calibrate_cameras(const CalibrateCamerasOptions& o) {
         when, cal.views, cal.rms,
         o.config.empty() ? std::string() : fmt::format("; the other keys from {}", o.config),
         set_config_keys(base, o.config.empty() ? o.output : o.config, config, kKeys));
-    AtomicFile out(o.output);
+    std::vector<std::string> images = o.left;  // never replaced (the configuration may be)
+    images.insert(images.end(), o.right.begin(), o.right.end());
+    AtomicFile out(o.output, images);
     out.write(text);
     out.commit();
   } catch (const Error& e) {

@@ -2,6 +2,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -244,6 +245,42 @@ TEST(Cli, DryRunOfBadGcodeLeavesNothing) {
   EXPECT_EQ(sh("dry-run " + kCube).code, 1);  // -o is required
   EXPECT_EQ(sh("dry-run /nonexistent.gcode -o " + csv.string()).code, 2);
   EXPECT_FALSE(fs::exists(csv));
+}
+
+// -o naming a file the same run reads, or something that is not a regular file: refused
+// before anything is written (exit 2, naming the output), and what was there is untouched.
+TEST(Cli, AnOutputNeverReplacesAnInputOrANonRegularFile) {
+  const fs::path part = temp("self.gcode"), fifo = temp("out.fifo"), dir = temp("out_dir");
+  const std::string gcode = "G1 X1 F600\nG1 X2 E0.1\n";
+  std::ofstream(part) << gcode;
+  const fs::path link = temp("self_link.gcode");
+  fs::remove(link);
+  fs::create_hard_link(part, link);  // the same file under another name
+  for (const std::string& args : {"dry-run " + part.string() + " -o " + part.string(),
+                                  "dry-run " + part.string() + " -o " + link.string(),
+                                  "check " + part.string() + " --moves " + part.string()}) {
+    const Result r = sh(args);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("this run's input"), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(read_file(part.string()), gcode) << args;
+  }
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  fs::create_directories(dir);
+  const fs::path sym = temp("out_symlink.csv");
+  fs::remove(sym);
+  fs::create_symlink(part, sym);
+  for (const fs::path& out : {fifo, dir, sym}) {
+    const Result r = sh("dry-run " + part.string() + " -o " + out.string());
+    EXPECT_EQ(r.code, 2) << out << ": " << r.err;
+    EXPECT_NE(r.err.find(out.string() + ": error: the output is a"), std::string::npos) << r.err;
+  }
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_TRUE(fs::is_directory(dir));
+  EXPECT_TRUE(fs::is_symlink(sym));
+  EXPECT_EQ(read_file(part.string()), gcode);
+  for (const auto& e : fs::directory_iterator(part.parent_path()))  // no temporary file left
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 }
 
 TEST(Cli, JointSpaceFileErrorsNameTheirPlace) {

@@ -2,17 +2,21 @@
 // digit, no "-0", no trailing zeros, and rows that repeat (the copied columns) or cross the
 // buffer's flush read back exactly like rows written afresh.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "mmprint/core/atomic_file.hpp"
+#include "mmprint/core/error.hpp"
 #include "mmprint/runtime/trajectory_csv.hpp"
 #include "testing.hpp"
 
@@ -167,5 +171,65 @@ TEST(AtomicFile, AppearsOnlyWhenCommittedAndReadsBackWhole) {
   std::size_t files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
   EXPECT_EQ(files, 1u);  // out.csv alone: no gone.csv, no temporary file
+  fs::remove_all(dir);
+}
+
+// The temporary file cannot be aimed elsewhere: its name is mkstemp's, so a symbolic link
+// planted under the old predictable name (OUT.tmp-PID) is never followed, and a link, a FIFO
+// or a directory under the target's own name is refused, as is the run's own input. The
+// finished file has the mode a plain creation gives (0666 less the umask).
+TEST(AtomicFile, CannotBeTurnedAgainstItsUser) {
+  namespace fs = std::filesystem;
+  const fs::path dir = mmprint::testing::temp_path("atomic_file_planted");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path victim = dir / "victim", target = dir / "out.csv";
+  std::ofstream(victim) << "secret";
+  fs::permissions(victim, fs::perms::owner_read | fs::perms::owner_write);
+  const fs::path planted = dir / ("out.csv.tmp-" + std::to_string(::getpid()));
+  fs::create_symlink(victim, planted);
+  {
+    mmprint::AtomicFile out(target.string());
+    EXPECT_EQ(fs::path(out.temp_path()).parent_path(), dir);
+    EXPECT_NE(out.temp_path(), target.string() + ".tmp-" + std::to_string(::getpid()));
+    out.write("t,x\n");
+    out.commit();
+  }
+  EXPECT_EQ(mmprint::testing::read_file(victim.string()), "secret");
+  EXPECT_EQ(mmprint::testing::read_file(target.string()), "t,x\n");
+  const mode_t mask = ::umask(022);
+  ::umask(mask);
+  EXPECT_EQ(static_cast<unsigned>(fs::status(target).permissions()) & 0777u, 0666u & ~mask);
+
+  const fs::path link = dir / "link.csv", fifo = dir / "fifo.csv", sub = dir / "sub";
+  fs::create_symlink(victim, link);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  fs::create_directories(sub);
+  for (const fs::path& p : {link, fifo, sub}) {
+    try {
+      mmprint::AtomicFile out(p.string());
+      ADD_FAILURE() << p << " was accepted as an output";
+    } catch (const mmprint::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(p.string() + ": error: the output is a"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_THROW(mmprint::AtomicFile(target.string(), {"-", "", target.string()}), mmprint::Error);
+  EXPECT_EQ(mmprint::testing::read_file(target.string()), "t,x\n");
+  // A link or a FIFO put in the target's place while the run wrote: refused at commit().
+  {
+    mmprint::AtomicFile out((dir / "late.csv").string());
+    out.write("x\n");
+    ASSERT_EQ(::mkfifo((dir / "late.csv").c_str(), 0600), 0);
+    EXPECT_THROW(out.commit(), mmprint::Error);
+  }
+  EXPECT_TRUE(fs::is_fifo(dir / "late.csv"));
+  EXPECT_TRUE(fs::is_symlink(planted));  // untouched
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path() != planted)
+      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
   fs::remove_all(dir);
 }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "mmprint/core/config.hpp"
 #include "mmprint/core/error.hpp"
@@ -28,7 +30,7 @@ inline double clean(double v, double quantum) { return std::abs(v) < quantum / 2
 // The --moves CSV: line, kind, x, y, z [m world], e [mm cumulative], feed [m/s].
 class MovesCsv {
  public:
-  explicit MovesCsv(const std::string& path) : file_(path) {
+  MovesCsv(const std::string& path, const std::vector<std::string>& inputs) : file_(path, inputs) {
     buffer_.append(std::string_view("line,kind,x,y,z,e,feed\n"));
   }
   void add(const Move& m) {
@@ -142,7 +144,8 @@ int run_check(const CheckOptions& o) {
     std::unique_ptr<MovesCsv> csv;
     gcode::Reader reader(open_source(o.file), o.file == "-" ? "<stdin>" : o.file, config,
                          options);
-    if (!o.moves_csv.empty()) csv = std::make_unique<MovesCsv>(o.moves_csv);
+    if (!o.moves_csv.empty())
+      csv = std::make_unique<MovesCsv>(o.moves_csv, std::vector<std::string>{o.file, o.config});
     Progress progress("check", reader.size(), !o.quiet && stderr_is_terminal());
     // The print time as the dry-run would plan it: the sum of the timeline's segments.
     planner::Planner planner(config);

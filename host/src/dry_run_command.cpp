@@ -117,7 +117,7 @@ int run_dry_run(const DryRunOptions& o) {
   try {
     if (runtime::is_joint_plan_file(o.file)) {
       runtime::JointPlan plan(runtime::load_joint_plan(o.file, config), config);
-      runtime::TrajectoryCsv csv(o.output);
+      runtime::TrajectoryCsv csv(o.output, {o.file, o.config});
       const runtime::DryRunReport r = runtime::dry_run(plan, csv, config, stop);
       if (r.interrupted) {
         fmt::print(stderr, "{}: interrupted; no output written\n", o.file);
@@ -133,7 +133,7 @@ int run_dry_run(const DryRunOptions& o) {
     }
     gcode::Reader reader(open_source(o.file), o.file == "-" ? "<stdin>" : o.file, config, options);
     runtime::GcodePlan plan(reader, config);
-    runtime::TrajectoryCsv csv(o.output);
+    runtime::TrajectoryCsv csv(o.output, {o.file, o.config});
     Progress progress("dry-run", reader.size(), !o.quiet && stderr_is_terminal());
     const runtime::DryRunReport r = runtime::dry_run(
         plan, csv, config, stop, [&](std::uint64_t bytes) { progress.update_now(bytes); });

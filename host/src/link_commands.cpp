@@ -7,9 +7,9 @@
 
 #include "console.hpp"
 #include "mmprint/core/error.hpp"
+#include "mmprint/core/progress.hpp"
 #include "mmprint/core/text.hpp"
 #include "mmprint/host/commands.hpp"
-#include "mmprint/core/progress.hpp"
 #include "mmprint/runtime/machine.hpp"
 #include "mmprint/runtime/replay.hpp"
 #include "mmprint/runtime/sim_server.hpp"
@@ -36,8 +36,9 @@ int run_sim(const SimOptions& o, const runtime::Cameras& cameras) {
         return kExitDevice;
       }
     }
-    runtime::SimServer server(config, {o.pty_link, o.firmware, o.truth_log, o.seconds},
-                              std::move(served));
+    runtime::SimServer server(
+        config, {o.pty_link, o.firmware, o.truth_log, o.seconds, {o.config, o.firmware}},
+        std::move(served));
     fmt::print(
         "mmprint sim: the simulated bridge{} on {} (-> {}), 115200 baud 8N1; Ctrl-C stops, "
         "SIGUSR1 resets the bridge\n",

@@ -119,6 +119,7 @@ int run_print(const PrintOptions& o, const runtime::Cameras& cameras) {
   run.every_period = joints;
   run.truth_log = o.truth_log;
   run.log = o.log;
+  run.inputs = {o.file, o.config, o.firmware};
   std::string name = o.file;
   runtime::PrintReport r;
   std::unique_ptr<runtime::Machine> machine;

@@ -52,7 +52,7 @@ int run_plot(const Options& o) {
   try {
     // Opened first, so that an output that cannot be written fails before a long read; only
     // renamed into place once the image is complete, so a failure leaves nothing behind.
-    AtomicFile out(o.output);
+    AtomicFile out(o.output, {o.csv, o.truth, o.config});
     Canvas canvas(*format, o.width, o.height, out);
     if (print_log) {
       draw_print_figure({o.csv, o.truth, o.output}, canvas);

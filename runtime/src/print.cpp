@@ -77,11 +77,12 @@ class ClosedLoop {
     if (o.cameras) vision_ = o.cameras(machine_);
     rep_.truth = machine_.truth().has_value();
     if (!o.truth_log.empty() && rep_.truth)
-      truth_.emplace(o.truth_log, "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e");
+      truth_.emplace(o.truth_log, "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e", o.inputs);
     if (!o.log.empty())
       log_.emplace(o.log,
                    "t,line,x_q,y_q,theta_q,rot_q,z_q,r_q,x_qd,y_qd,theta_qd,rot_qd,z_qd,r_qd,v,"
-                   "omega,rot_dot,z_dot,r_dot,beta_left,beta_right,beta_rot,beta_z,beta_r,battery");
+                   "omega,rot_dot,z_dot,r_dot,beta_left,beta_right,beta_rot,beta_z,beta_r,battery",
+                   o.inputs);
     wall_start_ = std::chrono::steady_clock::now();
   }
 

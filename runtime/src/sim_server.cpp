@@ -18,7 +18,8 @@ SimServer::SimServer(const Config& config, const SimServerOptions& o,
       cameras_(std::move(cameras)),
       pty_(o.pty_link),
       bridge_(make_sim_bridge(config, o.firmware)) {
-  if (!o.truth_log.empty()) truth_.emplace(o.truth_log, "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e");
+  if (!o.truth_log.empty())
+    truth_.emplace(o.truth_log, "t,x_q,y_q,theta_q,rot_q,z_q,r_q,x,y,z,e", o.inputs);
 }
 
 std::optional<std::string> SimServer::camera_url(int camera) const {

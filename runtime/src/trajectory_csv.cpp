@@ -166,7 +166,8 @@ const char* TrajectoryCsv::header() {
          "beta_left,beta_right,beta_rot,beta_z,beta_r,e";
 }
 
-TrajectoryCsv::TrajectoryCsv(const std::string& path) : file_(path), buffer_(kBuffer, '\0') {
+TrajectoryCsv::TrajectoryCsv(const std::string& path, const std::vector<std::string>& inputs)
+    : file_(path, inputs), buffer_(kBuffer, '\0') {
   const std::size_t n = std::strlen(header());
   std::memcpy(buffer_.data(), header(), n);
   buffer_[n] = '\n';

@@ -3,6 +3,7 @@
 
 #include <initializer_list>
 #include <string>
+#include <vector>
 
 #include "mmprint/core/atomic_file.hpp"
 #include "mmprint/runtime/trajectory_csv.hpp"
@@ -12,7 +13,10 @@ namespace mmprint::runtime {
 // A CSV of numbers, buffered, into an AtomicFile (nothing appears unless it completes).
 class NumberCsv {
  public:
-  NumberCsv(const std::string& path, const char* header) : file_(path) {
+  // inputs: the files the run reads, which the CSV may not replace (AtomicFile).
+  NumberCsv(const std::string& path, const char* header,
+            const std::vector<std::string>& inputs = {})
+      : file_(path, inputs) {
     buffer_ = header;
     buffer_ += '\n';
   }

@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "mmprint/core/config.hpp"
 #include "mmprint/runtime/cameras.hpp"
@@ -25,6 +26,7 @@ struct PrintOptions {
   bool every_period = false;
   std::string truth_log;  // the simulator's true state per period (T.csv), or none
   std::string log;        // what the host measured and commanded per period (L.csv), or none
+  std::vector<std::string> inputs;  // the files the run reads, which the logs may not replace
   // The cameras, made once the machine is there (its true pose given when it is simulated);
   // none: odometry alone.
   std::function<std::unique_ptr<PoseSource>(const Machine& machine)> cameras;

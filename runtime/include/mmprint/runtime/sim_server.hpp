@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "mmprint/core/config.hpp"
 #include "mmprint/runtime/cameras.hpp"
@@ -23,6 +24,7 @@ struct SimServerOptions {
   std::string firmware;   // the bridge is this firmware image in an emulated AVR ("": compiled in)
   std::string truth_log;  // the true state at the control rate (T.csv), or none
   double seconds = 0;     // stop after this much simulated time (0: when stopped)
+  std::vector<std::string> inputs;  // the files the run reads, which the truth log may not replace
 };
 
 struct SimServerReport {

@@ -13,6 +13,7 @@
 #include <climits>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "mmprint/core/atomic_file.hpp"
 
@@ -33,11 +34,14 @@ class TrajectoryCsv {
  public:
   static const char* header();  // the header line, without its newline
 
-  explicit TrajectoryCsv(const std::string& path);  // throws Error if it cannot be created
+  // Throws Error if it cannot be created, or would replace one of `inputs` (the files the run
+  // reads) or a file that is not a regular one (AtomicFile).
+  explicit TrajectoryCsv(const std::string& path, const std::vector<std::string>& inputs = {});
   void add(const TrajectoryRow& row);
   void commit();  // everything written, renamed into place
   std::uint64_t rows() const { return rows_; }
   std::uint64_t bytes() const { return bytes_; }
+  const std::string& path() const { return file_.path(); }
 
  private:
   struct Cell {  // a column's last value (in units of its last digit) and where its text is
