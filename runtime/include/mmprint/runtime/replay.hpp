@@ -20,8 +20,11 @@ struct ReplayReport {
   std::string failure;       // the machine's, when it could not go on ("" if it could)
 };
 
-// Throws InputError naming the CSV's line for a row that is not one of a dry run's,
-// DeviceError when the machine cannot be set up or does not acknowledge the last commands.
+// The whole CSV is checked before the machine is connected: a row that is not one of a dry
+// run's (a time that does not advance or leaves a gap longer than the bridge's watchdog, a
+// byte out of range, filament beyond a kilometre or more steps than a command carries)
+// throws InputError naming its line, and nothing moves. Throws DeviceError when the machine
+// cannot be set up or does not acknowledge the last commands.
 ReplayReport replay(
     const std::string& csv, Machine& machine, const Config& config, const Operator& op,
     const std::function<void(std::uint64_t bytes, std::uint64_t line)>& progress = nullptr);
