@@ -8,6 +8,7 @@ mmprint_library(core
   src/job.cpp
   src/line_reader.cpp
   src/progress.cpp
+  src/stop.cpp
   PUBLIC Eigen3::Eigen mmprint::kinematics_config mmprint::drivers_config mmprint::control_config
          mmprint::sim_config mmprint::vision_config mmprint::gcode_config mmprint::planner_config
   PRIVATE fmt::fmt yaml-cpp Threads::Threads)

@@ -5,9 +5,12 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cstdio>
 #include <exception>
+#include <system_error>
 
+#include "mmprint/core/stop.hpp"
 #include "mmprint/host/plot.hpp"
 #include "src/console.hpp"
 
@@ -309,6 +312,15 @@ int run_command_line(int argc, char** argv, const CameraCommands& with) {
     if (replay_cmd->parsed()) return run_replay(replay);
     if (cal_cmd->parsed())  // mmprint-vision has the cameras: mmprint hands itself over
       return with.calibrate != nullptr ? with.calibrate(cal) : run_with_cameras();
+  } catch (const Stopped&) {  // a signal ended a wait; what was written is removed
+    fmt::print(stderr, "mmprint: interrupted; no output written\n");
+    return kExitInterrupted;
+  } catch (const std::system_error& e) {
+    // Standard output closed under us (`mmprint check F | head`): the run ends as if
+    // interrupted, its outputs removed; a message may have nowhere to go.
+    if (e.code().value() == EPIPE) return kExitInterrupted;
+    fmt::print(stderr, "mmprint: internal error: {}\n", e.what());
+    return kExitInternal;
   } catch (const std::exception& e) {
     fmt::print(stderr, "mmprint: internal error: {}\n", e.what());
     return kExitInternal;

@@ -177,6 +177,13 @@ add_test(NAME link_pty
                  ${CMAKE_CURRENT_SOURCE_DIR}/parts/link_moves.yaml ${CMAKE_CURRENT_BINARY_DIR}/link_pty)
 set_tests_properties(link_pty PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)  # real time: alone
 
+# Every signal that ends a run, at its worst moment (blocked on a quiet input pipe), in check,
+# dry-run and print --sim: each ends within a second, exit 130, no output or temporary file
+# left; SIGPIPE does not end it. Timed: alone.
+add_test(NAME signals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signals.sh $<TARGET_FILE:mmprint>
+                              ${CMAKE_CURRENT_BINARY_DIR}/signals)
+set_tests_properties(signals PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+
 # Open loop: a dry run of the thesis' experiment replayed in real time to `mmprint sim`, whose
 # truth must follow the plan (measured over four runs: the platform's travel −0.3 … +1.8 %,
 # rot_q's peak −1.4 … +0.1 %, z_q's peak 0.12 … 0.16 mm off; the bounds, 3 % and 0.5 mm, are

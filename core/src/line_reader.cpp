@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "mmprint/core/error.hpp"
+#include "mmprint/core/stop.hpp"
 
 namespace mmprint {
 
@@ -31,7 +32,10 @@ class FdSource final : public ByteSource {
     for (;;) {
       const ssize_t n = ::read(fd_, buffer, capacity);
       if (n >= 0) return static_cast<std::size_t>(n);
-      if (errno == EINTR) continue;
+      if (errno == EINTR) {
+        if (stop_requested()) throw Stopped{};  // a signal woke a read that may never return
+        continue;
+      }
       throw Error(fmt::format("{}: error: read failed: {}", name_, std::strerror(errno)));
     }
   }

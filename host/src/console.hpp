@@ -8,7 +8,9 @@
 
 namespace mmprint::host {
 
-// Set by SIGINT/SIGTERM; long commands poll it and stop cleanly.
+// Set by SIGINT, SIGTERM, SIGHUP (the terminal gone), SIGQUIT, SIGUSR2, SIGALRM, SIGXCPU and
+// SIGXFSZ; long commands poll it and stop cleanly. SIGPIPE is ignored (a write to a closed pipe
+// fails with EPIPE instead).
 bool interrupted();
 // SIGUSR1s since the last call: each toggles a print's pause; in `mmprint sim`, each resets the
 // simulated bridge (its reset button).

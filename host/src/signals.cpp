@@ -6,17 +6,17 @@
 #include <utility>
 
 #include "console.hpp"
+#include "mmprint/core/stop.hpp"
 
 namespace mmprint::host {
 
 namespace {
-volatile std::sig_atomic_t g_interrupted = 0;
 volatile std::sig_atomic_t g_usr1_requests = 0;
-extern "C" void on_signal(int) { g_interrupted = 1; }
+extern "C" void on_signal(int) { request_stop(); }
 extern "C" void on_usr1(int) { g_usr1_requests = g_usr1_requests + 1; }
 }  // namespace
 
-bool interrupted() { return g_interrupted != 0; }
+bool interrupted() { return stop_requested(); }
 
 int take_usr1_requests() {
   const int n = g_usr1_requests;
@@ -28,8 +28,15 @@ void install_signal_handlers() {
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  // Every signal that would end the process by default and can be caught ends the run as
+  // Ctrl-C does: the motors stopped, the outputs removed, the logs written.
+  for (const int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR2, SIGALRM, SIGXCPU, SIGXFSZ})
+    sigaction(s, &sa, nullptr);
+  // A closed pipe is an error on the write (EPIPE), not the end of the process mid-write.
+  struct sigaction ignore {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  sigaction(SIGPIPE, &ignore, nullptr);
   struct sigaction pause {};
   pause.sa_handler = on_usr1;
   sigemptyset(&pause.sa_mask);

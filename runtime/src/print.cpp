@@ -12,6 +12,7 @@
 
 #include "mmprint/control/closed_loop.hpp"
 #include "mmprint/core/error.hpp"
+#include "mmprint/core/stop.hpp"
 #include "mmprint/core/units.hpp"
 #include "mmprint/drivers/md25_interface.hpp"
 #include "mmprint/runtime/extruder_steps.hpp"
@@ -340,6 +341,8 @@ PrintReport print(Plan& plan, Machine& machine, const Config& config, const Prin
     } catch (const InputError& e) {
       loop.refuse(e.what());
       break;
+    } catch (const Stopped&) {  // a signal woke the reader waiting on its input
+      break;                    // the operator's interrupted() says so: stopped at once
     }
     loop.push(p);
     if (progress) {

@@ -10,6 +10,7 @@
 
 #include "mmprint/core/csv_columns.hpp"
 #include "mmprint/core/error.hpp"
+#include "mmprint/core/stop.hpp"
 #include "mmprint/core/units.hpp"
 #include "mmprint/drivers/bridge_link.hpp"
 #include "mmprint/drivers/md25_interface.hpp"
@@ -92,7 +93,13 @@ ReplayReport replay(const std::string& path, Machine& machine, const Config& con
   const auto start = std::chrono::steady_clock::now();
   ExtruderSteps extruder(config.print_head.extruder_steps, units::mm_to_m(row[7]));
   while (have) {
-    const bool more = csv.next(next);
+    bool more = false;
+    try {
+      more = csv.next(next);
+    } catch (const Stopped&) {  // a signal woke the read: stop at once
+      r.interrupted = true;
+      break;
+    }
     drivers::MotorCommand c;
     double dt = 0;
     if (more) {

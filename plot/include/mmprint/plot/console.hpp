@@ -13,9 +13,10 @@ using mmprint::format_duration;
 using mmprint::Progress;
 using mmprint::stderr_is_terminal;
 
-// Installs the SIGINT/SIGTERM handler that sets interrupted() (mmprint-plot's main does).
+// Installs the handler that sets interrupted() on SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR2,
+// SIGALRM, SIGXCPU and SIGXFSZ, and ignores SIGPIPE (mmprint-plot's main does).
 void install_interrupt_handler();
-// Set by SIGINT/SIGTERM: a pass stops at its next look and no output is written.
+// Set by those signals: a pass stops at its next look and no output is written.
 bool interrupted();
 
 }  // namespace mmprint::plot
