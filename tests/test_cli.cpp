@@ -218,8 +218,8 @@ TEST(Cli, DryRunAtAnotherRate) {
 TEST(Cli, PrintRefusesAMoveOutOfReachAsDryRunDoes) {
   const fs::path bad = temp("high.gcode"), truth = temp("high_truth.csv");
   std::ofstream(bad) << "G1 Z1 F600\nG1 X5 E1\nG1 Z160\nG1 X0\n";  // above the 150 mm stroke
-  const Result r = sh("print -q --sim --fast --no-vision " + bad.string() + " --truth-log " +
-                      truth.string());
+  const Result r =
+      sh("print -q --sim --fast --no-vision " + bad.string() + " --truth-log " + truth.string());
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find(bad.string() + ":3:1: error: the nozzle cannot reach z = 160.000 mm"),
             std::string::npos)
@@ -281,6 +281,52 @@ TEST(Cli, AnOutputNeverReplacesAnInputOrANonRegularFile) {
   EXPECT_EQ(read_file(part.string()), gcode);
   for (const auto& e : fs::directory_iterator(part.parent_path()))  // no temporary file left
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+// A job that would run for weeks, or whose CSV would fill the disk, is refused before a byte
+// is written or a motor moves (exit 2, naming the line and the figure); `check` warns about the
+// feed and the dwells that make it so.
+TEST(Cli, AJobTooLongOrTooLargeIsRefusedBeforeItRuns) {
+  const fs::path slow = temp("slow.gcode"), dwells = temp("dwells.gcode"), csv = temp("slow.csv");
+  std::ofstream(slow) << "G21\nG90\nG1 X1 F600\nG1 X11 F0.0001\nG1 X12 F600\n";  // 10 mm: 69 days
+  {
+    std::ofstream out(dwells);
+    out << "G1 X1 F600\n";
+    for (int i = 0; i < 1000; ++i) out << "G4 S1000\n";  // 11.6 days of dwells
+  }
+  fs::remove(csv);
+  Result r = sh("dry-run " + slow.string() + " -o " + csv.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(slow.string() + ":4:1: error: the job reaches"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("more than gcode.max_job_duration (168 h 00 min 00 s)"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(csv));
+  r = sh("dry-run " + dwells.string() + " -o " + csv.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(dwells.string() + ":606:1: error: the job reaches"), std::string::npos)
+      << r.err;  // the 605th dwell passes a week
+  EXPECT_FALSE(fs::exists(csv));
+  r = sh("print -q --sim --fast --no-vision " + slow.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(slow.string() + ":4:1: error: the job reaches"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("on the simulated robot"), std::string::npos) << "it ran: " << r.out;
+
+  r = sh("check " + slow.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("F0.0001 is absurdly slow: a centimetre takes"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("dry-run and print refuse it"), std::string::npos) << r.out;
+  r = sh("check " + dwells.string());
+  EXPECT_NE(r.out.find("G4 dwell of 16 min 40 s is unusually long"), std::string::npos) << r.out;
+  EXPECT_EQ(sh("check --strict " + slow.string()).code, 2);
+
+  // Within a week, but 4.6 days at 10 kHz is 4 billion rows: about a terabyte of CSV.
+  const fs::path days = temp("days.gcode");
+  std::ofstream(days) << "G1 X1 F600\nG4 S80000\nG4 S80000\nG4 S80000\nG4 S80000\nG4 S80000\n";
+  r = sh("dry-run " + days.string() + " --rate 10000 -o " + csv.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(csv.string() + ": error: the job's CSV would take about"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(csv));
 }
 
 TEST(Cli, JointSpaceFileErrorsNameTheirPlace) {

@@ -53,7 +53,7 @@ TEST(Config, UnknownKeysNameThePlace) {
   EXPECT_EQ(error_of("gcode:\n  arc_tolerence: 1e-5\n"),
             "robot.yaml:2:3: error: gcode.arc_tolerence: unknown key (known here: retraction, "
             "arc_tolerance, default_feed, extruders, max_bed_temperature, max_coordinate, "
-            "max_hotend_temperature)");
+            "max_hotend_temperature, max_job_duration)");
   EXPECT_NE(error_of("gcodes: {}\n").find("robot.yaml:1:1: error: gcodes: unknown key"),
             std::string::npos);
 }

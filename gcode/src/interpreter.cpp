@@ -1,12 +1,13 @@
 #include "mmprint/gcode/interpreter.hpp"
 
-#include <numbers>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
+#include "mmprint/core/text.hpp"
 #include "mmprint/core/units.hpp"
 
 namespace mmprint::gcode {
@@ -16,6 +17,10 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = std::numbers::pi;
 constexpr double kMaxFeed = 600000.0;  // [mm/min] 10 m/s: beyond it a feed is absurd
+// [mm/min] below it a feed is suspect: a centimetre takes ten minutes (slicers write 60 and up)
+constexpr double kSlowFeed = 1.0;
+// [s] a dwell longer than this is suspect (slicers' dwells are seconds; cooling waits minutes)
+constexpr double kLongDwell = 600.0;
 constexpr double kMaxE = 1e7;          // [mm] 10 km of filament
 constexpr double kMaxDwell = 86400.0;  // [s]
 constexpr int kMaxArcTurns = 100;      // G2/G3 P
@@ -322,6 +327,11 @@ double Interpreter::feed_param(const Block& b) {
     warn(b.column('F'), "F0 is ignored (as on Marlin): the feed stays at the last one", "F0");
     return feed_;
   }
+  if (f < kSlowFeed)
+    warn(b.column('F'),
+         fmt::format("F{:g} is absurdly slow: a centimetre takes {} (a mistyped feed?)", f,
+                     format_duration(10.0 / f * 60.0)),
+         "slow feed");
   feed_ = f;
   return feed_;
 }
@@ -407,6 +417,9 @@ void Interpreter::command_g(const Block& b, const Command& c) {
       if (seconds < 0) fail(b.column(L), "G4 dwell time is negative");
       if (seconds > kMaxDwell)
         fail(b.column(L), fmt::format("G4 dwell of {} s is absurd (more than a day)", seconds));
+      if (seconds > kLongDwell)
+        warn(b.column(L), fmt::format("G4 dwell of {} is unusually long", format_duration(seconds)),
+             "long dwell");
       push_action(ActionKind::dwell).value = seconds;
       return;
     }

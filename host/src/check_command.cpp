@@ -7,18 +7,19 @@
 #include <string>
 #include <vector>
 
+#include "console.hpp"
+#include "mmprint/core/atomic_file.hpp"
 #include "mmprint/core/config.hpp"
 #include "mmprint/core/error.hpp"
-#include "mmprint/core/units.hpp"
-#include "mmprint/gcode/reader.hpp"
-#include "mmprint/core/atomic_file.hpp"
-#include "mmprint/host/commands.hpp"
-#include "console.hpp"
-#include "mmprint/host/diagnostics.hpp"
-#include "mmprint/runtime/job_stats.hpp"
 #include "mmprint/core/progress.hpp"
 #include "mmprint/core/text.hpp"
+#include "mmprint/core/units.hpp"
+#include "mmprint/gcode/reader.hpp"
+#include "mmprint/host/commands.hpp"
+#include "mmprint/host/diagnostics.hpp"
 #include "mmprint/planner/trajectory.hpp"
+#include "mmprint/runtime/job_bounds.hpp"
+#include "mmprint/runtime/job_stats.hpp"
 
 namespace mmprint::host {
 
@@ -142,17 +143,29 @@ int run_check(const CheckOptions& o) {
   runtime::JobStats stats;
   try {
     std::unique_ptr<MovesCsv> csv;
-    gcode::Reader reader(open_source(o.file), o.file == "-" ? "<stdin>" : o.file, config,
-                         options);
+    gcode::Reader reader(open_source(o.file), o.file == "-" ? "<stdin>" : o.file, config, options);
     if (!o.moves_csv.empty())
       csv = std::make_unique<MovesCsv>(o.moves_csv, std::vector<std::string>{o.file, o.config});
     Progress progress("check", reader.size(), !o.quiet && stderr_is_terminal());
     // The print time as the dry-run would plan it: the sum of the timeline's segments.
     planner::Planner planner(config);
     double planned = 0;
+    bool too_long = false;  // past gcode.max_job_duration: dry-run and print refuse it there
     const auto time_segments = [&] {
       planner::Segment seg;
-      while (planner.pop(seg)) planned += seg.duration;
+      while (planner.pop(seg)) {
+        planned += seg.duration;
+        if (too_long || planned <= config.gcode.max_job_duration) continue;
+        too_long = true;
+        const std::string why = runtime::job_too_long(planned, config.gcode.max_job_duration) +
+                                "; dry-run and print refuse it";
+        if (o.strict) throw InputError({reader.name(), seg.line, 1}, why);
+        gcode::Diagnostic d;
+        d.where = {reader.name(), seg.line, 1};
+        d.message = why;
+        d.key = "job too long";
+        log.add(d);
+      }
     };
     while (const gcode::Item* item = reader.next()) {
       if (item->type == gcode::Item::Type::move) {

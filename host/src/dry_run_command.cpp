@@ -8,13 +8,14 @@
 
 #include "console.hpp"
 #include "mmprint/core/error.hpp"
+#include "mmprint/core/progress.hpp"
 #include "mmprint/core/text.hpp"
 #include "mmprint/core/units.hpp"
 #include "mmprint/gcode/reader.hpp"
 #include "mmprint/host/commands.hpp"
 #include "mmprint/host/diagnostics.hpp"
-#include "mmprint/core/progress.hpp"
 #include "mmprint/runtime/dry_run.hpp"
+#include "mmprint/runtime/job_bounds.hpp"
 #include "mmprint/runtime/joint_plan.hpp"
 
 namespace mmprint::host {
@@ -131,6 +132,9 @@ int run_dry_run(const DryRunOptions& o) {
       fmt::print("  {:<15} {}\n", "peak speed", peaks_text(r));
       return kExitOk;
     }
+    // The job's length and its CSV's size before a byte is written (a file; standard input is
+    // bounded as it runs).
+    runtime::size_job(o.file, config, o.output);
     gcode::Reader reader(open_source(o.file), o.file == "-" ? "<stdin>" : o.file, config, options);
     runtime::GcodePlan plan(reader, config);
     runtime::TrajectoryCsv csv(o.output, {o.file, o.config});

@@ -6,12 +6,13 @@
 
 #include "console.hpp"
 #include "mmprint/core/error.hpp"
+#include "mmprint/core/progress.hpp"
 #include "mmprint/core/text.hpp"
 #include "mmprint/core/units.hpp"
 #include "mmprint/gcode/reader.hpp"
 #include "mmprint/host/commands.hpp"
 #include "mmprint/host/diagnostics.hpp"
-#include "mmprint/core/progress.hpp"
+#include "mmprint/runtime/job_bounds.hpp"
 #include "mmprint/runtime/joint_plan.hpp"
 #include "mmprint/runtime/print.hpp"
 
@@ -63,8 +64,9 @@ void print_report(const std::string& name, const PrintOptions& o, const runtime:
   fmt::print("{} on {}{}\n", name, machine.name(),
              o.method == "thesis" ? " (the thesis' method)" : "");
   row("duration",
-      o.sim ? fmt::format("{} simulated in {:.1f} s ({:.0f}× real time)",
-                          format_duration(r.duration), r.wall, r.duration / std::max(r.wall, 1e-9))
+      o.sim ? fmt::format("{} simulated in {:.1f} s ({:.{}f}× real time)",
+                          format_duration(r.duration), r.wall, r.duration / std::max(r.wall, 1e-9),
+                          r.duration < 10 * r.wall ? 1 : 0)
             : format_duration(r.duration));
   row(joints ? "nozzle" : "while extruding",
       fmt::format("rms {:.3f} mm, p95 {:.3f} mm, max {:.3f} mm over {} periods ({} nozzle "
@@ -130,6 +132,9 @@ int run_print(const PrintOptions& o, const runtime::Cameras& cameras) {
     if (joints) {  // a joint-space plan (the thesis' experiment): no G-code, no extrusion
       plan = std::make_unique<runtime::JointPlan>(runtime::load_joint_plan(o.file, config), config);
     } else {
+      // The whole file read once through the planner: a bad line, or a job longer than
+      // gcode.max_job_duration, is refused before anything moves.
+      runtime::size_job(o.file, config);
       reader.emplace(open_source(o.file), o.file == "-" ? "<stdin>" : o.file, config, options);
       name = reader->name();
       plan = std::make_unique<runtime::GcodePlan>(*reader, config, run.thesis_method);
@@ -147,10 +152,10 @@ int run_print(const PrintOptions& o, const runtime::Cameras& cameras) {
     r = runtime::print(*plan, *machine, start, run, op, [&](const runtime::PrintProgress& p) {
       if (!progress.enabled()) return;
       progress.update_now(p.bytes_read,
-                           fmt::format("line {}, layer {}{}", format_count(p.line), p.layer,
-                                       p.paused    ? "  PAUSED (p resumes)"
-                                       : p.pausing ? "  pausing..."
-                                                   : ""));
+                          fmt::format("line {}, layer {}{}", format_count(p.line), p.layer,
+                                      p.paused    ? "  PAUSED (p resumes)"
+                                      : p.pausing ? "  pausing..."
+                                                  : ""));
     });
     progress.clear();
   } catch (const DeviceError& e) {

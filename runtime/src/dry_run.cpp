@@ -1,9 +1,16 @@
 #include "mmprint/runtime/dry_run.hpp"
 
-#include <cmath>
+#include <fmt/format.h>
 
+#include <cmath>
+#include <filesystem>
+#include <system_error>
+
+#include "mmprint/core/error.hpp"
+#include "mmprint/core/text.hpp"
 #include "mmprint/core/units.hpp"
 #include "mmprint/drivers/md25_interface.hpp"
+#include "mmprint/runtime/job_bounds.hpp"
 
 namespace mmprint::runtime {
 
@@ -26,6 +33,13 @@ DryRunReport dry_run(Plan& plan, TrajectoryCsv& csv, const Config& config,
   drivers::Md25Interface md25(config, drivers::Md25Interface::Rounding::carried);
   const QuasiLimits& v = config.limits.velocity;
   const double limit[5] = {v.v, v.omega, v.rot_dot, v.z_dot, v.r_dot};
+  // The disk the CSV goes to: a run that would leave less than kReserve free stops there, at
+  // its line, instead of filling it (the job's own bound is gcode.max_job_duration).
+  constexpr std::uint64_t kReserve = kDiskReserve;
+  std::error_code ec;
+  const std::filesystem::space_info disk =
+      std::filesystem::space(std::filesystem::absolute(csv.path(), ec).parent_path(), ec);
+  const std::uint64_t room = ec || disk.available < kReserve ? 0 : disk.available - kReserve;
   PlanPoint p;
   TrajectoryRow row;
   while (plan.next(p)) {
@@ -52,6 +66,12 @@ DryRunReport dry_run(Plan& plan, TrajectoryCsv& csv, const Config& config,
     f.e_last = p.e;
     f.duration = p.t;
     if (csv.rows() % kPollRows == 0) {
+      if (!ec && csv.bytes() > room)
+        throw Error(fmt::format(
+            "{}: error: the CSV has reached {} at line {} and would leave less than {} free on "
+            "its disk ({} were free at the start)",
+            csv.path(), format_bytes(csv.bytes()), p.line, format_bytes(kReserve),
+            format_bytes(disk.available)));
       if (progress) progress(plan.bytes_read());
       if (interrupted && interrupted()) {
         f.interrupted = true;

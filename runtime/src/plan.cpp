@@ -5,6 +5,7 @@
 #include "mmprint/control/arm_loads.hpp"
 #include "mmprint/core/error.hpp"
 #include "mmprint/core/units.hpp"
+#include "mmprint/runtime/job_bounds.hpp"
 
 namespace mmprint::runtime {
 
@@ -93,6 +94,9 @@ void GcodePlan::emit(const planner::Sample& a, const planner::Sample& b, PlanPoi
   out.command = st.command;
   out.ik = st.ik.status;
   out.ik_error = st.ik.error;
+  if (out.t > config_.gcode.max_job_duration)
+    throw InputError({reader_.name(), out.line, 1},
+                     job_too_long(out.t, config_.gcode.max_job_duration));
 }
 
 JointPlan::JointPlan(planner::JointTrajectory trajectory, const Config& config)

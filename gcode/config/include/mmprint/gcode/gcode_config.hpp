@@ -32,10 +32,11 @@ struct FirmwareRetraction {
 };
 
 struct GcodeConfig {
-  double arc_tolerance = 0.01e-3;  // [m] max sagitta of the chords of G2/G3
-  double default_feed = 25e-3;     // [m/s] feed before the first F word (Marlin: 1500 mm/min)
-  int extruders = 1;               // [1] number of tools: T0..T(n-1)
-  double max_coordinate = 100.0;   // [m] |X|, |Y|, |Z|, |I|, |J|, |R| beyond this is absurd
+  double arc_tolerance = 0.01e-3;      // [m] max sagitta of the chords of G2/G3
+  double default_feed = 25e-3;         // [m/s] feed before the first F word (Marlin: 1500 mm/min)
+  int extruders = 1;                   // [1] number of tools: T0..T(n-1)
+  double max_coordinate = 100.0;       // [m] |X|, |Y|, |Z|, |I|, |J|, |R| beyond this is absurd
+  double max_job_duration = 604800.0;  // [s] a job planned longer than this is refused (a week)
   double max_hotend_temperature = 300.0;  // [°C]
   double max_bed_temperature = 130.0;     // [°C]
   FirmwareRetraction retraction;
@@ -53,7 +54,8 @@ inline const std::vector<ConfigKey<PartPlacement>>& part_keys() {
        .unit = "m",
        .min = -1e6,
        .max = 1e6,
-       .source = "where the G-code origin lands in the world (p_world = origin + Rz(yaw)·p_gcode); default: the "
+       .source = "where the G-code origin lands in the world (p_world = origin + Rz(yaw)·p_gcode); "
+                 "default: the "
                  "centre of a 200-mm bed (100, 100 mm) under the nozzle's start with the default "
                  "pose and "
                  "arm",
@@ -100,6 +102,14 @@ inline const std::vector<ConfigKey<GcodeConfig>>& gcode_keys() {
        .source = "a coordinate beyond this is refused as absurd; assumed: a print 100 m across is "
                  "a mistake",
        .number = [](GcodeConfig& s) { return &s.max_coordinate; }},
+      {.name = "max_job_duration",
+       .unit = "s",
+       .min = 1.0,
+       .max = 31557600.0,
+       .source = "a job planned to last longer is refused at the line that crosses it, before "
+                 "its output fills the disk; assumed: a print longer than a week (F0.0001, hours "
+                 "of dwells) is a mistake — raise it for one that is not",
+       .number = [](GcodeConfig& s) { return &s.max_job_duration; }},
       {.name = "max_hotend_temperature",
        .unit = "degC",
        .min = 0.0,
