@@ -342,7 +342,7 @@ int main(int argc, char** argv) {
     const runtime::PrintReport& v = runs[0].r;
     const runtime::PrintReport& o = runs[1].r;
     bench::Figures table;
-    table.at_least("rail600: the platform's travel", runs[0].travel, 1.0, "m");
+    table.near("rail600: the platform's travel", runs[0].travel, 2.7, "m");  // README: 2.7 m
     table.near("rail600, cameras: the platform's estimate against the truth, RMS", v.pose_rms * 1e3,
                0.33, "mm");
     table.near("rail600, cameras: the true nozzle on the path, RMS", runs[0].path_rms * 1e3, 0.35,
