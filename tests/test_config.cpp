@@ -177,6 +177,34 @@ TEST(Config, OnlyARegularFileOfBoundedSizeIsRead) {
   fs::remove_all(dir);
 }
 
+// Values the runtime cannot live with are refused by the configuration itself (`config
+// check` and --config alike): limits of 1e-300 (a job of 10^15 hours), an IK weight of 1e-300
+// (39 m of tracking error, exit 0), cameras of 16 384 px (minutes and gigabytes a second of
+// print), a simulated camera size that `print` would refuse.
+TEST(Config, RefusesValuesTheRuntimeCannotLiveWith) {
+  EXPECT_NE(error_of("limits:\n  velocity:\n    v: 1e-300\n")
+                .find("limits.velocity.v: 1e-300 [m/s] is out of range: must be >= 0.001"),
+            std::string::npos)
+      << error_of("limits:\n  velocity:\n    v: 1e-300\n");
+  EXPECT_NE(error_of("limits:\n  acceleration:\n    z_dot: 1e-300\n").find("must be >= 0.0001"),
+            std::string::npos);
+  EXPECT_NE(error_of("control:\n  ik:\n    weight_v: 1e-300\n")
+                .find("control.ik.weight_v: 1e-300 [1] is out of range: must be >= 0.001"),
+            std::string::npos)
+      << error_of("control:\n  ik:\n    weight_v: 1e-300\n");
+  EXPECT_NE(error_of("vision:\n  cameras:\n    left:\n      resolution: [16384, 480]\n")
+                .find("is out of range: must be >= 16 and <= 4096"),
+            std::string::npos)
+      << error_of("vision:\n  cameras:\n    left:\n      resolution: [16384, 480]\n");
+  EXPECT_NE(error_of("sim:\n  camera:\n    resolution: [320, 240]\n")
+                .find("sim.camera.resolution: 320 x 240: the frames must be of the size the "
+                      "cameras are calibrated for (640 x 480"),
+            std::string::npos)
+      << error_of("sim:\n  camera:\n    resolution: [320, 240]\n");
+  EXPECT_EQ(error_of("sim:\n  camera:\n    resolution: [640, 480]\n"), "");
+  EXPECT_EQ(error_of("limits:\n  velocity:\n    v: 0.001\n"), "");
+}
+
 // Messages quote at most a line, 60 characters, of the value at fault.
 TEST(Config, MessagesQuoteAtMostALineOfTheValue) {
   const std::string huge = std::string(10 << 20, '7');

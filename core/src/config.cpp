@@ -442,6 +442,16 @@ void validate(const Config& c) {
     fail("vision.targets",
          "is empty while vision.enabled is 1: give the map of the targets, or set "
          "vision.enabled: 0 (odometry alone)");
+  // The simulator's cameras give the host frames of the size it is calibrated for (sim/camera
+  // refuses others): said here, so that `config check` says it too.
+  const double* sim_res = c.sim.camera.resolution;
+  if (sim_res[0] != 0 || sim_res[1] != 0)
+    for (const CameraConfig* cam : {&c.vision.left, &c.vision.right})
+      if (sim_res[0] != cam->resolution[0] || sim_res[1] != cam->resolution[1])
+        fail("sim.camera.resolution",
+             fmt::format("{} x {}: the frames must be of the size the cameras are calibrated for "
+                         "({} x {}, vision.cameras.*.resolution), or 0 0 for that size",
+                         sim_res[0], sim_res[1], cam->resolution[0], cam->resolution[1]));
 }
 
 namespace {

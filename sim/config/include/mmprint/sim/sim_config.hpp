@@ -351,9 +351,9 @@ inline const std::vector<ConfigKey<SimConfig>>& sim_keys() {
        .whole = true,
        .unit = "px",
        .min = 0,
-       .max = 16384,
-       .source = "the true cameras' width and height, principal point at the centre, where they "
-                 "are not the calibrated ones (vision.cameras.*.resolution); 0 0: as calibrated",
+       .max = 4096,
+       .source = "the true cameras' width and height, principal point at the centre; 0 0: as "
+                 "calibrated (vision.cameras.*.resolution), which any other size must equal",
        .number = [](SimConfig& s) { return &s.camera.resolution[0]; }},
       {.name = "camera.fov",
        .unit = "rad",

@@ -112,8 +112,10 @@ inline const std::vector<ConfigKey<CameraConfig>>& camera_keys() {
        .whole = true,
        .unit = "px",
        .min = 16,
-       .max = 16384,
-       .source = "width and height of its images",
+       .max = 4096,
+       .source = "width and height of its images; at most 4096 (the simulator renders and the "
+                 "host reads every frame: larger ones take minutes and gigabytes a second of "
+                 "print)",
        .number = [](CameraConfig& s) { return &s.resolution[0]; }},
   };
   return keys;
