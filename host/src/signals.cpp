@@ -12,7 +12,6 @@ namespace mmprint::host {
 
 namespace {
 volatile std::sig_atomic_t g_usr1_requests = 0;
-extern "C" void on_signal(int) { request_stop(); }
 extern "C" void on_usr1(int) { g_usr1_requests = g_usr1_requests + 1; }
 }  // namespace
 
@@ -25,18 +24,9 @@ int take_usr1_requests() {
 }
 
 void install_signal_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
   // Every signal that would end the process by default and can be caught ends the run as
-  // Ctrl-C does: the motors stopped, the outputs removed, the logs written.
-  for (const int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR2, SIGALRM, SIGXCPU, SIGXFSZ})
-    sigaction(s, &sa, nullptr);
-  // A closed pipe is an error on the write (EPIPE), not the end of the process mid-write.
-  struct sigaction ignore {};
-  ignore.sa_handler = SIG_IGN;
-  sigemptyset(&ignore.sa_mask);
-  sigaction(SIGPIPE, &ignore, nullptr);
+  // Ctrl-C does: the motors stopped, the outputs removed, the logs written (core/stop.hpp).
+  install_stop_signals();
   struct sigaction pause {};
   pause.sa_handler = on_usr1;
   sigemptyset(&pause.sa_mask);

@@ -7,6 +7,12 @@
 
 namespace mmprint {
 
+// Installs the process's stop signals: SIGINT, SIGTERM, SIGHUP (the terminal gone), SIGQUIT,
+// SIGUSR2, SIGALRM, SIGXCPU and SIGXFSZ — every signal that would end the process and can be
+// caught — request a stop (without SA_RESTART, so a blocking read returns EINTR), and SIGPIPE
+// is ignored (a write to a closed pipe fails with EPIPE instead of ending the run mid-write).
+void install_stop_signals();
+
 // Async-signal-safe: what a signal handler calls.
 void request_stop() noexcept;
 bool stop_requested() noexcept;
