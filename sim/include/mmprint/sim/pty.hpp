@@ -47,6 +47,16 @@ class Pty {
     if (::lstat(link.c_str(), &st) == 0) {
       if (!S_ISLNK(st.st_mode))
         throw DeviceError(link, "exists and is not a symbolic link: not replaced");
+      // A link to a terminal that still exists is another simulator's (a pty's slave goes
+      // away with its master): taking it over would cut that one's host off, and deleting it
+      // on exit would leave that one unreachable. A stale link is replaced.
+      struct stat target {};
+      if (::stat(link.c_str(), &target) == 0 && S_ISCHR(target.st_mode))
+        throw DeviceError(link,
+                          fmt::format("is in use: it links to {}, a terminal that is open (another "
+                                      "mmprint sim?); stop that one (or remove the link if none "
+                                      "runs), or name another link",
+                                      read_link(link)));
       ::unlink(link.c_str());
     }
     if (::symlink(name, link.c_str()) != 0)
@@ -55,7 +65,7 @@ class Pty {
     linked_ = true;
   }
   ~Pty() {
-    if (linked_) ::unlink(link_.c_str());
+    if (linked_ && read_link(link_) == slave_name_) ::unlink(link_.c_str());  // ours still
     if (slave_ >= 0) ::close(slave_);
     if (master_ >= 0) ::close(master_);
   }
@@ -80,6 +90,12 @@ class Pty {
   const std::string& slave_name() const { return slave_name_; }
 
  private:
+  static std::string read_link(const std::string& path) {
+    char target[4096];
+    const ssize_t n = ::readlink(path.c_str(), target, sizeof target - 1);
+    return n > 0 ? std::string(target, static_cast<std::size_t>(n)) : std::string();
+  }
+
   std::string link_, slave_name_;
   int master_ = -1, slave_ = -1;
   bool linked_ = false;
