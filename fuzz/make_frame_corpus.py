@@ -42,8 +42,8 @@ def frame(kind, seq, ack, payload=b''):
 assert crc16(b'123456789') == 0x29B1  # the variant's published check value
 
 frames = {
-    # set_beta: five speed bytes and the extruder's rate (int16, little-endian: 931 steps/s)
-    'set_beta': frame(DATA, 1, 0, bytes([0x10, 128, 128, 0, 255, 129]) + struct.pack('<h', 931)),
+    # set_beta: five speed bytes and the extruder's running total (uint16, little-endian: 931 steps)
+    'set_beta': frame(DATA, 1, 0, bytes([0x10, 128, 128, 0, 255, 129]) + struct.pack('<H', 931)),
     'acks': frame(ACK, 0, 5) + frame(NAK, 0, 6) + frame(RESET, 0, 0),
     # configure: mode 0, acceleration 10, regulation and timeout on, watchdog 200 ms
     'configure': frame(DATA, 2, 0, bytes([0x12, 0, 10, 3]) + struct.pack('<H', 200)),

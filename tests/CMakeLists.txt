@@ -205,6 +205,14 @@ add_test(NAME link_faults
                  $<TARGET_FILE:link_relay> ${CMAKE_CURRENT_SOURCE_DIR}/parts/link_moves.yaml
                  ${CMAKE_CURRENT_BINARY_DIR}/link_faults)
 set_tests_properties(link_faults PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+# A whole part through every fault at once, ten seeds: each print must complete with the
+# extruder's count exact (about 16 s of real time a run).
+add_test(NAME link_lossy
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_lossy.sh $<TARGET_FILE:mmprint>
+                 $<TARGET_FILE:link_relay> ${CMAKE_CURRENT_SOURCE_DIR}/parts/square_here.gcode
+                 ${CMAKE_CURRENT_SOURCE_DIR}/parts/here.yaml ${CMAKE_CURRENT_BINARY_DIR}/link_lossy)
+set_tests_properties(link_lossy PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE
+                     ENVIRONMENT "QUOTED_STEPS=316;QUOTED_RUNS=10")  # README.md's figures
 
 # The firmware's own image in the emulated AVR (simavr), against the host's link.
 mmprint_test(test_firmware_bridge test_firmware_bridge.cpp)

@@ -1,9 +1,10 @@
 #!/bin/bash
 # link_faults.sh MMPRINT RELAY PLAN WORKDIR: the issue's faults between host and bridge, as
 # processes: `mmprint sim --pty-link` as the bridge, tests/link_relay between, `mmprint print
-# --port` through it. Each print must complete with every command applied exactly once,
-# counted on both sides: the host's periods (its log's rows, plus its two stops) against the
-# commands the bridge applied.
+# --port` through it. Each print must complete with every command sent applied exactly once,
+# counted on both sides, and every period's command sent or replaced (waiting) by the next:
+# the host's periods (its log's rows, plus its two stops) against the commands the bridge
+# applied and the host replaced.
 set -euo pipefail
 mmprint=$1 relay=$2 part=$3 work=$4
 rm -rf "$work"; mkdir -p "$work"
@@ -30,11 +31,13 @@ run_case() {
   rows=$(($(wc -l < "$work/$name.log.csv") - 1))
   sent=$(grep -Eo '[0-9 ]+ commands sent' "$work/$name.print.out" | tr -dc 0-9)
   applied=$(grep -Eo '[0-9 ]+ commands applied' "$work/$name.sim.out" | tr -dc 0-9)
+  replaced=$(grep -Eo '[0-9 ]+ replaced' "$work/$name.print.out" | tr -dc 0-9)
   [ "$applied" -eq "$sent" ] || fail "$name: the host sent $sent commands, the bridge applied $applied"
   # One a period, one stop at the end, and the stops at the start until the bridge answered.
-  [ "$sent" -ge $((rows + 2)) ] && [ "$sent" -le $((rows + 22)) ] ||
-    fail "$name: $rows periods but $sent commands sent"
-  echo "$name: $rows periods, $sent commands sent, $applied applied; $(cat "$work/$name.relay.out")"
+  local written=$((sent + replaced))
+  [ "$written" -ge $((rows + 2)) ] && [ "$written" -le $((rows + 22)) ] ||
+    fail "$name: $rows periods but $sent commands sent and $replaced replaced"
+  echo "$name: $rows periods, $sent commands sent, $applied applied, $replaced replaced waiting; $(cat "$work/$name.relay.out")"
 }
 
 run_case loss --loss 0.01 --seed 1

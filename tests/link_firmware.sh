@@ -36,7 +36,9 @@ stop_sim
 grep -q "the firmware on an emulated atmega328p" "$work/port.sim.out" || fail "the simulator did not run the firmware"
 rows=$(($(wc -l < "$work/log.csv") - 1))
 applied=$(grep -Eo 'answered [0-9]+ commands' "$work/port.sim.out" | tr -dc 0-9)
-[ "$applied" -ge "$rows" ] && [ "$applied" -le $((rows + 3)) ] || fail "$rows periods but the firmware answered $applied"
+replaced=$(grep -Eo '[0-9 ]+ replaced' "$work/port.out" | tr -dc 0-9)
+[ $((applied + replaced)) -ge "$rows" ] && [ $((applied + replaced)) -le $((rows + 3)) ] ||
+  fail "$rows periods but the firmware answered $applied ($replaced replaced waiting)"
 sent=$(grep -Eo '[0-9 ]+ commands sent' "$work/port.out" | tr -dc 0-9)
 [ "$sent" -eq "$applied" ] || fail "the host sent $sent, the firmware applied $applied"
 echo "print --port on the firmware: $rows periods, $sent sent, $applied applied ($(grep -Eo 'AVR load [0-9.]+ %' "$work/port.sim.out"))"

@@ -37,19 +37,23 @@ stop_sim
 grep -q " 0 watchdog stops" "$work/print.sim.out" || fail "the watchdog fired during a healthy print"
 rows=$(($(wc -l < "$work/log.csv") - 1))
 applied=$(grep -Eo '[0-9 ]+ commands applied' "$work/print.sim.out" | tr -dc 0-9)
-# One command per control period, plus the stop at the start and the one at the end.
-[ "$applied" -ge "$rows" ] && [ "$applied" -le $((rows + 3)) ] || fail "$rows periods but $applied commands applied"
-echo "print --port: $rows periods, $applied commands applied, no watchdog stop"
+replaced=$(grep -Eo '[0-9 ]+ replaced' "$work/print.out" | tr -dc 0-9)
+# One command per control period, plus the stop at the start and the one at the end; one that
+# waited for the window while the next came (a busy machine) was replaced by it.
+[ $((applied + replaced)) -ge "$rows" ] && [ $((applied + replaced)) -le $((rows + 3)) ] ||
+  fail "$rows periods but $applied commands applied and $replaced replaced"
+echo "print --port: $rows periods, $applied commands applied ($replaced replaced waiting), no watchdog stop"
 
-# 2. replay: a dry-run's bytes, every row once, then a stop.
+# 2. replay: a dry-run's bytes, every row once (or replaced, waiting, by the next), then a stop.
 "$mmprint" dry-run -q "$part" -o "$work/traj.csv" > /dev/null
 start_sim replay
 "$mmprint" replay -q "$work/traj.csv" --port "$pty" > "$work/replay.out" 2>&1 || fail "replay exited with $?"
 stop_sim
 n=$(($(wc -l < "$work/traj.csv") - 1))
 applied=$(grep -Eo '[0-9 ]+ commands applied' "$work/replay.sim.out" | tr -dc 0-9)
-[ "$applied" -eq $((n + 1)) ] || fail "replay: $n rows + 1 stop, but $applied applied"
-echo "replay: $n rows and the stop applied, each once"
+replaced=$(grep -Eo '[0-9 ]+ replaced' "$work/replay.out" | tr -dc 0-9)
+[ $((applied + replaced)) -eq $((n + 1)) ] || fail "replay: $n rows + 1 stop, but $applied applied and $replaced replaced"
+echo "replay: $n rows and the stop applied, each once ($replaced replaced waiting)"
 
 # 3. SIGKILL mid-print: the bridge stops every motor by itself.
 start_sim kill

@@ -1,10 +1,12 @@
 // The host's link (drivers/bridge_link) against the bridge's own logic (protocol/bridge_core,
 // the firmware's code) on a register-level stand-in for the three MD25 boards, through a
-// simulated serial line: the session comes up, every command is applied exactly once and in
-// order whatever the line does, the encoders arrive unwrapped, the watchdog stops the motors
-// when the host goes silent, and a bridge that restarts is noticed.
+// simulated serial line: the session comes up, set-points are applied in order and none twice
+// whatever the line does (a newer one replacing one that waits), the extruder's steps arrive
+// exact, the encoders unwrapped, the watchdog stops the motors when the host goes silent, only
+// a line that carries nothing for long is lost, and a bridge that restarts is noticed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <vector>
@@ -72,6 +74,25 @@ class FakeBus : public protocol::Md25Bus {
   }
 };
 
+// The print head's stepper as the firmware drives it, reduced to its count: the steps due are
+// made at the bridge's 20 000 a second; a stop returns those not made.
+class FakeExtruder : public protocol::Extruder {
+ public:
+  std::int64_t made = 0;
+  int due = 0;
+  void add_steps(std::int16_t steps, std::uint16_t) override { due += steps; }
+  std::int16_t stop() override {
+    const int d = due;
+    due = 0;
+    return static_cast<std::int16_t>(d);
+  }
+  void ms() {  // 20 steps a millisecond at most
+    const int n = std::clamp(due, -20, 20);
+    made += n;
+    due -= n;
+  }
+};
+
 // A command numbered i, recoverable from its bytes.
 drivers::MotorCommand numbered(int i) {
   drivers::MotorCommand c;
@@ -91,17 +112,19 @@ std::vector<int> commands_applied(const FakeBus& bus) {
 
 struct Rig {
   FakeBus bus;
+  FakeExtruder extruder;
   protocol::BridgeSetup setup;
   std::unique_ptr<protocol::BridgeCore> bridge;
   drivers::BridgeLink link;
   Line down, up;
   int now = 0;
   bool host_alive = true;
+  bool cut = false;                // the line carries nothing, either way
   std::vector<std::uint8_t> sent;  // every byte the host put on the line
 
   explicit Rig(const Faults& f = {}, unsigned seed = 1)
       : setup{{1, 2, 3}, 200}, link(), down(f, seed, 1), up(f, seed + 7, 1) {
-    bridge = std::make_unique<protocol::BridgeCore>(bus, setup);
+    bridge = std::make_unique<protocol::BridgeCore>(bus, setup, &extruder);
     bridge->start(0, protocol::kResetPowerOn);
   }
   // One millisecond of both sides.
@@ -112,7 +135,7 @@ struct Rig {
         const std::size_t n = link.output(out, sizeof out, static_cast<std::uint32_t>(now));
         if (n == 0) break;
         sent.insert(sent.end(), out, out + n);
-        down.send(out, n, now);
+        if (!cut) down.send(out, n, now);
       }
     }
     for (const std::uint8_t b : down.arrive(now))
@@ -122,8 +145,9 @@ struct Rig {
     while (!up.busy(now)) {
       const std::uint8_t n = bridge->transmit(frame, static_cast<std::uint32_t>(now));
       if (n == 0) break;
-      up.send(frame, n, now);
+      if (!cut) up.send(frame, n, now);
     }
+    extruder.ms();
     const std::vector<std::uint8_t> in = up.arrive(now);
     if (host_alive && !in.empty())
       link.on_bytes(in.data(), in.size(), static_cast<std::uint32_t>(now));
@@ -194,42 +218,125 @@ TEST(BridgeLink, EveryCommandOnceInOrderAndTheEncodersUnwrapped) {
   EXPECT_NEAR(t.time, 5.0, 0.1);
 }
 
-TEST(BridgeLink, FaultyLineLosesNoCommandAndAppliesNoneTwice) {
+// The line (1 % of the bytes lost, 0.1 % of the bits flipped, 50-byte bursts, 200-ms
+// stalls) with set-points at 100 Hz: a set-point that waits is replaced by the next, so none
+// queues behind its successors and the link never gives up; those that go are applied in
+// order, none twice; and the extruder's running total arrives to the step, whatever was
+// replaced or resent.
+TEST(BridgeLink, AFaultyLineLowersTheRateAndLosesNoExtruderStep) {
   Faults all;
   all.byte_loss = 0.01;
   all.bit_error = 0.001;
   all.burst_every_ms = 1100;
   all.stall_every_ms = 2700;
-  for (unsigned seed = 1; seed <= 3; ++seed) {
+  std::uint64_t replaced = 0;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
     Rig r(all, seed);
     r.link.configure({});
     r.run(300);
     ASSERT_TRUE(r.link.connected()) << seed;
     const int n = 1000;
+    std::int64_t total = 0;
     for (int i = 1; i <= n; ++i) {
-      r.link.write(numbered(i));
+      drivers::MotorCommand c = numbered(i);
+      c.extruder = static_cast<std::int16_t>(i % 9 == 0 ? -40 : 7);  // retractions too
+      total += c.extruder;
+      r.link.write(c);
       r.run(10);
     }
     r.run(3000);
     const drivers::LinkHealth h = r.link.health();
     const std::vector<int> applied = commands_applied(r.bus);
-    ASSERT_EQ(applied.size(), static_cast<std::size_t>(n))
-        << "seed " << seed << ": overflow " << h.overflow << ", dropped " << h.commands_dropped
-        << ", restarts " << h.bridge_restarts << ", watchdog stops "
-        << r.bridge->stats().watchdog_stops << ", resent " << h.session.resent;
-    for (int i = 0; i < n; ++i)
-      ASSERT_EQ(applied[static_cast<std::size_t>(i)], i + 1) << "seed " << seed;
-    // The host's side of the count: every command handed over once and acknowledged; the
-    // bridge's own count (in its telemetry datagrams, which are not resent) as far as the
-    // last datagram that arrived.
-    EXPECT_EQ(h.commands_sent, static_cast<std::uint64_t>(n));
+    ASSERT_FALSE(applied.empty()) << seed;
+    for (std::size_t k = 1; k < applied.size(); ++k)
+      ASSERT_LT(applied[k - 1], applied[k]) << "seed " << seed << ": out of order or twice";
+    EXPECT_EQ(applied.back(), n) << "seed " << seed << ": the last set-point did not arrive";
+    EXPECT_EQ(h.commands_written, static_cast<std::uint64_t>(n));
+    EXPECT_EQ(h.commands_sent + h.commands_replaced, static_cast<std::uint64_t>(n)) << seed;
+    EXPECT_EQ(applied.size(), h.commands_sent) << seed;
+    EXPECT_EQ(r.bridge->stats().commands, h.commands_sent) << seed;
     EXPECT_EQ(h.queued, 0u);
-    EXPECT_EQ(r.bridge->stats().commands, static_cast<std::uint32_t>(n));
-    EXPECT_LE(h.commands_applied, static_cast<std::uint64_t>(n));
-    EXPECT_GE(h.commands_applied + 5, static_cast<std::uint64_t>(n));
-    EXPECT_FALSE(h.overflow);
+    EXPECT_FALSE(h.lost) << "seed " << seed << ": " << h.lost_why;
     EXPECT_GT(h.session.resent, 0u);
+    // The steps: 6 223 forward and 4 440 back, every one made, none twice.
+    EXPECT_EQ(h.extruder_steps, total);
+    EXPECT_EQ(r.extruder.made, total)
+        << "seed " << seed << ": " << r.extruder.made << " made of " << total << "; watchdog stops "
+        << r.bridge->stats().watchdog_stops;
+    replaced += h.commands_replaced;
   }
+  EXPECT_GT(replaced, 0u) << "no set-point was ever replaced: this tests nothing";
+}
+
+// A line that carries nothing at all is lost after the link's bound (3 s), and said so; one
+// that stalls for 200 ms, or for a second, is not.
+TEST(BridgeLink, OnlyALineThatCarriesNothingForLongIsLost) {
+  for (const int stall : {200, 1000, 5000}) {
+    Rig r;
+    r.link.configure({});
+    r.run(100);
+    ASSERT_TRUE(r.link.connected());
+    for (int i = 1; i <= 100; ++i) {
+      r.link.write(numbered(i));
+      if (i == 50) r.cut = true;
+      r.run(i == 50 ? stall : 10);
+      if (i == 50) r.cut = false;
+      if (r.link.health().lost) break;
+    }
+    r.run(1500);
+    const drivers::LinkHealth h = r.link.health();
+    if (stall < 3000) {
+      EXPECT_FALSE(h.lost) << stall << " ms: " << h.lost_why;
+      EXPECT_EQ(commands_applied(r.bus).back(), 100) << stall;
+    } else {
+      EXPECT_TRUE(h.lost) << stall;
+      EXPECT_NE(h.lost_why.find("acknowledged nothing for 3.0 s"), std::string::npos) << h.lost_why;
+    }
+  }
+}
+
+// The bridge's watchdog stops the extruder with the motors when set-points stop coming; the
+// steps it had not made yet are made when they come again, so that a stall of the line costs
+// no filament. An emergency stop drops them for good.
+TEST(BridgeLink, AWatchdogStopKeepsTheExtrudersCount) {
+  Rig r;
+  r.link.configure({});
+  r.run(100);
+  drivers::MotorCommand c = numbered(1);
+  c.extruder = 8000;  // 400 ms of steps at the bridge's rate
+  r.link.write(c);
+  r.run(20);
+  r.cut = true;  // the bridge hears nothing: its watchdog stops everything after 200 ms
+  r.run(400);
+  ASSERT_EQ(r.bridge->stats().watchdog_stops, 1u);
+  EXPECT_LT(r.extruder.made, 8000);
+  EXPECT_EQ(r.extruder.due, 0) << "the watchdog did not stop the extruder";
+  r.cut = false;
+  for (int i = 2; i <= 40; ++i) {  // set-points again, 10 ms apart: the first brings 10 steps
+    c = numbered(i);
+    c.extruder = i == 2 ? 10 : 0;
+    r.link.write(c);
+    r.run(10);
+  }
+  EXPECT_EQ(r.extruder.made, 8010) << "due " << r.extruder.due;
+  EXPECT_EQ(r.bridge->stats().watchdog_stops, 1u);
+  EXPECT_FALSE(r.link.health().lost);
+  // An emergency stop drops what is due, for good.
+  c = numbered(41);
+  c.extruder = 8000;
+  r.link.write(c);
+  r.run(50);
+  r.link.emergency_stop();
+  r.run(50);
+  const std::int64_t at_stop = r.extruder.made;
+  EXPECT_LT(at_stop, 8010 + 8000);
+  r.link.configure({});
+  r.run(50);
+  for (int i = 42; i <= 80; ++i) {
+    r.link.write(numbered(i));
+    r.run(10);
+  }
+  EXPECT_EQ(r.extruder.made, at_stop);
 }
 
 TEST(BridgeLink, WatchdogStopsTheMotorsWhenTheHostFallsSilent) {
@@ -332,9 +439,17 @@ TEST(BridgeLink, StopGoesFirstAndEmergencyStopLatches) {
   r.link.configure({});
   r.run(50);
   r.host_alive = false;  // let commands pile up in the queue
-  for (int i = 1; i <= 20; ++i) r.link.write(numbered(i));
+  for (int i = 1; i <= 20; ++i) {
+    drivers::MotorCommand c = numbered(i);
+    c.extruder = 5;
+    r.link.write(c);
+  }
   r.link.stop();
-  EXPECT_EQ(r.link.health().commands_dropped, 20u);
+  // Each replaced the one before; the last one waiting is dropped, and its steps.
+  EXPECT_EQ(r.link.health().commands_replaced, 19u);
+  EXPECT_EQ(r.link.health().commands_dropped, 1u);
+  EXPECT_EQ(r.link.health().extruder_dropped, 100);
+  EXPECT_EQ(r.link.health().extruder_steps, 0);
   r.host_alive = true;
   r.run(100);
   ASSERT_FALSE(r.bus.speeds.empty());

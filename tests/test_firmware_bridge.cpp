@@ -91,7 +91,7 @@ TEST(FirmwareBridge, AnswersTheHandshakeWithItsVersionAndAllThreeBoards) {
   ASSERT_TRUE(h.connected) << r.bridge.last_log();
   ASSERT_TRUE(h.bridge.has_value());
   EXPECT_EQ(h.bridge->firmware[0], 0);
-  EXPECT_EQ(h.bridge->firmware[1], 7);
+  EXPECT_EQ(h.bridge->firmware[1], 8);
   EXPECT_EQ(h.bridge->boards_found, 0b111) << "all three MD25s answer on the emulated bus";
   EXPECT_EQ(h.bridge->watchdog_ms, 200);
   ASSERT_TRUE(h.status.has_value());
@@ -169,7 +169,7 @@ TEST(FirmwareBridge, AResetStopsTheMotorsAndTheHostNoticesIt) {
 }
 
 TEST(FirmwareBridge, KeepsUpWithTheControlRate) {
-  // 200 Hz, the faster of the two rates: every command applied, and each answer leaves the
+  // 200 Hz, the faster of the two rates: every command sent is applied, and each answer leaves the
   // bridge before the next command is in (the host gets it later: the line's byte time).
   Rig<> r;
   ASSERT_TRUE(r.connect());
@@ -178,7 +178,11 @@ TEST(FirmwareBridge, KeepsUpWithTheControlRate) {
   const avr::FirmwareFigures& f = r.bridge.figures();
   const drivers::LinkHealth h = r.link.health();
   EXPECT_EQ(h.commands_applied, h.commands_sent);
-  EXPECT_FALSE(h.overflow);
+  // A set-point replaced by the next while it waited for the window: 2 of 400, measured — the
+  // status poll each second keeps the AVR a few milliseconds, and the one that waited that
+  // long is obsolete.
+  EXPECT_LE(h.commands_replaced, 2u);
+  EXPECT_FALSE(h.lost);
   // Per command: two-byte speed writes to boards 0 and 2, one byte to board 1 (10 bytes with
   // addresses and register numbers), the counters read back (8 + 4 + 8 bytes, 29 with the
   // addressing): 39 bytes, a little more with the status polls.

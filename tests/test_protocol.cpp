@@ -292,24 +292,27 @@ TEST(Messages, RoundTripWithTheirSizes) {
   SetBeta b;
   const std::uint8_t beta[5] = {0, 127, 128, 129, 255};
   std::memcpy(b.beta, beta, 5);
-  b.extruder = -1234;
+  b.extruder = 64302;  // a running total, mod 65 536
   auto w = bytes_of(b);
   EXPECT_EQ(w.size(), 8u);
   SetBeta b2;
   ASSERT_TRUE(decode(w.data(), w.size(), b2));
   EXPECT_EQ(std::memcmp(b2.beta, beta, 5), 0);
-  EXPECT_EQ(b2.extruder, -1234);
+  EXPECT_EQ(b2.extruder, 64302);
+  EXPECT_TRUE(b2.has_extruder);
   // The five bytes alone (a host without a print head): the extruder stands.
   SetBeta b3;
   b3.extruder = 77;
   ASSERT_TRUE(decode(w.data(), 6, b3));
+  EXPECT_FALSE(b3.has_extruder);
   EXPECT_EQ(b3.extruder, 0);
   EXPECT_FALSE(decode(w.data(), 7, b3));
-  for (const std::int16_t steps : {std::int16_t{-32768}, std::int16_t{32767}}) {
-    b.extruder = steps;
+  EXPECT_EQ(bytes_of(b3).size(), 6u);  // and so it is written
+  for (const std::uint16_t total : {std::uint16_t{0}, std::uint16_t{65535}}) {
+    b.extruder = total;
     w = bytes_of(b);
     ASSERT_TRUE(decode(w.data(), w.size(), b2));
-    EXPECT_EQ(b2.extruder, steps);
+    EXPECT_EQ(b2.extruder, total);
   }
 
   Encoders e;

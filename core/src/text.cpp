@@ -26,6 +26,12 @@ std::string format_count(std::uint64_t n) {
   return out;
 }
 
+std::string format_signed_count(std::int64_t n) {
+  const std::uint64_t magnitude =
+      n < 0 ? 0 - static_cast<std::uint64_t>(n) : static_cast<std::uint64_t>(n);
+  return (n < 0 ? "-" : "") + format_count(magnitude);
+}
+
 std::string format_bytes(std::uint64_t n) {
   if (n < 1000) return fmt::format("{} B", n);
   if (n < 1000 * 1000) return fmt::format("{:.1f} kB", static_cast<double>(n) / 1e3);

@@ -58,6 +58,10 @@ void BridgeLink::start_session(std::uint32_t now_ms) {
   last16_ = {};
   last_applied16_ = 0;
   have_counts_ = false;
+  // The bridge's extruder count starts at 0 with its session: set-points handed over from now
+  // on count from here (the steps in flight in the session before are void with it).
+  zero_total_ = handed_total_ = extruder_total_;
+  progress_at_ = now_ms;
   // Only `hello` goes until the bridge has answered: nothing may be applied in a session the
   // bridge might not have started.
   std::uint8_t b[p::kMaxPayload];
@@ -72,15 +76,21 @@ void BridgeLink::reconnect(std::uint32_t now_ms) {
   hello_at_ = now_ms;
 }
 
-void BridgeLink::queue(const std::uint8_t* payload, std::size_t n, Priority priority) {
+BridgeLink::Message& BridgeLink::queue(const std::uint8_t* payload, std::size_t n,
+                                       Priority priority) {
   Message m{};
   std::copy_n(payload, n, m.bytes.begin());
   m.length = static_cast<std::uint8_t>(n);
   m.command = payload[0] == static_cast<std::uint8_t>(p::MessageId::set_beta);
-  if (priority == Priority::urgent)
-    queue_.push_front(m);
-  else
-    queue_.push_back(m);
+  m.total = extruder_total_;
+  if (priority == Priority::urgent) return queue_.emplace_front(m);
+  return queue_.emplace_back(m);
+}
+
+void BridgeLink::lose(std::string why) {
+  if (health_.lost) return;  // the first cause is the one to tell
+  health_.lost = true;
+  health_.lost_why = std::move(why);
 }
 
 p::Configure BridgeLink::configure_message(const BoardSettings& s) const {
@@ -98,8 +108,11 @@ void BridgeLink::configure(const BoardSettings& s) {
     std::lock_guard lock(mutex_);
     settings_ = s;
     std::uint8_t b[p::kMaxPayload];
+    // A set-point from before is void: it would go after the settings.
+    health_.commands_dropped += static_cast<std::uint64_t>(
+        std::erase_if(queue_, [](const Message& m) { return m.command; }));
     queue(b, p::encode(configure_message(s), b), Priority::normal);
-    queue(b, p::encode(p::ResetEncoders{}, b), Priority::normal);
+    queue(b, p::encode(p::ResetEncoders{}, b), Priority::normal);  // zeroes the extruder's too
   }
   if (wake_) wake_();
 }
@@ -107,42 +120,52 @@ void BridgeLink::configure(const BoardSettings& s) {
 void BridgeLink::write(const MotorCommand& command) {
   {
     std::lock_guard lock(mutex_);
+    ++health_.commands_written;
+    extruder_total_ += command.extruder;
+    // A set-point still waiting is obsolete: this one replaces it, its extruder's steps
+    // included (the total carries them).
+    health_.commands_replaced += static_cast<std::uint64_t>(
+        std::erase_if(queue_, [](const Message& m) { return m.command; }));
     if (queue_.size() >= o_.queue) {
-      // The line has not taken a command for the whole queue's time: it is gone. The caller
-      // sees it in health() and stops; this command is not sent (and counted so).
-      health_.overflow = true;
+      // Without set-points, only the link's own messages fill it: the line takes nothing.
+      lose(fmt::format("{} messages wait and the line takes none", queue_.size()));
       ++health_.commands_dropped;
       return;
     }
     p::SetBeta m;
     std::copy(command.beta.begin(), command.beta.end(), m.beta);
-    m.extruder = command.extruder;
     std::uint8_t b[p::kMaxPayload];
-    queue(b, p::encode(m, b), Priority::normal);
+    queue(b, p::encode(m, b), Priority::normal);  // the total, extruder_total_, with it
   }
   if (wake_) wake_();
 }
 
-void BridgeLink::drop_commands_for(const std::uint8_t* payload, std::size_t n) {
-  {
-    std::lock_guard lock(mutex_);
-    const auto queued =
-        std::count_if(queue_.begin(), queue_.end(), [](const Message& m) { return m.command; });
-    health_.commands_dropped += static_cast<std::uint64_t>(queued);
-    std::erase_if(queue_, [](const Message& m) { return m.command; });
-    queue(payload, n, Priority::urgent);
-  }
-  if (wake_) wake_();
+BridgeLink::Message& BridgeLink::drop_commands_for(const std::uint8_t* payload, std::size_t n) {
+  // The set-points not handed over go, and the extruder's steps they carried with them: the
+  // total goes back to the last one the bridge will have.
+  health_.commands_dropped +=
+      static_cast<std::uint64_t>(std::erase_if(queue_, [](const Message& m) { return m.command; }));
+  health_.extruder_dropped += extruder_total_ - handed_total_;
+  extruder_total_ = handed_total_;
+  return queue(payload, n, Priority::urgent);
 }
 
 void BridgeLink::stop() {
-  std::uint8_t b[p::kMaxPayload];
-  drop_commands_for(b, p::encode(p::SetBeta{}, b));  // all 128
+  {
+    std::lock_guard lock(mutex_);
+    std::uint8_t b[p::kMaxPayload];
+    drop_commands_for(b, p::encode(p::SetBeta{}, b));  // all 128, the extruder where it is
+  }
+  if (wake_) wake_();
 }
 
 void BridgeLink::emergency_stop() {
-  std::uint8_t b[p::kMaxPayload];
-  drop_commands_for(b, p::encode(p::EmergencyStop{}, b));
+  {
+    std::lock_guard lock(mutex_);
+    std::uint8_t b[p::kMaxPayload];
+    drop_commands_for(b, p::encode(p::EmergencyStop{}, b));
+  }
+  if (wake_) wake_();
 }
 
 bool BridgeLink::read(Telemetry& t) {
@@ -178,6 +201,7 @@ bool BridgeLink::drain(double timeout_s) {
 LinkHealth BridgeLink::health() const {
   std::lock_guard lock(mutex_);
   LinkHealth h = health_;
+  h.extruder_steps = extruder_total_;
   h.queued = queue_.size();
   h.in_flight = session_.in_flight();
   h.session = session_.counters();
@@ -192,7 +216,10 @@ void BridgeLink::on_bytes(const std::uint8_t* data, std::size_t n, std::uint32_t
 }
 
 void BridgeLink::handle(const p::Frame& f, std::uint32_t now_ms) {
-  switch (session_.receive(f, now_ms)) {
+  const std::uint8_t in_flight = session_.in_flight();
+  const p::Session::Event event = session_.receive(f, now_ms);
+  if (session_.in_flight() < in_flight) progress_at_ = now_ms;  // new data acknowledged
+  switch (event) {
     case p::Session::Event::reset:
     case p::Session::Event::out_of_step:
       if (!connected_) {
@@ -292,11 +319,33 @@ std::size_t BridgeLink::output(std::uint8_t* out, std::size_t room, std::uint32_
       queue(b, p::encode(p::Heartbeat{}, b), Priority::normal);
     }
     while (!queue_.empty() && session_.free_slots() > 0) {
-      const Message& m = queue_.front();
-      session_.send(m.bytes.data(), m.length);
-      if (m.command) ++health_.commands_sent;
+      Message m = queue_.front();
       queue_.pop_front();
+      if (m.command) {
+        // The extruder's total, from the bridge's zero. Two the bridge applies may differ by
+        // less than 2^15 steps (it reads their 16-bit difference): a line that took nothing
+        // for that long is lost, and the steps beyond are not sent.
+        constexpr std::int64_t kLead = 32767;
+        if (m.total - handed_total_ > kLead || handed_total_ - m.total > kLead) {
+          lose(fmt::format("the extruder ran {} steps ahead of what the line took",
+                           m.total - handed_total_));
+          m.total = std::clamp(m.total, handed_total_ - kLead, handed_total_ + kLead);
+        }
+        p::SetBeta sb;
+        p::decode(m.bytes.data(), m.length, sb);
+        sb.extruder = static_cast<std::uint16_t>(m.total - zero_total_);
+        m.length = static_cast<std::uint8_t>(p::encode(sb, m.bytes.data()));
+        handed_total_ = m.total;
+        ++health_.commands_sent;
+      } else if (m.bytes[0] == static_cast<std::uint8_t>(p::MessageId::reset_encoders)) {
+        zero_total_ = m.total;  // the bridge zeroes its extruder's count here
+      }
+      if (session_.in_flight() == 0) progress_at_ = now_ms;  // the clock starts with the wait
+      session_.send(m.bytes.data(), m.length);
     }
+    if (session_.in_flight() > 0 && now_ms - progress_at_ > o_.silence_ms)
+      lose(fmt::format("the line acknowledged nothing for {:.1f} s",
+                       (now_ms - progress_at_) * 1e-3));
   }
   p::Frame f;
   while (room - n >= p::kMaxFrame && session_.next_frame(now_ms, f)) {

@@ -45,7 +45,7 @@ namespace {
 
 using namespace mmprint::protocol;
 
-constexpr uint8_t kFirmwareVersion[3] = {0, 7, 0};
+constexpr uint8_t kFirmwareVersion[3] = {0, 8, 0};
 constexpr uint8_t kMd25Address[kBoards] = {0x58, 0x59, 0x5A};  // 7-bit (0xB0, 0xB2, 0xB4)
 
 // --- the millisecond clock
@@ -189,13 +189,15 @@ class StepperExtruder : public Extruder {
     TIMSK1 = left ? _BV(OCIE1A) : 0;  // no tick while it stands
     SREG = sreg;
   }
-  void stop() override {
+  int16_t stop() override {
     const uint8_t sreg = SREG;
     cli();
+    const int16_t due = g_steps_due;
     g_steps_due = 0;
     g_step_add = 0;
     TIMSK1 = 0;
     SREG = sreg;
+    return due;
   }
 };
 

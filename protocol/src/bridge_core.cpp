@@ -42,6 +42,7 @@ void BridgeCore::start(uint32_t now_ms, uint16_t reset_flags) {
   reset_flags_ = reset_flags;
   probe();
   stop_all();
+  zero_extruder();
   session_.restart();
   last_good_ = now_ms;
   watchdog_tripped_ = true;  // stopped, and nothing to report: no command came yet
@@ -49,8 +50,16 @@ void BridgeCore::start(uint32_t now_ms, uint16_t reset_flags) {
   announce_ = true;
 }
 
+void BridgeCore::zero_extruder() {
+  extruder_total_ = 0;
+  extruder_owed_ = 0;
+}
+
 void BridgeCore::stop_all() {
-  if (extruder_) extruder_->stop();
+  if (extruder_) {
+    const int32_t owed = static_cast<int32_t>(extruder_owed_) + extruder_->stop();
+    extruder_owed_ = static_cast<int16_t>(owed > 32767 ? 32767 : owed < -32767 ? -32767 : owed);
+  }
   commanded_ = false;  // the next command's spacing is not the period
   // Mode 0 (offset binary) stops at 128, mode 1 (signed) at 0: the mode register says which.
   for (uint8_t b = 0; b < kBoards; ++b) {
@@ -102,7 +111,18 @@ void BridgeCore::apply(const SetBeta& m, uint32_t now_ms) {
   // over once), not by heartbeats, statuses, acks or a frame heard again.
   last_good_ = now_ms;
   watchdog_tripped_ = false;
-  if (extruder_) extruder_->add_steps(m.extruder, static_cast<uint16_t>((period_x16_ + 8) / 16));
+  // The extruder's total: the difference from the last one is what to make (as a 16-bit
+  // difference, so that the total may wrap), with what a watchdog stop left undone.
+  int32_t steps = extruder_owed_;
+  if (m.has_extruder) {
+    steps += static_cast<int16_t>(static_cast<uint16_t>(m.extruder - extruder_total_));
+    extruder_total_ = m.extruder;
+  }
+  extruder_owed_ = 0;
+  steps = steps > 32767 ? 32767 : steps < -32767 ? -32767 : steps;
+  if (extruder_)
+    extruder_->add_steps(static_cast<int16_t>(steps),
+                         static_cast<uint16_t>((period_x16_ + 8) / 16));
   if (!bus_.write(0, 0, wheels, 2)) ok = false, failed = 0;
   if (!bus_.write(1, 0, rot, 1)) ok = false, failed = 1;
   if (!bus_.write(2, 0, screws, 2)) ok = false, failed = 2;
@@ -171,6 +191,7 @@ void BridgeCore::handle(const Frame& f, uint32_t now_ms) {
       const uint8_t cmd = kResetEncoders;
       for (uint8_t b = 0; b < kBoards; ++b)
         if (!bus_.write(b, kRegCommand, &cmd, 1)) ++stats_.bus_errors;
+      zero_extruder();  // the host zeroed its count with the encoders'
       return;
     }
     case MessageId::configure: {
@@ -186,6 +207,7 @@ void BridgeCore::handle(const Frame& f, uint32_t now_ms) {
       }
       mode_ = m.mode;
       stop_all();  // in the new mode's own stop value
+      zero_extruder();
       watchdog_ms_ = m.watchdog_ms;
       estop_ = false;
       return;
@@ -219,6 +241,7 @@ void BridgeCore::handle(const Frame& f, uint32_t now_ms) {
       EmergencyStop m;
       if (!decode(f.payload, f.length, m)) break;
       stop_all();
+      extruder_owed_ = 0;  // what was due is dropped: the emergency stop is for good
       estop_ = true;
       return;
     }
@@ -250,6 +273,7 @@ void BridgeCore::receive(uint8_t byte, uint32_t now_ms) {
       reply_count_ = 0;
       telemetry_length_ = 0;
       stop_all();
+      zero_extruder();
       break;
     case Session::Event::out_of_step:
       // An ack from before our last reset, still on its way: dropped. (If the host truly ran a

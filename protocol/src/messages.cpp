@@ -80,7 +80,7 @@ bool decode(const uint8_t* p, size_t n, Identify& m) {
 size_t encode(const SetBeta& m, uint8_t* out) {
   Writer w(out, MessageId::set_beta);
   for (int i = 0; i < kBridgeMotors; ++i) w.u8(m.beta[i]);
-  w.u16(static_cast<uint16_t>(m.extruder));
+  if (m.has_extruder) w.u16(m.extruder);
   return w.n;
 }
 bool decode(const uint8_t* p, size_t n, SetBeta& m) {
@@ -88,7 +88,8 @@ bool decode(const uint8_t* p, size_t n, SetBeta& m) {
   Reader r(p, n, MessageId::set_beta, n == kSetBetaMotorsOnly ? kSetBetaMotorsOnly : kSetBetaSize);
   if (!r.ok) return false;
   for (int i = 0; i < kBridgeMotors; ++i) m.beta[i] = r.u8();
-  m.extruder = n == kSetBetaSize ? static_cast<int16_t>(r.u16()) : 0;
+  m.has_extruder = n == kSetBetaSize;
+  m.extruder = m.has_extruder ? r.u16() : 0;
   return true;
 }
 

@@ -87,9 +87,9 @@ class LinkMachine : public Machine {
     const drivers::LinkHealth h = link_.health();
     if (h.bridge_restarts > 0)
       return "the bridge restarted (power? a reset?) and stopped every motor";
-    if (h.overflow)
-      return fmt::format("the link stopped taking commands ({} waiting; the line is gone{})",
-                         h.queued, serial_->open() ? "" : ", the port closed");
+    if (h.lost)
+      return fmt::format("the link to the bridge is lost: {}{}", h.lost_why,
+                         serial_->open() ? "" : " (the port closed)");
     return {};
   }
   void stop(bool at_once) override {
@@ -111,11 +111,13 @@ class LinkMachine : public Machine {
   std::vector<std::pair<std::string, std::string>> summary() const override {
     const drivers::LinkHealth h = link_.health();
     return {{"link",
-             fmt::format("{} commands sent, {} applied by the bridge (its count); {} "
-                         "frames resent, {} bad frames dropped",
+             fmt::format("{} commands sent, {} applied by the bridge (its count), {} replaced "
+                         "waiting by newer ones; {} frames resent, {} bad frames dropped; "
+                         "extruder at {} steps",
                          format_count(h.commands_sent), format_count(h.commands_applied),
-                         format_count(h.session.resent),
-                         format_count(h.frames.bad_crc + h.frames.malformed + h.frames.overlong))}};
+                         format_count(h.commands_replaced), format_count(h.session.resent),
+                         format_count(h.frames.bad_crc + h.frames.malformed + h.frames.overlong),
+                         format_signed_count(h.extruder_steps))}};
   }
 
  protected:

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cstdlib>
 
+#include "mmprint/core/text.hpp"
+
 namespace mmprint::sim {
 
 namespace {
@@ -80,11 +82,13 @@ std::string BridgeSim::activity() const {
 
 std::string BridgeSim::summary() const {
   const protocol::FrameDecoder::Counters& f = core_->decoder().counters();
-  return fmt::format("{} commands applied, {} watchdog stops, {} frames ({} bad){}",
-                     before_.commands + core_->stats().commands,
-                     before_.watchdog_stops + core_->stats().watchdog_stops, f.frames,
-                     f.bad_crc + f.malformed + f.overlong,
-                     resets() ? fmt::format(", {} resets", resets()) : std::string());
+  return fmt::format(
+      "{} commands applied, {} watchdog stops, {} frames ({} bad), extruder at {} "
+      "steps{}",
+      before_.commands + core_->stats().commands,
+      before_.watchdog_stops + core_->stats().watchdog_stops, f.frames,
+      f.bad_crc + f.malformed + f.overlong, format_signed_count(extruder_steps()),
+      resets() ? fmt::format(", {} resets", resets()) : std::string());
 }
 
 }  // namespace mmprint::sim

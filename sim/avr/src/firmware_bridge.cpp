@@ -19,6 +19,7 @@
 #include <optional>
 
 #include "mmprint/core/error.hpp"
+#include "mmprint/core/text.hpp"
 #include "mmprint/protocol/frame_codec.hpp"
 #include "mmprint/protocol/messages.hpp"
 
@@ -430,9 +431,10 @@ std::string FirmwareBridge::summary() const {
   const FirmwareFigures& f = impl_->figures;
   return fmt::format(
       "the firmware on an emulated {} answered {} commands; AVR load {:.1f} %, turnaround "
-      "p50/p99/max {:.0f}/{:.0f}/{:.0f} µs, {:.1f} I2C bytes a command{}",
+      "p50/p99/max {:.0f}/{:.0f}/{:.0f} µs, {:.1f} I2C bytes a command, extruder at {} steps{}",
       f.mcu, f.commands, 100 * f.load(), f.turnaround(0.5), f.turnaround(0.99), f.turnaround(1.0),
       f.commands ? double(f.bus_bytes) / double(f.commands) : 0.0,
+      format_signed_count(extruder_steps()),
       f.resets ? fmt::format(", {} restarts", f.resets) : std::string());
 }
 

@@ -12,8 +12,9 @@
 // Safety: when no new speed command (a fresh sequence number, applied) has arrived for the
 // configured watchdog time (200 ms by default), every motor and the extruder are set to stop
 // (β = 128) and kept there until one comes — heartbeats, statuses, acks and a frame heard
-// again do not feed it; an
-// emergency stop latches until the next `configure`. Each MD25's own 2-s timeout stays on
+// again do not feed it; the extruder's steps still due then are made when commands resume, so
+// its running total stays exact across a stall. An emergency stop latches until the next
+// `configure`, and drops them. Each MD25's own 2-s timeout stays on
 // as the last line of defence (the bridge itself hung).
 //
 // No heap, no exceptions, C++14: the firmware compiles this file too.
@@ -48,8 +49,8 @@ class Extruder {
   // `steps` more to make (the sign the direction), spread over `period_ms` together with
   // those not made yet.
   virtual void add_steps(int16_t steps, uint16_t period_ms) = 0;
-  // Stops at once; the steps not made are dropped.
-  virtual void stop() = 0;
+  // Stops at once; returns the steps that were due and not made (signed).
+  virtual int16_t stop() = 0;
 
  protected:
   ~Extruder() = default;
@@ -95,6 +96,9 @@ class BridgeCore {
   void handle(const Frame& frame, uint32_t now_ms);
   void apply(const SetBeta& m, uint32_t now_ms);
   void stop_all();
+  // The extruder's count to zero (a new session, `configure`, `reset_encoders`): what it owed
+  // is forgotten, the next total counts from 0.
+  void zero_extruder();
   bool reply(const uint8_t* payload, uint8_t length);
   void refuse(ErrorCode code, uint8_t about, uint8_t detail);
   void probe();
@@ -105,6 +109,8 @@ class BridgeCore {
   uint16_t period_x16_ = 10 * 16;
   uint32_t last_command_ = 0;
   bool commanded_ = false;
+  uint16_t extruder_total_ = 0;  // [steps, mod 65 536] the last total applied
+  int16_t extruder_owed_ = 0;    // [steps] due when the watchdog stopped it: made on resuming
   BridgeSetup setup_;
   Session session_;
   FrameDecoder decoder_;

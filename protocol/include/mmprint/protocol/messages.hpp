@@ -16,7 +16,7 @@
 namespace mmprint {
 namespace protocol {
 
-constexpr uint8_t kProtocolVersion = 2;
+constexpr uint8_t kProtocolVersion = 3;
 constexpr uint8_t kBridgeMotors = 5;  // left wheel, right wheel, revolute, vertical, horizontal
 constexpr uint8_t kBoards = 3;        // MD25: wheels; revolute; the two leadscrews
 
@@ -53,14 +53,19 @@ struct Identify {
 };
 
 // The print head's extruder: a stepper driver's STEP and DIR on the bridge. Each set_beta
-// gives the steps to make by the next one; the bridge spreads them evenly over the command
-// period it measures, at most this fast, and carries what is not made yet into the next —
-// so that every step is made once, whatever the commands' timing.
+// gives where the extruder is to be: the running total of the steps the host has asked for
+// since the count was zeroed (by `reset_encoders`, `configure` or a new session), mod 65 536.
+// The bridge makes the difference from the last total it applied, spread evenly over the
+// command period it measures, at most this fast, and carries what is not made yet into the
+// next. A set_beta replaced on the host by a newer one, or sent twice, so neither loses a step
+// nor makes one twice: the newest total is all that counts. Two totals the bridge applies may
+// differ by at most 32 767 steps (the host stops the print before they would).
 constexpr int16_t kMaxExtruderRate = 20000;  // [steps/s] the bridge's tick
 
 struct SetBeta {
   uint8_t beta[kBridgeMotors] = {128, 128, 128, 128, 128};  // MD25 mode 0/1 bytes
-  int16_t extruder = 0;  // [steps] the extruder's steps to make by the next command; > 0 pushes
+  uint16_t extruder = 0;     // [steps, mod 65 536] the extruder's running total; > 0 pushes
+  bool has_extruder = true;  // false: the five bytes alone (a host without a print head)
 };
 
 struct ResetEncoders {};

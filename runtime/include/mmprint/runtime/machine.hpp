@@ -58,7 +58,7 @@ class Machine {
   virtual bool settle() = 0;
 
   virtual std::string name() const = 0;  // "the simulated robot", "the bridge at /dev/ttyACM0"
-  // The bridge that answered ("bridge firmware 0.7.0, all three MD25 boards found"; "" for
+  // The bridge that answered ("bridge firmware 0.8.0, all three MD25 boards found"; "" for
   // none).
   virtual std::string bridge() const { return {}; }
   // Lines for the summary, each with its label: the link's figures ("link"), the simulated

@@ -15,7 +15,7 @@ namespace mmprint::sim {
 class BridgeSim : public SimulatedBridge {
  public:
   // The firmware version the simulated bridge reports.
-  static constexpr std::uint8_t kFirmware[3] = {0, 7, 0};
+  static constexpr std::uint8_t kFirmware[3] = {0, 8, 0};
 
   explicit BridgeSim(const Config& config);
 
@@ -40,7 +40,11 @@ class BridgeSim : public SimulatedBridge {
   class Stepper : public protocol::Extruder {
    public:
     void add_steps(std::int16_t steps, std::uint16_t period_ms) override;
-    void stop() override { due_ = 0, add_ = 0; }
+    std::int16_t stop() override {
+      const int due = due_;
+      due_ = 0, add_ = 0;
+      return static_cast<std::int16_t>(due);
+    }
     int ms();  // the steps of one millisecond (signed)
 
    private:
