@@ -3,14 +3,18 @@
 // pose is the recording's; bad sources are named. The simulator's MJPEG streams over HTTP
 // (what `mmprint sim` serves), read by the same code.
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
@@ -129,32 +133,89 @@ TEST(Camera, BadSourcesAreNamed) {
 
 namespace {
 
-// A plain HTTP client: sends `request`, reads up to `limit` bytes (or until the server closes).
-std::string http(std::uint16_t port, const std::string& request, std::size_t limit = 1 << 20,
-                 int timeout_ms = 2000, bool* closed = nullptr) {
+// A socket connected to the server on the loopback (-1 when none could be made).
+int connect_to(std::uint16_t port) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
   EXPECT_GE(fd, 0);
+  if (fd < 0) return -1;
   sockaddr_in at{};
   at.sin_family = AF_INET;
   at.sin_port = htons(port);
   at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   EXPECT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&at), sizeof at), 0);
-  EXPECT_EQ(::send(fd, request.data(), request.size(), 0), static_cast<ssize_t>(request.size()));
+  return fd;
+}
+
+void send_all(int fd, const std::string& bytes) {
+  EXPECT_EQ(::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL),
+            static_cast<ssize_t>(bytes.size()));
+}
+
+// Reads from `fd` until `limit` bytes came, what came holds `until` (when not empty), the
+// server closed the connection (then *closed is set) or timeout_ms passed.
+std::string receive(int fd, int timeout_ms, const std::string& until = "",
+                    std::size_t limit = 1 << 20, bool* closed = nullptr) {
   std::string got;
   char buf[65536];
-  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
-  while (got.size() < limit && std::chrono::steady_clock::now() < until) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  while (got.size() < limit && std::chrono::steady_clock::now() < end) {
     pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, 50) <= 0) continue;
-    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (::poll(&p, 1, 5) <= 0) continue;
+    const ssize_t n = ::recv(fd, buf, std::min(sizeof buf, limit - got.size()), 0);
     if (n <= 0) {  // the server closed (or reset) the connection
       if (closed) *closed = true;
       break;
     }
+    const std::size_t from = got.size() > until.size() ? got.size() - until.size() : 0;
     got.append(buf, static_cast<std::size_t>(n));
+    if (!until.empty() && got.find(until, from) != std::string::npos) break;
   }
+  return got;
+}
+
+// A plain HTTP client: sends `request`, reads up to `limit` bytes (or until the server closes).
+std::string http(std::uint16_t port, const std::string& request, std::size_t limit = 1 << 20,
+                 int timeout_ms = 2000, bool* closed = nullptr) {
+  const int fd = connect_to(port);
+  if (fd < 0) return "";
+  send_all(fd, request);
+  std::string got = receive(fd, timeout_ms, "", limit, closed);
   ::close(fd);
   return got;
+}
+
+sim::MjpegServer::Jpeg frame(const std::string& bytes) {
+  return std::make_shared<const std::vector<std::uint8_t>>(bytes.begin(), bytes.end());
+}
+
+// What a stream carries for a frame of `bytes`.
+std::string part(const std::string& bytes) {
+  return fmt::format(
+      "--mmprintframe\r\nContent-Type: image/jpeg\r\nContent-Length: {}\r\n\r\n{}\r\n",
+      bytes.size(), bytes);
+}
+
+// Waits up to `timeout_ms` for `done()`; says whether it came.
+template <class F>
+bool wait_for(F done, int timeout_ms = 2000) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// The CPU time the whole process (every thread) has used, user and system.
+double process_cpu_seconds() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 }  // namespace
@@ -181,9 +242,8 @@ TEST(CameraStream, ServesPagesStreamsAndErrorsOverHttp) {
   // The stream: each published frame is one part, its bytes as published.
   std::thread reader;
   std::string stream;
-  reader = std::thread([&] {
-    stream = http(server.port(), "GET /right.mjpg?x=1 HTTP/1.1\r\n\r\n", 1 << 20, 1500);
-  });
+  reader = std::thread(
+      [&] { stream = http(server.port(), "GET /right.mjpg?x=1 HTTP/1.1\r\n\r\n", 1 << 20, 1500); });
   for (int i = 0; i < 100 && server.clients() == 0; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_EQ(server.clients(), 1u);
@@ -192,7 +252,8 @@ TEST(CameraStream, ServesPagesStreamsAndErrorsOverHttp) {
     std::vector<std::uint8_t> blob(1000 + 37 * static_cast<std::size_t>(f));
     for (std::size_t i = 0; i < blob.size(); ++i) blob[i] = static_cast<std::uint8_t>(i * 7 + f);
     sent.push_back(blob);
-    server.publish(0, std::make_shared<const std::vector<std::uint8_t>>(std::vector<std::uint8_t>{1, 2, 3}));  // another stream's
+    server.publish(0, std::make_shared<const std::vector<std::uint8_t>>(
+                          std::vector<std::uint8_t>{1, 2, 3}));  // another stream's
     server.publish(1, std::make_shared<const std::vector<std::uint8_t>>(blob));
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
@@ -294,4 +355,251 @@ TEST(CameraStream, IsReadByTheCaptureCodeAtTheRightTime) {
   EXPECT_LT(std::abs(mean), 0.010);
   EXPECT_LT(max_delay, 0.025);
   EXPECT_EQ(stream.dropped(), 0u);
+}
+
+// --- the camera server's resources bounded (issue 18) ---
+
+// At most max_clients connections: one more is answered 503 at once and closed, and the
+// clients already streamed to are not disturbed; a slot freed is taken again.
+TEST(CameraStream, ConnectionsOverTheCapAreAnswered503AndTheFirstStillStream) {
+  sim::MjpegLimits limits;
+  limits.max_clients = 4;
+  sim::MjpegServer server("127.0.0.1", 0, {"/left.mjpg"}, limits);
+  const std::string get = "GET /left.mjpg HTTP/1.1\r\n\r\n";
+  std::vector<int> first;
+  for (std::size_t k = 0; k < limits.max_clients; ++k) {
+    first.push_back(connect_to(server.port()));
+    send_all(first.back(), get);
+  }
+  ASSERT_TRUE(wait_for([&] { return server.clients() == 4; })) << server.clients();
+  for (int k = 0; k < 3; ++k) {
+    bool closed = false;
+    const std::string busy = http(server.port(), get, 1 << 20, 2000, &closed);
+    EXPECT_EQ(busy.rfind("HTTP/1.0 503 Service Unavailable\r\n", 0), 0u) << busy.substr(0, 200);
+    EXPECT_NE(busy.find("\r\nRetry-After: 5\r\n"), std::string::npos) << busy;
+    // Before the cap, this client was streamed to and held until the read's 2 s ran out.
+    EXPECT_TRUE(closed) << "a client over the cap was left open";
+  }
+  EXPECT_EQ(server.refused(), 3u);
+  EXPECT_EQ(server.connections(), 4u);
+  EXPECT_EQ(server.clients(), 4u);
+
+  server.publish(0, frame("frame one"));
+  for (const int fd : first) {
+    const std::string got = receive(fd, 2000, part("frame one"));
+    EXPECT_EQ(got.rfind("HTTP/1.0 200 OK\r\n", 0), 0u) << got.substr(0, 200);
+    EXPECT_NE(got.find(part("frame one")), std::string::npos) << got;
+  }
+  // A viewer leaves: its slot is free once the server has seen it gone (at its next frame's
+  // write, the server does not read from a stream), and the next client is streamed to.
+  ::close(first.back());
+  first.pop_back();
+  for (int f = 0; f < 100 && server.connections() == 4; ++f) {
+    server.publish(0, frame("frame one"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(server.connections(), 3u);
+  first.push_back(connect_to(server.port()));
+  send_all(first.back(), get);
+  ASSERT_TRUE(wait_for([&] { return server.clients() == 4; })) << server.clients();
+  server.publish(0, frame("frame two"));
+  for (const int fd : first)
+    EXPECT_NE(receive(fd, 2000, part("frame two")).find(part("frame two")), std::string::npos);
+  EXPECT_EQ(server.refused(), 3u);
+  for (const int fd : first) ::close(fd);
+}
+
+// A client that does not send its request's header within request_timeout is closed — one
+// silent, one sending a byte every 20 ms; a stream waiting longer for a frame is not.
+TEST(CameraStream, AClientWithoutARequestIsClosedAfterTheRequestTimeout) {
+  sim::MjpegLimits limits;
+  limits.request_timeout = std::chrono::milliseconds(200);
+  sim::MjpegServer server("127.0.0.1", 0, {"/left.mjpg"}, limits);
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    const int fd = connect_to(server.port());
+    bool closed = false;
+    const std::string got = receive(fd, 2000, "", 1 << 20, &closed);
+    const double took = seconds_since(t0);
+    ::close(fd);
+    EXPECT_TRUE(closed) << "a silent client was kept open";
+    EXPECT_EQ(got, "");
+    EXPECT_GE(took, 0.2);
+    EXPECT_LT(took, 0.25);  // measured 0.2002 s … 0.2003 s
+  }
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    const int fd = connect_to(server.port());
+    const std::string request =
+        "GET /left.mjpg HTTP/1.1\r\nHost: 127.0.0.1\r\nUser-Agent: slow\r\n";
+    bool closed = false;
+    for (std::size_t k = 0; k < request.size() && !closed; ++k) {
+      ::send(fd, &request[k], 1, MSG_NOSIGNAL);
+      receive(fd, 20, "", 1 << 20, &closed);
+    }
+    if (!closed) receive(fd, 2000, "", 1 << 20, &closed);
+    const double took = seconds_since(t0);
+    ::close(fd);
+    EXPECT_TRUE(closed) << "a client trickling its request was kept open";
+    EXPECT_GE(took, 0.2);
+    EXPECT_LT(took, 0.25);  // measured 0.2002 s … 0.2003 s
+  }
+  EXPECT_TRUE(wait_for([&] { return server.connections() == 0; }, 100));
+  EXPECT_EQ(server.timed_out(), 2u);
+
+  // A stream has no frame to be sent for twice the request timeout: it is not idle, and
+  // is kept.
+  const int fd = connect_to(server.port());
+  send_all(fd, "GET /left.mjpg HTTP/1.1\r\n\r\n");
+  ASSERT_TRUE(wait_for([&] { return server.clients() == 1; }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  server.publish(0, frame("late frame"));
+  EXPECT_NE(receive(fd, 2000, part("late frame")).find(part("late frame")), std::string::npos);
+  EXPECT_EQ(server.timed_out(), 2u);
+  ::close(fd);
+}
+
+// A stream whose client has stopped reading is closed once a write has been pending for
+// write_timeout; a client of the other stream receives every frame meanwhile.
+TEST(CameraStream, AStreamThatDoesNotDrainIsClosedAfterTheWriteTimeout) {
+  sim::MjpegLimits limits;
+  limits.write_timeout = std::chrono::milliseconds(300);
+  sim::MjpegServer server("127.0.0.1", 0, {"/left.mjpg", "/right.mjpg"}, limits);
+  const int stuck = connect_to(server.port());  // never reads
+  send_all(stuck, "GET /left.mjpg HTTP/1.1\r\n\r\n");
+  const int healthy = connect_to(server.port());
+  send_all(healthy, "GET /right.mjpg HTTP/1.1\r\n\r\n");
+  ASSERT_TRUE(wait_for([&] { return server.clients() == 2; }));
+  constexpr int kFrames = 12;  // one each 50 ms on the right stream, for 0.6 s
+  std::string healthy_got;
+  std::thread reader(
+      [&] { healthy_got = receive(healthy, 3000, part(fmt::format("right {}", kFrames - 1))); });
+  // 16 MiB: more than the socket buffers hold (the sender's grows to tcp_wmem's 4 MiB at
+  // most, the receiver's stays at tcp_rmem's 128 kiB while nothing is read), so the write to
+  // the client that does not read cannot complete.
+  const auto big = frame(std::string(16 << 20, 'j'));
+  const auto t0 = std::chrono::steady_clock::now();
+  server.publish(0, big);
+  std::thread publisher([&] {
+    for (int f = 0; f < kFrames; ++f) {
+      std::this_thread::sleep_until(t0 + std::chrono::milliseconds(50 * f));
+      server.publish(1, frame(fmt::format("right {}", f)));
+    }
+  });
+  const bool closed = wait_for([&] { return server.clients() == 1; }, 3000);
+  const double took = seconds_since(t0);
+  publisher.join();
+  reader.join();
+  EXPECT_TRUE(closed) << "a client that does not read was kept";
+  EXPECT_GE(took, 0.3);
+  EXPECT_LT(took, 0.375);  // measured 0.300 s … 0.301 s
+  EXPECT_EQ(server.timed_out(), 1u);
+  EXPECT_EQ(server.clients(), 1u);
+  for (int f = 0; f < kFrames; ++f)
+    EXPECT_NE(healthy_got.find(part(fmt::format("right {}", f))), std::string::npos) << f;
+  ::close(stuck);
+  ::close(healthy);
+}
+
+namespace {
+
+// Takes every descriptor the process may still open (with RLIMIT_NOFILE lowered to 1 024,
+// as on most systems, so that this is quick), and gives them back when destroyed.
+class ExhaustDescriptors {
+ public:
+  ExhaustDescriptors() {
+    ::getrlimit(RLIMIT_NOFILE, &saved_);
+    const int null = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+    EXPECT_GE(null, 0);
+    rlimit low = saved_;
+    low.rlim_cur = std::min<rlim_t>(saved_.rlim_cur, 1024);
+    EXPECT_EQ(::setrlimit(RLIMIT_NOFILE, &low), 0);
+    for (;;) {
+      const int fd = ::fcntl(null, F_DUPFD_CLOEXEC, 0);
+      if (fd < 0) {
+        errno_ = errno;
+        break;
+      }
+      fds_.push_back(fd);
+    }
+    fds_.push_back(null);
+  }
+  ~ExhaustDescriptors() { release(); }
+  ExhaustDescriptors(const ExhaustDescriptors&) = delete;
+  ExhaustDescriptors& operator=(const ExhaustDescriptors&) = delete;
+  void release() {
+    for (const int fd : fds_) ::close(fd);
+    fds_.clear();
+    ::setrlimit(RLIMIT_NOFILE, &saved_);
+  }
+  int error() const { return errno_; }  // why the last one could not be opened
+  std::size_t taken() const { return fds_.size(); }
+
+ private:
+  rlimit saved_{};
+  std::vector<int> fds_;
+  int errno_ = 0;
+};
+
+}  // namespace
+
+// With no descriptor left, the pending connection cannot be accepted: the server waits
+// between its tries rather than retrying at once (which took a core's whole time and
+// starved the streams), goes on streaming, and accepts the connection once descriptors are
+// free again.
+TEST(CameraStream, ExhaustedDescriptorsDoNotSpinTheAcceptLoop) {
+  sim::MjpegServer server("127.0.0.1", 0, {"/left.mjpg"});
+  const std::string get = "GET /left.mjpg HTTP/1.1\r\n\r\n";
+  const int watching = connect_to(server.port());
+  send_all(watching, get);
+  ASSERT_TRUE(wait_for([&] { return server.clients() == 1; }));
+  EXPECT_NE(receive(watching, 2000, "\r\n\r\n").find("200 OK"), std::string::npos);
+  const int waiting = ::socket(AF_INET, SOCK_STREAM, 0);  // its descriptor taken beforehand
+  ASSERT_GE(waiting, 0);
+  double cpu = 0;
+  std::uint64_t failed = 0;
+  {
+    ExhaustDescriptors full;
+    ASSERT_EQ(full.error(), EMFILE) << full.taken() << " descriptors taken";
+    ASSERT_LT(::socket(AF_INET, SOCK_STREAM, 0), 0);
+    sockaddr_in at{};
+    at.sin_family = AF_INET;
+    at.sin_port = htons(server.port());
+    at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    // The kernel completes the connection; the server's accept fails with EMFILE.
+    ASSERT_EQ(::connect(waiting, reinterpret_cast<sockaddr*>(&at), sizeof at), 0);
+    send_all(waiting, get);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const std::uint64_t failed_before = server.accept_failures();
+    const double before = process_cpu_seconds();
+    for (int f = 0; f < 10; ++f) {  // 10 frames a second meanwhile, for the stream open
+      server.publish(0, frame(fmt::format("starved {}", f)));
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    cpu = process_cpu_seconds() - before;
+    failed = server.accept_failures() - failed_before;
+    EXPECT_EQ(server.connections(), 1u);
+  }
+  // One try each accept_backoff (100 ms): 10 in the second, measured 10 (three runs);
+  // retrying at once made 643 556 and took the io thread's whole second (1.004 s of CPU).
+  EXPECT_GE(failed, 8u);
+  EXPECT_LE(failed, 12u);
+  RecordProperty("cpu_ms_without_descriptors", std::to_string(cpu * 1e3));
+  std::printf("%llu accepts failed, %.1f ms of CPU in the second without descriptors\n",
+              static_cast<unsigned long long>(failed), cpu * 1e3);
+  // The stream went on: every frame reached its client.
+  const std::string during = receive(watching, 2000, part("starved 9"));
+  for (int f = 0; f < 10; ++f)
+    EXPECT_NE(during.find(part(fmt::format("starved {}", f))), std::string::npos) << f;
+  // With descriptors again, the waiting connection is accepted within the back-off (100 ms).
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(wait_for([&] { return server.clients() == 2; }, 1000));
+  const double took = seconds_since(t0);
+  EXPECT_LT(took, 0.125);  // measured 0.050 s: the back-off half run when the test frees them
+  server.publish(0, frame("with descriptors"));
+  for (const int fd : {watching, waiting})
+    EXPECT_NE(receive(fd, 2000, part("with descriptors")).find(part("with descriptors")),
+              std::string::npos);
+  ::close(watching);
+  ::close(waiting);
 }
