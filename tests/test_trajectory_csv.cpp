@@ -228,8 +228,10 @@ TEST(AtomicFile, CannotBeTurnedAgainstItsUser) {
   }
   EXPECT_TRUE(fs::is_fifo(dir / "late.csv"));
   EXPECT_TRUE(fs::is_symlink(planted));  // untouched
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path() != planted)
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path() != planted) {
       EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+    }
+  }
   fs::remove_all(dir);
 }

@@ -29,7 +29,9 @@ std::string format_count(std::uint64_t n) {
 std::string format_signed_count(std::int64_t n) {
   const std::uint64_t magnitude =
       n < 0 ? 0 - static_cast<std::uint64_t>(n) : static_cast<std::uint64_t>(n);
-  return (n < 0 ? "-" : "") + format_count(magnitude);
+  std::string out = format_count(magnitude);
+  if (n < 0) out.insert(out.begin(), '-');
+  return out;
 }
 
 std::string format_bytes(std::uint64_t n) {
