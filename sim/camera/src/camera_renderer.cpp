@@ -131,9 +131,14 @@ CameraRenderer::CameraRenderer(const Config& config)
     sh.centre /= static_cast<double>(sh.outline.size());
     for (const auto& p : sh.outline) sh.radius = std::max(sh.radius, (p - sh.centre).norm());
   }
-  // The noise tile: twice the image each way, so that any offset gives a whole frame.
-  const cv::Size size = cameras_[0].size;
-  noise_.create(2 * size.height, 2 * size.width, CV_16S);
+  // The noise tile: twice the larger image each way, so that any offset gives either camera
+  // a whole frame (the two need not be of one size).
+  int width = 0, height = 0;
+  for (const vision::CameraModel& cam : cameras_) {
+    width = std::max(width, cam.size.width);
+    height = std::max(height, cam.size.height);
+  }
+  noise_.create(2 * height, 2 * width, CV_16S);
   cv::RNG cv_rng(seed_ * 104729 + 3);
   cv_rng.fill(noise_, cv::RNG::NORMAL, 0.0, c_.noise);
 }
