@@ -360,6 +360,16 @@ TEST(Cli, PlotRunsItsOwnExecutable) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("missing column"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(temp("bad.png")));
+  // A FIFO is refused before it is opened: the CSV is read twice, and the second opening
+  // would wait for a writer that has gone (nothing writes to this one: it would hang).
+  const fs::path fifo = temp("plot.fifo");
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  r = sh("plot " + fifo.string() + " -o " + temp("fifo.png").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(fifo.string() + ": error: not a regular file"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(temp("fifo.png")));
+  fs::remove(fifo);
 }
 
 TEST(Cli, ThesisExperimentOnTheSimulatorAndItsFigures) {

@@ -4,12 +4,14 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <optional>
 #include <string>
 
 #include "mmprint/core/atomic_file.hpp"
 #include "mmprint/core/config.hpp"
 #include "mmprint/core/error.hpp"
+#include "mmprint/core/stop.hpp"
 #include "mmprint/plot/canvas.hpp"
 #include "mmprint/plot/kit.hpp"
 #include "mmprint/plot/print_figure.hpp"
@@ -32,6 +34,18 @@ int run_plot(const Options& o) {
   if (o.csv == "-") {
     fmt::print(stderr, "plot: error: the CSV is read twice: give a file, not standard input\n");
     return kExitUsage;
+  }
+  // Each CSV is read twice (its ranges, then its drawing): a FIFO or a device would give
+  // nothing the second time, or block on its opening for a writer that has gone.
+  for (const std::string& in : {o.csv, o.truth}) {
+    std::error_code ec;
+    const auto st = std::filesystem::status(in, ec);
+    if (in.empty() || ec || !std::filesystem::exists(st)) continue;  // the reader says why
+    if (!std::filesystem::is_regular_file(st)) {
+      fmt::print(stderr, "{}: error: not a regular file (a FIFO, a device, a directory): the CSV "
+                 "is read twice, give a file\n", in);
+      return kExitInput;
+    }
   }
   std::optional<Config> config;
   try {
@@ -62,7 +76,10 @@ int run_plot(const Options& o) {
            o.config.empty() ? std::string("the built-in configuration") : o.config, o.output},
           canvas);
     }
-  } catch (const Interrupted&) {
+  } catch (const Interrupted&) {  // between rows
+    fmt::print(stderr, "{}: interrupted; no output written\n", o.csv);
+    return kExitInterrupted;
+  } catch (const Stopped&) {  // a signal woke a read
     fmt::print(stderr, "{}: interrupted; no output written\n", o.csv);
     return kExitInterrupted;
   } catch (const Error& e) {  // bad input, or the output cannot be written
