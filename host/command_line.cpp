@@ -187,6 +187,14 @@ int run_command_line(int argc, char** argv, const CameraCommands& with) {
       config_cmd->add_subcommand("show", "Print the effective configuration as YAML");
   show_cmd->add_option("--config", show_file, "Configuration file over the defaults")
       ->type_name("F");
+  bool keys_tsv = false;
+  CLI::App* keys_cmd = config_cmd->add_subcommand(
+      "keys", "List every key: its unit, the range it is read in, its value and its source");
+  keys_cmd->add_option("--config", show_file, "Configuration file over the defaults")
+      ->type_name("F");
+  keys_cmd->add_flag("--tsv", keys_tsv,
+                     "One tab-separated line a key: key, kind, count, unit, min, min_open, max, "
+                     "value");
   CLI::App* config_check_cmd = config_cmd->add_subcommand("check", "Validate a configuration file");
   config_check_cmd->add_option("file", check_file, "Configuration file (YAML)")
       ->required()
@@ -306,6 +314,7 @@ int run_command_line(int argc, char** argv, const CameraCommands& with) {
     if (dry_cmd->parsed()) return run_dry_run(dry);
     if (print_cmd->parsed()) return run_print(print, with.cameras);
     if (show_cmd->parsed()) return run_config_show(show_file);
+    if (keys_cmd->parsed()) return run_config_show(show_file, keys_tsv ? ConfigView::keys_tsv : ConfigView::keys);
     if (config_check_cmd->parsed()) return run_config_check(check_file);
     if (plot_cmd->parsed()) return launch_plot(plot);
     if (sim_cmd->parsed()) return run_sim(sim, with.cameras);

@@ -181,10 +181,23 @@ set_tests_properties(link_pty PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)  # real ti
 
 # Every signal that ends a run, at its worst moment (blocked on a quiet input pipe), in check,
 # dry-run and print --sim: each ends within a second, exit 130, no output or temporary file
-# left; SIGPIPE does not end it. Timed: alone.
+# left; SIGPIPE does not end it. Then sim (exit 0, link removed, truth log whole), replay with
+# the robot moving (exit 130, the robot still), plot mid-drawing (exit 130, no image). Timed:
+# alone.
 add_test(NAME signals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signals.sh $<TARGET_FILE:mmprint>
-                              ${CMAKE_CURRENT_BINARY_DIR}/signals)
-set_tests_properties(signals PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+                              ${CMAKE_CURRENT_BINARY_DIR}/signals
+                              ${CMAKE_CURRENT_SOURCE_DIR}/parts/square_here.gcode
+                              ${CMAKE_CURRENT_SOURCE_DIR}/parts/here.yaml)
+set_tests_properties(signals PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
+
+# Every number of every configuration key at either end of its range: refused naming a key, or
+# lived with by dry-run and print --sim (in time, a documented status, a bounded CSV, and for
+# the host's own tuning a print called a success only within 5 mm). About 400 values.
+add_test(NAME config_extremes
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/config_extremes.py
+                 $<TARGET_FILE:mmprint> ${CMAKE_CURRENT_SOURCE_DIR}/parts/square_here.gcode
+                 ${CMAKE_CURRENT_SOURCE_DIR}/parts/here.yaml ${CMAKE_CURRENT_BINARY_DIR}/config_extremes)
+set_tests_properties(config_extremes PROPERTIES TIMEOUT 900)
 
 # Open loop: a dry run of the thesis' experiment replayed in real time to `mmprint sim`, whose
 # truth must follow the plan (measured over four runs: the platform's travel −0.3 … +1.8 %,

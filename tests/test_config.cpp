@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 #include "mmprint/core/config.hpp"
 #include "mmprint/core/error.hpp"
@@ -116,8 +117,11 @@ TEST(Config, RobotValuesAreChecked) {
   EXPECT_EQ(error_of("limits:\n  z_q: [0.2, 0.1]\n"),
             "robot.yaml: error: limits.z_q: [0.2, 0.1] m: the minimum must be below the maximum");
   EXPECT_EQ(error_of("platform:\n  wheel_radius: 0\n"),
-            "robot.yaml:2:17: error: platform.wheel_radius: 0 [m] is out of range: must be > 0 "
-            "and <= 1");
+            "robot.yaml:2:17: error: platform.wheel_radius: 0 [m] is out of range: must be >= "
+            "0.005 and <= 1");
+  EXPECT_EQ(error_of("control:\n  platform:\n    k1: 0\n"),
+            "robot.yaml:3:9: error: control.platform.k1: 0 [1/s] is out of range: must be > 0 "
+            "and <= 15");
   EXPECT_NE(error_of("limits:\n  velocity:\n    r_dot: 0.05\n")
                 .find("limits.velocity.r_dot: 0.05 m/s is more than the motor gives at its rated "
                       "speed (0.02267 m/s"),
@@ -203,6 +207,36 @@ TEST(Config, RefusesValuesTheRuntimeCannotLiveWith) {
       << error_of("sim:\n  camera:\n    resolution: [320, 240]\n");
   EXPECT_EQ(error_of("sim:\n  camera:\n    resolution: [640, 480]\n"), "");
   EXPECT_EQ(error_of("limits:\n  velocity:\n    v: 0.001\n"), "");
+}
+
+// `config keys`: each key once, with its unit, range and value; --tsv for scripts
+// (tests/config_extremes.py reads it), eight fields a line.
+TEST(Config, KeyTableListsEveryKeyWithItsRange) {
+  Config c = default_config();
+  c.limits.velocity.v = 0.25;
+  const std::string table = key_table(c, false);
+  EXPECT_NE(table.find("limits.velocity.v                        m/s      [0.001, 10]              0.25\n"),
+            std::string::npos)
+      << table.substr(0, 2000);
+  EXPECT_NE(table.find("platform.track_width                     m        [0.02, 5]"),
+            std::string::npos);
+  EXPECT_NE(table.find("control.platform.k1                      1/s      (0, 15]"),
+            std::string::npos);
+  EXPECT_NE(table.find("vision.targets                           m, m, m, rad at most 100000 rows of 4"),
+            std::string::npos);
+  const std::string tsv = key_table(c, true);
+  std::istringstream lines(tsv);
+  std::string line;
+  std::size_t n = 0;
+  while (std::getline(lines, line)) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), '\t'), 7) << line;
+    ++n;
+  }
+  EXPECT_EQ(n, config_entries().size() + 1);  // and the header
+  EXPECT_NE(tsv.find("\nlimits.velocity.v\tnumber\t1\tm/s\t0.001\t0\t10\t0.25\n"),
+            std::string::npos);
+  EXPECT_NE(tsv.find("\nplatform.initial_arm\tnumber\t3\trad, m, m\t-6.3\t0\t6.3\t0.0 0.005 0.175\n"),
+            std::string::npos);
 }
 
 // Messages quote at most a line, 60 characters, of the value at fault.

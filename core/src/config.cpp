@@ -366,6 +366,16 @@ void validate(const Config& c) {
   inside("platform.initial_arm[0]", c.platform.initial_arm[0], c.limits.rot_q, "limits.rot_q");
   inside("platform.initial_arm[1]", c.platform.initial_arm[1], c.limits.z_q, "limits.z_q");
   inside("platform.initial_arm[2]", c.platform.initial_arm[2], c.limits.r_q, "limits.r_q");
+  // The simulated EMG30's torque constant is (V - R*i0)/w0 with R = V/stall current: a
+  // no-load current at or above the stall current leaves it none, or a negative one.
+  if (!(c.sim.motor.no_load_current < c.motor.stall_current))
+    fail("sim.motor.no_load_current",
+         fmt::format("{} A is not below motor.stall_current ({} A): the motor would give no torque",
+                     c.sim.motor.no_load_current, c.motor.stall_current));
+  if (c.control.ik.yaw_task != 0)
+    fail("control.ik.yaw_task",
+         "1 (the nozzle's yaw a task too) does not track a print yet: the nozzle strays from "
+         "the plan (tests/config_extremes.py); use 0");
   if (c.motor.rated_speed > c.motor.no_load_speed)
     fail("motor.rated_speed", "exceeds motor.no_load_speed: a motor is fastest without load");
   // No joint may be asked to go faster than its motor turns at its rated speed.
@@ -558,6 +568,44 @@ std::string to_yaml(const Config& config) {
       "# mmprint effective configuration (SI units: m, s, rad, degC).\n"
       "# Every key may be given in a --config file; absent keys keep these values.\n";
   write_section(root, c, 0, out);
+  return out;
+}
+
+std::string key_table(const Config& config, bool tsv) {
+  Config c = config;
+  std::string out;
+  if (tsv) out = "key\tkind\tcount\tunit\tmin\tmin_open\tmax\tvalue\n";
+  for (const ConfigEntry& f : config_entries()) {
+    const char* kind = f.rows ? "rows" : f.text ? "text" : f.integer ? "integer" : "number";
+    std::string value;
+    if (f.rows) {
+      value = fmt::format("{}", f.rows(c)->size());
+    } else if (f.text) {
+      value = *f.text(c);
+      std::replace_if(value.begin(), value.end(), [](char ch) { return ch == '\t' || ch == '\n'; },
+                      ' ');
+    } else if (f.integer) {
+      value = fmt::format("{}", *f.integer(c));
+    } else {
+      for (int i = 0; i < f.count; ++i)
+        value += (i ? " " : "") + yaml_number(f.number(c)[i], f.whole);
+    }
+    if (tsv) {
+      out += fmt::format("{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\n", f.key, kind, f.count, f.unit,
+                         f.min, f.min_open ? 1 : 0, f.rows ? f.max_rows : f.max, value);
+      continue;
+    }
+    std::string range;
+    if (f.rows)
+      range = fmt::format("at most {} rows of {}", f.max_rows, f.count);
+    else if (f.text)
+      range = fmt::format("at most {} characters", f.max);
+    else
+      range = fmt::format("{}{}, {}]", f.min_open ? "(" : "[", f.min, f.max);
+    out += fmt::format("{:<40} {:<8} {:<24} {}\n{:<4}{}\n", f.key, f.unit, range,
+                       f.text ? "\"" + value + "\"" : f.rows ? value + " rows" : value, "",
+                       f.source);
+  }
   return out;
 }
 

@@ -87,6 +87,13 @@ void validate(const Config& config);
 // The effective configuration as YAML, with the unit and meaning of each key as a comment.
 std::string to_yaml(const Config& config);
 
+// Every key with its unit, the range it is read in and its value in `config`: a table to
+// read (aligned, with each key's source below it), or with `tsv` one tab-separated line a
+// key for scripts — key, kind (number, integer, text, rows), count, unit, min, min_open (1:
+// min itself refused), max (a text's length, a list's rows), value (a list's numbers
+// space-separated; a list of rows as their count).
+std::string key_table(const Config& config, bool tsv);
+
 // A configuration file's YAML text (`name` in messages) with each of `keys` (dotted, from the
 // schema) set to its value in `values`; every other key keeps its value, the comments do not
 // survive (the tree is written anew). The result is checked by parsing it. Throws ConfigError

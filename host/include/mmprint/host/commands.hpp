@@ -70,7 +70,9 @@ struct ReplayOptions {
 };
 int run_replay(const ReplayOptions& options);
 
-int run_config_show(const std::string& config_file);
+// `config show` (the YAML), `config keys` (a table), `config keys --tsv`.
+enum class ConfigView { yaml, keys, keys_tsv };
+int run_config_show(const std::string& config_file, ConfigView view = ConfigView::yaml);
 int run_config_check(const std::string& config_file);
 
 // `mmprint calibrate-cameras`: the stereo pair's calibration from chessboard views (image

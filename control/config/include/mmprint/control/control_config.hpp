@@ -55,8 +55,8 @@ inline const std::vector<ConfigKey<ControlConfig>>& control_keys() {
   static const std::vector<ConfigKey<ControlConfig>> keys = {
       {.name = "rate_hz",
        .unit = "Hz",
-       .min = 1.0,
-       .max = 10000.0,
+       .min = 50.0,
+       .max = 1000.0,
        .source = "control and trajectory sampling rate (the thesis ran the loop at 100 Hz)",
        .number = [](ControlConfig& s) { return &s.rate_hz; }},
       {.name = "platform.law",
@@ -70,7 +70,7 @@ inline const std::vector<ConfigKey<ControlConfig>>& control_keys() {
       {.name = "platform.k1",
        .unit = "1/s",
        .min = 0.0,
-       .max = 1000.0,
+       .max = 15.0,
        .min_open = true,
        .source = "gain on the error along the driving direction: it decays as exp(-k1*t); 3/s "
                  "closes it in about a second, slow against the 100 Hz loop",
@@ -114,9 +114,8 @@ inline const std::vector<ConfigKey<ControlConfig>>& control_keys() {
        .integer = [](ControlConfig& s) { return &s.arm.law; }},
       {.name = "arm.prediction_time",
        .unit = "s",
-       .min = 0.0,
+       .min = 0.07,
        .max = 10.0,
-       .min_open = true,
        .source =
            "the NMPC's prediction time tau: K1 = 10/(3 tau^2), K2 = 5/(2 tau) (docs: "
            "derived from eq. 28-30); 0.1 s gives 18 rad/s and a damping of 0.68, slow against the "

@@ -52,8 +52,8 @@ inline const std::vector<ConfigKey<PartPlacement>>& part_keys() {
       {.name = "origin",
        .count = 3,
        .unit = "m",
-       .min = -1e6,
-       .max = 1e6,
+       .min = -100.0,
+       .max = 100.0,
        .source = "where the G-code origin lands in the world (p_world = origin + Rz(yaw)·p_gcode); "
                  "default: the "
                  "centre of a 200-mm bed (100, 100 mm) under the nozzle's start with the default "
@@ -75,17 +75,15 @@ inline const std::vector<ConfigKey<GcodeConfig>>& gcode_keys() {
   static const std::vector<ConfigKey<GcodeConfig>> keys = {
       {.name = "arc_tolerance",
        .unit = "m",
-       .min = 0.0,
+       .min = 1e-7,
        .max = 1e-3,
-       .min_open = true,
        .source = "largest sagitta of the chords that replace a G2/G3 arc; 0.01 mm as Marlin's arc "
                  "tolerance",
        .number = [](GcodeConfig& s) { return &s.arc_tolerance; }},
       {.name = "default_feed",
        .unit = "m/s",
-       .min = 0.0,
+       .min = 1e-4,
        .max = 10.0,
-       .min_open = true,
        .source = "feed before the file's first F word; Marlin's default, 1500 mm/min",
        .number = [](GcodeConfig& s) { return &s.default_feed; }},
       {.name = "extruders",
