@@ -197,7 +197,12 @@ add_test(NAME config_extremes
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/config_extremes.py
                  $<TARGET_FILE:mmprint> ${CMAKE_CURRENT_SOURCE_DIR}/parts/square_here.gcode
                  ${CMAKE_CURRENT_SOURCE_DIR}/parts/here.yaml ${CMAKE_CURRENT_BINARY_DIR}/config_extremes)
-set_tests_properties(config_extremes PROPERTIES TIMEOUT 900)
+if(MMPRINT_SANITIZE)  # every command some times slower: a minute each is a Release figure
+  set_tests_properties(config_extremes PROPERTIES TIMEOUT 2400
+                       ENVIRONMENT CONFIG_EXTREMES_TIMEOUT=300)
+else()
+  set_tests_properties(config_extremes PROPERTIES TIMEOUT 900)  # measured 163 s
+endif()
 
 # Open loop: a dry run of the thesis' experiment replayed in real time to `mmprint sim`, whose
 # truth must follow the plan (measured over four runs: the platform's travel −0.3 … +1.8 %,

@@ -4,13 +4,14 @@
 Every number of every configuration key, one at a time, at either end of the range it is read
 in (`mmprint config keys --tsv`; a minimum that is itself refused is approached as 1e-300 above
 it — the issue's limits of 1e-300), over CONFIG. Each value the configuration accepts must be
-one the runtime can live with: `dry-run` and `print --sim --fast` of PART end within their
-time (60 s, for a part of 16 s) with an exit status the README documents (0, 1, 2 or 3 —
-never an internal error, a crash or a signal) and, when not 0, one message on standard error;
-the CSV holds the rows its summary reports, each under 512 bytes (the job itself is bounded
-by gcode.max_job_duration); and, for a key of the host's own tuning (TUNING below), a print
-that reports success has kept the nozzle within 5 mm of the plan while extruding. A value refused must be refused by `config check` with a message
-naming its key. With KEY-PREFIX, only the keys beginning with one of them.
+one the runtime can live with: `dry-run` and `print --sim --fast` of PART end in time (60 s
+each, for a part of 16 s; CONFIG_EXTREMES_TIMEOUT sets it) with an exit status the README
+documents (0, 1, 2 or 3 — never an internal error, a crash or a signal) and, when not 0, one
+message on standard error; the CSV holds the rows its summary reports, each under 512 bytes
+(the job itself is bounded by gcode.max_job_duration); and, for a key of the host's own tuning
+(TUNING below), a print that reports success has kept the nozzle within 5 mm of the plan while
+extruding. A value refused must be refused by `config check` with a message naming a key.
+With KEY-PREFIX, only the keys beginning with one of them.
 
 Prints one line a value tried, and a summary; exits 1 naming each value the runtime cannot
 live with.
@@ -23,7 +24,9 @@ import subprocess
 import sys
 import time
 
-TIMEOUT = 60          # s a command; the part is 16 s of printing
+# s a command; the part is 16 s of printing, 100 m away 10 s of computing (the sanitizers'
+# build sets more)
+TIMEOUT = float(os.environ.get("CONFIG_EXTREMES_TIMEOUT", 60))
 MAX_ROW = 512         # bytes a CSV row, at most (about 170 written)
 MAX_ERROR_MM = 5.0    # the worst tracking a print may call a success with
 DOCUMENTED = {0, 1, 2, 3}
