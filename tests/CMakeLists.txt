@@ -197,9 +197,10 @@ add_test(NAME config_extremes
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/config_extremes.py
                  $<TARGET_FILE:mmprint> ${CMAKE_CURRENT_SOURCE_DIR}/parts/square_here.gcode
                  ${CMAKE_CURRENT_SOURCE_DIR}/parts/here.yaml ${CMAKE_CURRENT_BINARY_DIR}/config_extremes)
-if(MMPRINT_SANITIZE)  # every command some times slower: a minute each is a Release figure
-  set_tests_properties(config_extremes PROPERTIES TIMEOUT 2400
-                       ENVIRONMENT CONFIG_EXTREMES_TIMEOUT=300)
+if(MMPRINT_SANITIZE)  # every command some times slower: a minute each is a Release figure;
+  # config check and dry-run only (print --sim of every value takes most of an hour there)
+  set_tests_properties(config_extremes PROPERTIES TIMEOUT 1200
+                       ENVIRONMENT "CONFIG_EXTREMES_TIMEOUT=300;CONFIG_EXTREMES_COMMANDS=dry-run")
 else()
   set_tests_properties(config_extremes PROPERTIES TIMEOUT 900)  # measured 163 s
 endif()

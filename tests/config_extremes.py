@@ -27,6 +27,10 @@ import time
 # s a command; the part is 16 s of printing, 100 m away 10 s of computing (the sanitizers'
 # build sets more)
 TIMEOUT = float(os.environ.get("CONFIG_EXTREMES_TIMEOUT", 60))
+# CONFIG_EXTREMES_COMMANDS=dry-run: config check and dry-run only — the sanitizers' build,
+# where print --sim of 321 values (the cameras' among them) takes most of an hour; the
+# Release build runs both.
+COMMANDS = os.environ.get("CONFIG_EXTREMES_COMMANDS", "dry-run,print").split(",")
 MAX_ROW = 512         # bytes a CSV row, at most (about 170 written)
 MAX_ERROR_MM = 5.0    # the worst tracking a print may call a success with
 DOCUMENTED = {0, 1, 2, 3}
@@ -142,6 +146,8 @@ def main():
                         ("dry-run", [mmprint, "dry-run", part, "--config", cfg_path, "-o", csv]),
                         ("print", [mmprint, "print", part, "--config", cfg_path, "--sim", "--fast",
                                    "-q"] + ([] if vision else ["--no-vision"]))):
+                    if what not in COMMANDS:
+                        continue
                     rc, out, err, took = run(cmd, work)
                     fault = None
                     if rc is None:
