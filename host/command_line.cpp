@@ -314,7 +314,8 @@ int run_command_line(int argc, char** argv, const CameraCommands& with) {
     if (dry_cmd->parsed()) return run_dry_run(dry);
     if (print_cmd->parsed()) return run_print(print, with.cameras);
     if (show_cmd->parsed()) return run_config_show(show_file);
-    if (keys_cmd->parsed()) return run_config_show(show_file, keys_tsv ? ConfigView::keys_tsv : ConfigView::keys);
+    if (keys_cmd->parsed())
+      return run_config_show(show_file, keys_tsv ? ConfigView::keys_tsv : ConfigView::keys);
     if (config_check_cmd->parsed()) return run_config_check(check_file);
     if (plot_cmd->parsed()) return launch_plot(plot);
     if (sim_cmd->parsed()) return run_sim(sim, with.cameras);

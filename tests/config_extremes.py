@@ -124,9 +124,7 @@ def main():
             for end, v in extremes(row):
                 value = list(default)
                 value[element] = v
-                shown = value[0] if count == 1 else value
-                if row["kind"] == "integer" or row["key"].endswith("resolution"):
-                    shown = int(shown) if count == 1 else [int(x) for x in shown]
+                shown = value[0] if count == 1 else value  # 640.0 reads as an integer too
                 name = key if count == 1 else f"{key}[{element}]"
                 cfg_path = os.path.join(work, "case.yaml")
                 with open(cfg_path, "w") as f:

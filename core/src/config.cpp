@@ -582,8 +582,8 @@ std::string key_table(const Config& config, bool tsv) {
       value = fmt::format("{}", f.rows(c)->size());
     } else if (f.text) {
       value = *f.text(c);
-      std::replace_if(value.begin(), value.end(), [](char ch) { return ch == '\t' || ch == '\n'; },
-                      ' ');
+      std::replace_if(
+          value.begin(), value.end(), [](char ch) { return ch == '\t' || ch == '\n'; }, ' ');
     } else if (f.integer) {
       value = fmt::format("{}", *f.integer(c));
     } else {
@@ -591,20 +591,20 @@ std::string key_table(const Config& config, bool tsv) {
         value += (i ? " " : "") + yaml_number(f.number(c)[i], f.whole);
     }
     if (tsv) {
-      out += fmt::format("{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\n", f.key, kind, f.count, f.unit,
-                         f.min, f.min_open ? 1 : 0, f.rows ? f.max_rows : f.max, value);
+      out += fmt::format("{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\n", f.key, kind, f.count, f.unit, f.min,
+                         f.min_open ? 1 : 0, f.rows ? f.max_rows : f.max, value);
       continue;
     }
-    std::string range;
-    if (f.rows)
+    std::string range = fmt::format("{}{}, {}]", f.min_open ? "(" : "[", f.min, f.max);
+    if (f.rows) {
       range = fmt::format("at most {} rows of {}", f.max_rows, f.count);
-    else if (f.text)
+      value += " rows";
+    } else if (f.text) {
       range = fmt::format("at most {} characters", f.max);
-    else
-      range = fmt::format("{}{}, {}]", f.min_open ? "(" : "[", f.min, f.max);
-    out += fmt::format("{:<40} {:<8} {:<24} {}\n{:<4}{}\n", f.key, f.unit, range,
-                       f.text ? "\"" + value + "\"" : f.rows ? value + " rows" : value, "",
-                       f.source);
+      value = "\"" + value + "\"";
+    }
+    out +=
+        fmt::format("{:<40} {:<8} {:<24} {}\n{:<4}{}\n", f.key, f.unit, range, value, "", f.source);
   }
   return out;
 }

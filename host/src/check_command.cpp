@@ -201,7 +201,8 @@ int run_check(const CheckOptions& o) {
 int run_config_show(const std::string& file, ConfigView view) {
   try {
     const Config c = file.empty() ? default_config() : load_config(file);
-    fmt::print("{}", view == ConfigView::yaml ? to_yaml(c) : key_table(c, view == ConfigView::keys_tsv));
+    fmt::print("{}",
+               view == ConfigView::yaml ? to_yaml(c) : key_table(c, view == ConfigView::keys_tsv));
   } catch (const Error& e) {
     fmt::print(stderr, "{}\n", e.what());
     return kExitUsage;

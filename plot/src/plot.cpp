@@ -42,8 +42,10 @@ int run_plot(const Options& o) {
     const auto st = std::filesystem::status(in, ec);
     if (in.empty() || ec || !std::filesystem::exists(st)) continue;  // the reader says why
     if (!std::filesystem::is_regular_file(st)) {
-      fmt::print(stderr, "{}: error: not a regular file (a FIFO, a device, a directory): the CSV "
-                 "is read twice, give a file\n", in);
+      fmt::print(stderr,
+                 "{}: error: not a regular file (a FIFO, a device, a directory): the CSV "
+                 "is read twice, give a file\n",
+                 in);
       return kExitInput;
     }
   }
@@ -76,10 +78,7 @@ int run_plot(const Options& o) {
            o.config.empty() ? std::string("the built-in configuration") : o.config, o.output},
           canvas);
     }
-  } catch (const Interrupted&) {  // between rows
-    fmt::print(stderr, "{}: interrupted; no output written\n", o.csv);
-    return kExitInterrupted;
-  } catch (const Stopped&) {  // a signal woke a read
+  } catch (const Stopped&) {  // seen between rows, or a signal woke a read
     fmt::print(stderr, "{}: interrupted; no output written\n", o.csv);
     return kExitInterrupted;
   } catch (const Error& e) {  // bad input, or the output cannot be written

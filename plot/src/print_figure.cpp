@@ -229,7 +229,7 @@ Scan scan_logs(const PrintFigureInput& in, const std::vector<Panel>& panels) {
       }
     if (++scan.rows % kPollRows == 0) {
       progress.update_now(logs.bytes_read());
-      if (interrupted()) throw Interrupted{};
+      if (interrupted()) throw Stopped{};
     }
   }
   if (scan.rows == 0) throw InputError({in.log, 0, 0}, "no data rows after the header");
@@ -344,7 +344,7 @@ void draw_print_figure(const PrintFigureInput& in, Canvas& c) {
         env[i][k].add(rows, s.t, panels[i].curves[k].value(s, logs.have_truth()));
     if (++rows % kPollRows == 0) {
       progress.update_now(logs.bytes_read());
-      if (interrupted()) throw Interrupted{};
+      if (interrupted()) throw Stopped{};
     }
   }
   if (rows != scan.rows) throw InputError({in.log, 0, 0}, "the file changed while it was read");

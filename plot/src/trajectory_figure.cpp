@@ -762,7 +762,7 @@ Scan scan_csv(const std::string& path, const std::array<Series, kSeries>& series
     previous = row;
     if (++s.rows % kPollRows == 0) {
       progress.update_now(csv.bytes_read());
-      if (interrupted()) throw Interrupted{};
+      if (interrupted()) throw Stopped{};
     }
   }
   if (s.rows == 0) throw InputError({path, 0, 0}, "no data rows after the header");
@@ -813,7 +813,7 @@ void draw(Canvas& c, const std::string& path, const Scan& scan,
     previous = row;
     if (++rows % kPollRows == 0) {
       progress.update_now(csv.bytes_read());
-      if (interrupted()) throw Interrupted{};
+      if (interrupted()) throw Stopped{};
     }
   }
   if (rows != scan.rows)  // the file changed between the passes

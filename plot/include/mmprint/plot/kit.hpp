@@ -13,13 +13,15 @@
 
 #include "mmprint/plot/canvas.hpp"
 
+#include "mmprint/core/stop.hpp"
+
 namespace mmprint::plot {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Rows between looks at the interrupt flag; what a pass throws when it sees it set.
+// Rows between looks at the stop request; a pass that sees it throws core's Stopped, as a
+// read that a signal woke does.
 inline constexpr std::uint64_t kPollRows = 1 << 14;
-struct Interrupted {};
 
 struct Range {
   double lo = kInf, hi = -kInf;

@@ -18,7 +18,7 @@ struct PrintFigureInput {
 bool is_print_log(const std::string& csv);
 
 // Reads the logs (twice), draws the figure on `c`, finishes it and prints the errors' RMS
-// and maximum. Throws InputError for bad or mismatched logs, Interrupted on Ctrl-C.
+// and maximum. Throws InputError for bad or mismatched logs, Stopped on a stop signal.
 void draw_print_figure(const PrintFigureInput& in, Canvas& c);
 
 }  // namespace mmprint::plot

@@ -18,7 +18,7 @@ struct TrajectoryFigureInput {
 };
 
 // Reads the CSV (twice), draws the figure on `c`, finishes it and reports on standard output
-// what exceeds a limit. Throws InputError for a bad CSV, Interrupted on Ctrl-C.
+// what exceeds a limit. Throws InputError for a bad CSV, Stopped on a stop signal.
 void draw_trajectory_figure(const TrajectoryFigureInput& in, Canvas& c);
 
 }  // namespace mmprint::plot
