@@ -558,6 +558,11 @@ TEST(CameraStream, ExhaustedDescriptorsDoNotSpinTheAcceptLoop) {
   ASSERT_GE(waiting, 0);
   double cpu = 0;
   std::uint64_t failed = 0;
+  // The frames made, and held, before the descriptors are taken: UndefinedBehaviorSanitizer
+  // checks a virtual call (a shared_ptr's control block made or destroyed) through a pipe,
+  // which it cannot open then, and reports every such call as one on an invalid object.
+  std::vector<sim::MjpegServer::Jpeg> starved;
+  for (int f = 0; f < 10; ++f) starved.push_back(frame(fmt::format("starved {}", f)));
   {
     ExhaustDescriptors full;
     ASSERT_EQ(full.error(), EMFILE) << full.taken() << " descriptors taken";
@@ -573,7 +578,7 @@ TEST(CameraStream, ExhaustedDescriptorsDoNotSpinTheAcceptLoop) {
     const std::uint64_t failed_before = server.accept_failures();
     const double before = process_cpu_seconds();
     for (int f = 0; f < 10; ++f) {  // 10 frames a second meanwhile, for the stream open
-      server.publish(0, frame(fmt::format("starved {}", f)));
+      server.publish(0, starved[static_cast<std::size_t>(f)]);
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     cpu = process_cpu_seconds() - before;
