@@ -275,6 +275,9 @@ mmprint_test(test_pose_fusion test_pose_fusion.cpp)
 target_link_libraries(test_pose_fusion PRIVATE mmprint::control)
 mmprint_test(test_camera SERIAL test_camera.cpp)  # the streams' frames against the clock
 target_link_libraries(test_camera PRIVATE mmprint::camera mmprint::sim_camera)
+if(MMPRINT_SANITIZE)  # without the vptr check, as the server it starves of descriptors
+  set_source_files_properties(test_camera.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+endif()
 mmprint_test(test_calibration SERIAL test_calibration.cpp)  # live views held for seconds
 target_link_libraries(test_calibration PRIVATE mmprint::vision mmprint::sim_camera opencv_imgcodecs
                                                opencv_videoio opencv_imgproc)

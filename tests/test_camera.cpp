@@ -558,9 +558,9 @@ TEST(CameraStream, ExhaustedDescriptorsDoNotSpinTheAcceptLoop) {
   ASSERT_GE(waiting, 0);
   double cpu = 0;
   std::uint64_t failed = 0;
-  // The frames made, and held, before the descriptors are taken: UndefinedBehaviorSanitizer
-  // checks a virtual call (a shared_ptr's control block made or destroyed) through a pipe,
-  // which it cannot open then, and reports every such call as one on an invalid object.
+  // The frames made before the descriptors are taken, so that nothing but the server needs
+  // one then. (UndefinedBehaviorSanitizer's vptr check needs a pipe: this file and the
+  // server's are built without it under the sanitizers; tests/CMakeLists.txt.)
   std::vector<sim::MjpegServer::Jpeg> starved;
   for (int f = 0; f < 10; ++f) starved.push_back(frame(fmt::format("starved {}", f)));
   {
