@@ -30,7 +30,10 @@ std::optional<Format> format_of(const std::string& path) {
 
 namespace {
 
-constexpr const char* kFontFamily = "sans-serif";  // fontconfig's choice: DejaVu Sans on Debian
+// Named, not "sans-serif": fontconfig's choice for that follows what else is installed (Noto
+// Sans, once a slicer brought it, whose bold the toy API drew no wider). scripts/setup.sh
+// installs fonts-dejavu-core; without it fontconfig substitutes its nearest sans.
+constexpr const char* kFontFamily = "DejaVu Sans";
 constexpr std::size_t kWriteSize = 1 << 16;        // [bytes] gathered before a write(2)
 
 // `s` as valid UTF-8: cairo refuses a whole string (and then every later call) for one bad
