@@ -59,27 +59,27 @@ TEST(Interpreter, RelativeAndAbsolute) {
 
 TEST(Interpreter, ExtruderModesAsMarlin) {
   // M83: relative E.
-  auto m = run("M83\nG1 X1 E1\nG1 X2 E1\n").moves();
+  auto m = run("M83\nG1 X100 E1\nG1 X200 E1\n").moves();
   EXPECT_NEAR(m[1].e, 2 * kMm, kEps);
   // M82: absolute E.
-  m = run("M82\nG1 X1 E1\nG1 X2 E1.5\n").moves();
+  m = run("M82\nG1 X100 E1\nG1 X200 E1.5\n").moves();
   EXPECT_NEAR(m[1].de, 0.5 * kMm, kEps);
   // G90 after M83 makes E absolute again (Marlin clears the E mode bits).
-  m = run("M83\nG90\nG1 X1 E1\nG1 X2 E1\n").moves();
+  m = run("M83\nG90\nG1 X100 E1\nG1 X200 E1\n").moves();
   EXPECT_EQ(m.size(), 2u);
   EXPECT_NEAR(m[1].de, 0.0, kEps);
   EXPECT_EQ(m[1].kind, MoveKind::travel);
   // G91 after M82 makes E relative.
-  m = run("M82\nG91\nG1 X1 E1\nG1 X1 E1\n").moves();
+  m = run("M82\nG91\nG1 X100 E1\nG1 X100 E1\n").moves();
   EXPECT_NEAR(m[1].e, 2 * kMm, kEps);
   // M82 after G91 keeps XYZ relative, E absolute.
-  m = run("G91\nM82\nG1 X1 E1\nG1 X1 E1.5\n").moves();
-  expect_at(m[1], 2, 0, 0);
+  m = run("G91\nM82\nG1 X100 E1\nG1 X100 E1.5\n").moves();
+  expect_at(m[1], 200, 0, 0);
   EXPECT_NEAR(m[1].e, 1.5 * kMm, kEps);
 }
 
 TEST(Interpreter, CumulativeFilamentAcrossG92) {
-  const auto m = run("M82\nG1 X1 E1\nG1 X2 E2\nG92 E0\nG1 X3 E0.5\nG1 E-0.5\nG1 E0.5\n").moves();
+  const auto m = run("M82\nG1 X100 E1\nG1 X200 E2\nG92 E0\nG1 X300 E0.5\nG1 E-0.5\nG1 E0.5\n").moves();
   ASSERT_EQ(m.size(), 5u);
   EXPECT_NEAR(m[2].e, 2.5 * kMm, kEps);
   EXPECT_EQ(m[3].kind, MoveKind::retract);
@@ -177,7 +177,7 @@ TEST(Interpreter, Tools) {
   EXPECT_EQ(error_of("M104 S200 T3\n").substr(0, 4), "1:11");
   Config c = machine_frame_config();
   c.gcode.extruders = 2;
-  const auto r = run("T1\nG1 X1 E1\n", c);
+  const auto r = run("T1\nG1 X100 E1\n", c);
   ASSERT_EQ(r.actions(ActionKind::tool_change).size(), 1u);
   EXPECT_EQ(r.moves()[0].extruder, 1);
 }
@@ -205,7 +205,7 @@ TEST(Interpreter, MachineLimitsWithinTheConfiguration) {
   EXPECT_NE(error_of("M203 X500\n", machine_frame_config(), true).find("an error with --strict"),
             std::string::npos);
   // The move carries the acceleration of its kind.
-  const auto m = run("M204 P800 T900 R2000\nM83\nG1 X1\nG1 X2 E1\nG1 E-1\n").moves();
+  const auto m = run("M204 P800 T900 R2000\nM83\nG1 X1\nG1 X101 E1\nG1 E-1\n").moves();
   EXPECT_NEAR(m[0].accel, 0.9, kEps);
   EXPECT_NEAR(m[1].accel, 0.8, kEps);
   EXPECT_NEAR(m[2].accel, 2.0, kEps);
@@ -268,6 +268,49 @@ TEST(Interpreter, ParameterErrors) {
   EXPECT_NE(error_of("G10 P1 S200\n").find("not supported"), std::string::npos);
 }
 
+// Klipper's two extrusion checks, at their line: a line too wide for the nozzle, and too
+// much filament pushed or pulled in place.
+TEST(Interpreter, ExtrusionLimitsAsKlipper) {
+  // The Original Prusa MK3S's intro line (its stock start G-code): 9 mm over 60 mm, then
+  // 12.5 mm over 40 mm, 0.752 mm², under the default 1 mm².
+  const std::string intro = "M83\nG1 Y-3 F1000\nG1 X60 E9\nG1 X100 E12.5\n";
+  EXPECT_EQ(run(intro).moves().size(), 3u);
+  // Klipper's default, 4 × (0.4 mm)², refuses it.
+  Config klipper = machine_frame_config();
+  klipper.print_head.max_extrude_cross_section = 0.64e-6;
+  EXPECT_EQ(error_of(intro, klipper).substr(0, 81),
+            "4:9: extrudes a line of 0.752 mm² (12.500 mm of 1.75-mm filament over 40.000 mm)");
+  // 5 mm over 10 mm: 1.203 mm²; M221 counts, the filament's diameter too.
+  EXPECT_NE(error_of("M83\nG1 X10 E5\n").find("2:8: extrudes a line of 1.203 mm²"),
+            std::string::npos);
+  EXPECT_EQ(run("M83\nG1 X10 E3\n").moves().size(), 1u);  // 0.722 mm²
+  EXPECT_NE(error_of("M83\nM221 S200\nG1 X10 E3\n").find("3:8: extrudes a line of 1.443 mm²"),
+            std::string::npos);
+  Config thick = machine_frame_config();
+  thick.print_head.filament_diameter = 2.85e-3;
+  EXPECT_NE(error_of("M83\nG1 X10 E3\n", thick).find("1.914 mm² (3.000 mm of 2.85-mm filament"),
+            std::string::npos);
+  // A dab (no more than the nozzle's diameter of the widest line) is let be, as by Klipper.
+  EXPECT_EQ(run("M83\nG1 X0.1 E0.1\n").moves().size(), 1u);
+  EXPECT_NE(error_of("M83\nG1 X0.1 E0.2\n").find("2:9: extrudes a line of 4.811 mm²"), std::string::npos);
+  // An arc is judged whole: half a circle of radius 10 mm is 31.4 mm of line.
+  EXPECT_GT(run("M83\nG1 X10\nG2 X-10 Y0 I-10 J0 E10\n").moves().size(), 2u);  // 0.766 mm²
+  EXPECT_NE(error_of("M83\nG1 X10\nG2 X-10 Y0 I-10 J0 E20\n").find("3:20: extrudes a line of 1.531 mm²"),
+            std::string::npos);
+  // In place: 50 mm passes, more is refused, pushed or pulled, and a Z move is in place too.
+  EXPECT_EQ(run("M83\nG1 E50\nG1 E-50\n").moves().size(), 2u);
+  EXPECT_EQ(error_of("M83\nG1 E50.5\n"),
+            "2:4: pushes 50.500 mm of filament without moving X or Y: more than "
+            "print_head.max_extrude_only_distance (50 mm)");
+  EXPECT_NE(error_of("M83\nG1 E-51\n").find("2:4: pulls back 51.000 mm"), std::string::npos);
+  EXPECT_NE(error_of("M83\nG1 Z5 E60\n").find("2:7: pushes 60.000 mm"), std::string::npos);
+  // A wipe retracts as it moves: judged as a retraction.
+  EXPECT_EQ(run("M83\nG1 X10 E-0.8\n").moves().size(), 1u);
+  EXPECT_NE(error_of("M83\nG1 X10 E-60\n").find("2:8: pulls back 60.000 mm"), std::string::npos);
+  // Absolute E (M82) is judged by the change, not the value.
+  EXPECT_EQ(run("M82\nG1 X100 E1\nG1 X200 E2\n").moves().size(), 2u);
+}
+
 TEST(Interpreter, LineWithoutCommandIsWarnedAndIgnored) {
   const auto r = run("G1 X1\nX5 Y5\n");
   EXPECT_EQ(r.moves().size(), 1u);
@@ -284,20 +327,20 @@ TEST(Interpreter, PlaceholderWordIsIgnoredWithAWarning) {
 TEST(Interpreter, LayersFromSlicerTags) {
   // PrusaSlicer: ;LAYER_CHANGE then ;Z:
   auto r =
-      run(";LAYER_CHANGE\n;Z:0.2\nG1 Z0.2\nG1 X1 E1\n;LAYER_CHANGE\n;Z:0.4\nG1 Z.4\nG1 X2 E2\n");
+      run(";LAYER_CHANGE\n;Z:0.2\nG1 Z0.2\nG1 X100 E1\n;LAYER_CHANGE\n;Z:0.4\nG1 Z.4\nG1 X200 E2\n");
   auto l = r.actions(ActionKind::layer_change);
   ASSERT_EQ(l.size(), 2u);
   EXPECT_EQ(l[0].index, 0);
   EXPECT_NEAR(l[1].value, 0.4e-3, kEps);
   EXPECT_FALSE(l[1].inferred);
   // Cura: ;LAYER:n
-  r = run(";LAYER:-1\nG1 Z0.1\n;LAYER:0\nG1 Z0.2\nG1 X1 E1\n;LAYER:1\nG1 Z0.4\nG1 X2 E2\n");
+  r = run(";LAYER:-1\nG1 Z0.1\n;LAYER:0\nG1 Z0.2\nG1 X100 E1\n;LAYER:1\nG1 Z0.4\nG1 X200 E2\n");
   l = r.actions(ActionKind::layer_change);
   ASSERT_EQ(l.size(), 3u);
   EXPECT_EQ(l[0].index, -1);  // a raft layer
   EXPECT_EQ(l[2].index, 1);
   // No tags (Slic3r): from the extrusion heights; travel Z hops do not count.
-  r = run("G1 Z0.2\nG1 X1 E1\nG1 Z0.6\nG1 Z0.4\nG1 X2 E2\nG1 X3 E3\n");
+  r = run("G1 Z0.2\nG1 X100 E1\nG1 Z0.6\nG1 Z0.4\nG1 X200 E2\nG1 X300 E3\n");
   l = r.actions(ActionKind::layer_change);
   ASSERT_EQ(l.size(), 2u);
   EXPECT_TRUE(l[0].inferred);

@@ -491,11 +491,43 @@ double Interpreter::filament_change(const Block& b) {
   return de;
 }
 
+void Interpreter::check_extrusion(const Block& b, double de, double xy, double path) const {
+  const PrintHeadConfig& head = config_.print_head;
+  const double e = de * flow_;  // [mm] what the extruder will push (M221 included)
+  if (e == 0) return;
+  const double only = units::m_to_mm(head.max_extrude_only_distance);
+  if (xy == 0 || e < 0) {  // extrude-only, a retraction, or a wipe that retracts as it goes
+    if (std::abs(e) > only)
+      fail(b.column('E'),
+           fmt::format("{} {:.3f} mm of filament without moving X or Y: more than "
+                       "print_head.max_extrude_only_distance ({:g} mm)",
+                       e > 0 ? "pushes" : "pulls back", std::abs(e), only));
+    return;
+  }
+  const double d = units::m_to_mm(head.filament_diameter);
+  const double filament_area = kPi / 4 * d * d;                               // [mm²]
+  const double max_area = head.max_extrude_cross_section * 1e6;               // [mm²]
+  const double max_ratio = max_area / filament_area;                          // [mm of E / mm]
+  if (e <= units::m_to_mm(head.nozzle_diameter) * max_ratio) return;  // a dab: let it be
+  const double area = e / path * filament_area;
+  if (area > max_area)
+    fail(b.column('E'),
+         fmt::format("extrudes a line of {:.3f} mm² ({:.3f} mm of {:g}-mm filament over {:.3f} "
+                     "mm): more than print_head.max_extrude_cross_section ({:.3f} mm²) — is the "
+                     "file sliced for another nozzle or filament, or its E mode (M82/M83) "
+                     "not the one it meant?",
+                     area, e, d, path, max_area));
+}
+
 void Interpreter::linear(const Block& b, const Command& c) {
   check_params(b, c, "XYZEF");
   double target[3];
   motion_target(b, target);
   const double de = filament_change(b);
+  if (de != 0) {
+    const double dx = target[0] - pos_[0], dy = target[1] - pos_[1], dz = target[2] - pos_[2];
+    check_extrusion(b, de, std::hypot(dx, dy), std::sqrt(dx * dx + dy * dy + dz * dz));
+  }
   const double feed = feed_param(b);
   if (target[0] == pos_[0] && target[1] == pos_[1] && target[2] == pos_[2] && de == 0) return;
   emit_move(target, units::mm_to_m(de), units::mm_per_min_to_m_per_s(feed) * speed_factor_,
@@ -629,6 +661,10 @@ void Interpreter::arc(const Block& b, const Command& c, bool cw) {
                                "mm): more than {:g} is absurd",
                                chords, rmax, tol, kMaxArcChords));
   const auto n = static_cast<std::uint64_t>(chords);
+  if (de != 0) {  // the whole arc at once: its chords share its cross-section
+    const double around = std::abs(sweep) * (r0 + r1) / 2;
+    check_extrusion(b, de, around, std::hypot(around, target[2] - pos_[2]));
+  }
 
   arc_.active = true;
   arc_.cx = cx;

@@ -115,6 +115,10 @@ class Interpreter {
   // The XYZ end point (native mm) of a motion command, checked against the coordinate limit.
   void motion_target(const Block& b, double target[3]) const;
   double filament_change(const Block& b);  // [mm] the E change of a motion command
+  // Refuses a move whose line is wider than print_head.max_extrude_cross_section, or that
+  // pushes or pulls more than print_head.max_extrude_only_distance without moving X or Y
+  // (Klipper's two checks). de: [mm] of filament; xy, path: [mm] moved in X-Y and in all.
+  void check_extrusion(const Block& b, double de, double xy, double path) const;
   void linear(const Block& b, const Command& c);
   void arc(const Block& b, const Command& c, bool clockwise);
   void home(const Block& b, const Command& c);

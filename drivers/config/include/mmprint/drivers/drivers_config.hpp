@@ -55,6 +55,15 @@ struct Md25Config {
 struct PrintHeadConfig {
   double extruder_steps = 93000.0;  // [1/m] steps per metre of filament (93 per mm: an MK8-style
                                     // drive gear at 1/16 microstepping; assumed)
+  double nozzle_diameter = 0.4e-3;    // [m]
+  double filament_diameter = 1.75e-3;  // [m]
+  // A line's cross-section (filament volume per length of path) above this is a file sliced
+  // for another nozzle or filament, or an E mode misread. Klipper's 4 × nozzle² (0.64 mm²)
+  // refuses the Original Prusa MK3S's own intro line (12.5 mm of filament over 40 mm:
+  // 0.752 mm²); the thickest line in the start G-code of the single-extruder printer profiles
+  // PrusaSlicer 2.5 ships is 0.802 mm² (Artillery's purge). 1.0 mm² passes them by a quarter.
+  double max_extrude_cross_section = 1.0e-6;  // [m²]
+  double max_extrude_only_distance = 0.05;     // [m] of filament, without moving X or Y (Klipper)
 };
 
 }  // namespace mmprint
@@ -222,6 +231,36 @@ inline const std::vector<ConfigKey<PrintHeadConfig>>& print_head_keys() {
        .source = "extruder steps per metre of filament (93 per mm: an MK8-style drive gear at "
                  "1/16 microstepping; assumed)",
        .number = [](PrintHeadConfig& s) { return &s.extruder_steps; }},
+      {.name = "nozzle_diameter",
+       .unit = "m",
+       .min = 0.1e-3,
+       .max = 2e-3,
+       .source = "the nozzle's bore (0.4 mm: the common E3D V6 nozzle; assumed)",
+       .number = [](PrintHeadConfig& s) { return &s.nozzle_diameter; }},
+      {.name = "filament_diameter",
+       .unit = "m",
+       .min = 1e-3,
+       .max = 3.5e-3,
+       .source = "the filament's diameter (1.75 mm, the slicers' default; 2.85 mm is the other "
+                 "size sold)",
+       .number = [](PrintHeadConfig& s) { return &s.filament_diameter; }},
+      {.name = "max_extrude_cross_section",
+       .unit = "m^2",
+       .min = 0.01e-6,
+       .max = 100e-6,
+       .source = "the widest line a move may extrude, filament volume per length of path: a file "
+                 "above it is refused at its line (1 mm²: the stock slicer profiles' intro and "
+                 "purge lines, up to 0.80 mm², pass; Klipper's 4 × nozzle_diameter², 0.64 mm², "
+                 "refuses the Prusa MK3S's; raise it with the nozzle)",
+       .number = [](PrintHeadConfig& s) { return &s.max_extrude_cross_section; }},
+      {.name = "max_extrude_only_distance",
+       .unit = "m",
+       .min = 1e-3,
+       .max = 10.0,
+       .source = "the most filament a move may push or pull without moving X or Y: a longer one "
+                 "is refused at its line (Klipper's default, 50 mm; a filament change's unload "
+                 "needs more)",
+       .number = [](PrintHeadConfig& s) { return &s.max_extrude_only_distance; }},
   };
   return keys;
 }
