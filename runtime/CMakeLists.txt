@@ -4,6 +4,7 @@
 # server — and what they write. Nothing here prints, reads a key or exits: host/ does.
 mmprint_library(runtime
   src/dry_run.cpp
+  src/error_stats.cpp
   src/job_bounds.cpp
   src/job_stats.cpp
   src/joint_plan.cpp

@@ -69,9 +69,10 @@ void print_report(const std::string& name, const PrintOptions& o, const runtime:
                           r.duration < 10 * r.wall ? 1 : 0)
             : format_duration(r.duration));
   row(joints ? "nozzle" : "while extruding",
-      fmt::format("rms {:.3f} mm, p95 {:.3f} mm, max {:.3f} mm over {} periods ({} nozzle "
+      fmt::format("rms {:.3f} mm, p95 {}{:.3f} mm, max {:.3f} mm over {} periods ({} nozzle "
                   "against the plan)",
-                  units::m_to_mm(r.rms), units::m_to_mm(r.p95), units::m_to_mm(r.max),
+                  units::m_to_mm(r.rms), r.p95_exact ? "" : "≈ ", units::m_to_mm(r.p95),
+                  units::m_to_mm(r.max),
                   format_count(r.samples), r.truth ? "true" : "measured"));
   if (r.beta_clamped > 0)
     row("beta", fmt::format("{} bytes clamped to 0..255", format_count(r.beta_clamped)));

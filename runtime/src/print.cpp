@@ -15,40 +15,13 @@
 #include "mmprint/core/stop.hpp"
 #include "mmprint/core/units.hpp"
 #include "mmprint/drivers/md25_interface.hpp"
+#include "mmprint/runtime/error_stats.hpp"
 #include "mmprint/runtime/extruder_steps.hpp"
 #include "mmprint/runtime/number_csv.hpp"
 
 namespace mmprint::runtime {
 
 namespace {
-
-// The nozzle error's distribution in constant memory: exact RMS and maximum, the 95th
-// percentile from 1-µm bins up to 20 mm (beyond: the last bin).
-class ErrorStats {
- public:
-  void add(double e) {
-    ++n_;
-    sum2_ += e * e;
-    max_ = std::max(max_, e);
-    bins_[std::min<std::size_t>(kBins - 1, static_cast<std::size_t>(e * 1e6))]++;
-  }
-  std::uint64_t count() const { return n_; }
-  double rms() const { return n_ ? std::sqrt(sum2_ / static_cast<double>(n_)) : 0.0; }
-  double max() const { return max_; }
-  double p95() const {
-    const auto want = static_cast<std::uint64_t>(std::ceil(0.95 * static_cast<double>(n_)));
-    std::uint64_t seen = 0;
-    for (std::size_t i = 0; i < kBins; ++i)
-      if ((seen += bins_[i]) >= want && want > 0) return (static_cast<double>(i) + 1) * 1e-6;
-    return 0;
-  }
-
- private:
-  static constexpr std::size_t kBins = 20000;
-  std::vector<std::uint64_t> bins_ = std::vector<std::uint64_t>(kBins, 0);
-  std::uint64_t n_ = 0;
-  double sum2_ = 0, max_ = 0;
-};
 
 // The boards as a method drives them: the thesis' computes eq. 37's voltage, which only a
 // board that does not regulate speed applies as such.
@@ -140,6 +113,7 @@ class ClosedLoop {
     rep_.machine = machine_.summary();
     rep_.rms = err_.rms();
     rep_.p95 = err_.p95();
+    rep_.p95_exact = err_.exact();
     rep_.max = err_.max();
     rep_.samples = err_.count();
     if (pose_n_ > 0) {

@@ -43,6 +43,7 @@ struct PrintReport {
   double duration = 0;               // [s] of the machine's clock
   double wall = 0;                   // [s]
   double rms = 0, p95 = 0, max = 0;  // [m] nozzle against the plan (true, or the estimate's FK)
+  bool p95_exact = true;             // false past 2^24 periods: from bins 0.01 % wide
   std::uint64_t samples = 0;         // periods those count
   std::uint64_t last_line = 0;
   double final_error = 0;  // [m]
