@@ -166,13 +166,14 @@ TEST(OdometryEkf, CountsAddTheirResolutionToTheProcessNoise) {
 // where it was and the camera is refused for as long as the platform stands. With the default
 // drift (1e-8 m²/s, 0.1 mm a √s) the gate opens once (1 mm)²/(P + R) falls below 16.27, P =
 // 1e-8·(1 + t): at t = 100/16.27 − 2 = 4.15 s (the first pose after it, every 70 ms: 4.20 s),
-// and the estimate follows the camera.
+// and the estimate follows the camera. (Re-localisation, which would end the refusal after
+// control.odometry.relocalise_after, is held off here: 60 s.)
 TEST(PoseFusion, AStandingPlatformHearsTheCamerasAgain) {
   const Eigen::Matrix3d r = Eigen::Vector3d(1e-8, 1e-8, 1e-8).asDiagonal();
   const Eigen::Vector3d camera(1e-3, 0, 0);
   for (const bool drift : {false, true}) {
     PoseFusion f(kTrack, kNoise, 0.0, 2.0,
-                 drift ? Eigen::Vector2d(1e-8, 1e-8) : Eigen::Vector2d::Zero());
+                 drift ? Eigen::Vector2d(1e-8, 1e-8) : Eigen::Vector2d::Zero(), 60.0);
     f.reset(0, Eigen::Vector3d::Zero(), r);
     double first = -1;
     for (int i = 1; i <= 1000; ++i) {  // 10 s standing
@@ -189,4 +190,78 @@ TEST(PoseFusion, AStandingPlatformHearsTheCamerasAgain) {
       EXPECT_NEAR(f.pose()[0], camera[0], 0.1e-3);
     }
   }
+}
+
+// The same standing platform without the drift term, re-localisation on (1 s): the camera's
+// poses agree with each other and not with the estimate; from the first refused one (0.07 s)
+// it takes the first pose 1 s later or more (1.12 s, every 70 ms) to replace the estimate.
+TEST(PoseFusion, CamerasThatAgreeAgainstTheEstimateReLocaliseIt) {
+  const Eigen::Matrix3d r = Eigen::Vector3d(1e-8, 1e-8, 1e-8).asDiagonal();
+  const Eigen::Vector3d camera(1e-3, 0, 0.002);
+  PoseFusion f(kTrack, kNoise, 0.0, 2.0, Eigen::Vector2d::Zero(), 1.0);
+  f.reset(0, Eigen::Vector3d::Zero(), r);
+  double relocalised = -1;
+  for (int i = 1; i <= 300; ++i) {
+    f.predict(i * kDt, 0, 0);
+    if (i % 7 != 0) continue;
+    const PoseFusion::Outcome o = f.correct(i * kDt, camera, r);
+    if (o == PoseFusion::Outcome::relocalised) relocalised = i * kDt;
+    if (i * kDt < 1.1) {
+      EXPECT_EQ(o, PoseFusion::Outcome::gated) << i;
+    } else if (i * kDt > 1.13) {
+      EXPECT_EQ(o, PoseFusion::Outcome::applied) << i;
+    }
+  }
+  EXPECT_NEAR(relocalised, 1.12, 1e-9);
+  EXPECT_EQ(f.counts().relocalised, 1u);
+  EXPECT_EQ(f.counts().inconsistent, 0u);
+  EXPECT_NEAR(f.counts().longest_refused, 1.05, 1e-9);
+  EXPECT_EQ(f.refused_for(), 0.0);
+  EXPECT_LT((f.pose() - camera).norm(), 1e-9);
+}
+
+// Poses that disagree among themselves as much as with the estimate (±5 mm, alternately) are
+// never believed: no re-localisation, each refusal after the first counted as inconsistent.
+TEST(PoseFusion, CamerasThatDisagreeAmongThemselvesAreNeverBelieved) {
+  const Eigen::Matrix3d r = Eigen::Vector3d(1e-8, 1e-8, 1e-8).asDiagonal();
+  PoseFusion f(kTrack, kNoise, 0.0, 2.0, Eigen::Vector2d::Zero(), 1.0);
+  f.reset(0, Eigen::Vector3d::Zero(), r);
+  int n = 0;
+  for (int i = 1; i <= 1000; ++i) {
+    f.predict(i * kDt, 0, 0);
+    if (i % 7 != 0) continue;
+    const double side = (n++ % 2 == 0) ? 1 : -1;
+    EXPECT_EQ(f.correct(i * kDt, Eigen::Vector3d(side * 5e-3, 0, 0), r), PoseFusion::Outcome::gated);
+  }
+  EXPECT_EQ(f.counts().relocalised, 0u);
+  EXPECT_EQ(f.counts().inconsistent, static_cast<std::uint64_t>(n - 1));
+  EXPECT_EQ(f.pose(), Eigen::Vector3d::Zero());
+  EXPECT_LT(f.counts().longest_refused, 1e-9);
+}
+
+// A moving platform whose estimate started 20 mm and 20 mrad from the truth (told the wrong
+// start), with a small starting covariance so the gate refuses the cameras: their poses, 40 ms
+// old when they arrive, re-localise it, and it then follows the truth within the cameras' noise.
+TEST(PoseFusion, AWrongStartIsReLocalisedFromLateCameraPoses) {
+  const Eigen::Matrix3d r = Eigen::Vector3d(1e-8, 1e-8, 1e-8).asDiagonal();
+  PoseFusion f(kTrack, kNoise, 0.0, 2.0, Eigen::Vector2d::Zero(), 1.0);
+  const Eigen::Vector3d wrong(0.02, -0.01, 0.02);
+  f.reset(0, wrong, r);
+  // The truth: straight along x at 20 mm/s from the origin, heading 0 (the wheels agree).
+  const double v = 0.02;
+  const auto truth = [&](double t) { return Eigen::Vector3d(v * t, 0, 0); };
+  int relocalised = 0;
+  for (int i = 1; i <= 400; ++i) {
+    const double t = i * kDt;
+    f.predict(t, v * kDt, v * kDt);
+    if (i % 3 == 0 && t > 0.04) {
+      const auto o = f.correct(t - 0.04, truth(t - 0.04), r);
+      relocalised += o == PoseFusion::Outcome::relocalised;
+    }
+  }
+  EXPECT_EQ(relocalised, 1);
+  // Rewound to the pose's instant and replayed since: on the truth now, not on its
+  // heading-rotated odometry.
+  EXPECT_LT((f.pose() - truth(400 * kDt)).head<2>().norm(), 0.05e-3);
+  EXPECT_LT(std::abs(f.pose()[2]), 0.05e-3);
 }

@@ -15,7 +15,8 @@ constexpr double kTwoPi = 2 * std::numbers::pi;
 StateEstimator::StateEstimator(const Config& c)
     : ekf_(c.platform.track_width, c.control.odometry.wheel_noise,
            kTwoPi * c.platform.wheel_radius / c.motor.encoder_counts, 2.0,
-           Eigen::Vector2d(c.control.odometry.drift_noise[0], c.control.odometry.drift_noise[1])) {
+           Eigen::Vector2d(c.control.odometry.drift_noise[0], c.control.odometry.drift_noise[1]),
+           c.control.odometry.relocalise_after) {
   for (int j = 0; j < 3; ++j) backlash_[j] = c.drive.backlash[j];
 }
 

@@ -1,6 +1,10 @@
 #include "mmprint/control/pose_fusion.hpp"
 
+#include <Eigen/LU>
+
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 namespace mmprint::control {
 
@@ -8,6 +12,7 @@ void PoseFusion::reset(double t, const Eigen::Vector3d& pose, const Eigen::Matri
   ekf_.reset(pose, cov);
   t_ = t;
   history_.clear();
+  streak_ = false;
 }
 
 void PoseFusion::predict(double t, double left, double right) {
@@ -27,34 +32,48 @@ PoseFusion::Outcome PoseFusion::correct(double t, const Eigen::Vector3d& z,
   // one kept).
   const auto it = std::upper_bound(history_.begin(), history_.end(), t,
                                    [](double v, const Step& s) { return v < s.t1; });
-  if (it == history_.end()) {
-    // No step ends after t: t is the last reading's instant (no replay), or — with no
-    // history since a reset — before it, where the estimate was another one.
-    if (t < t_ - 1e-9) {
-      ++counts_.too_old;
-      return Outcome::too_old;
-    }
-    const bool ok = ekf_.update(z, r, gate);
-    ++(ok ? counts_.applied : counts_.gated);
-    return ok ? Outcome::applied : Outcome::gated;
-  }
-  if (t < it->t0 - 1e-9) {
+  const bool now = it == history_.end();  // t is the last reading's instant: no replay
+  if ((now && t < t_ - 1e-9) || (!now && t < it->t0 - 1e-9)) {
+    // Before the first step kept, or — with no history since a reset — before the reset,
+    // where the estimate was another one.
     ++counts_.too_old;
     return Outcome::too_old;
   }
-  // Back to the state before that step, the part of it before t, the measurement.
   const Eigen::Vector3d pose_now = ekf_.pose();
   const Eigen::Matrix3d cov_now = ekf_.covariance();
+  const double a = now ? 1.0 : rewind_into(it, t);
+  const Eigen::Vector3d estimate = ekf_.pose();  // at t
+  if (ekf_.update(z, r, gate)) {
+    streak_ = false;
+    if (!now) replay_from(it, t, a);
+    ++counts_.applied;
+    return Outcome::applied;
+  }
+  ++counts_.gated;
+  if (!refused(t, z, r, estimate, gate)) {
+    ekf_.reset(pose_now, cov_now);
+    return Outcome::gated;
+  }
+  // The cameras have agreed with each other, and not with the estimate, for longer than
+  // relocalise_after: the estimate at t becomes their pose.
+  ekf_.reset(z, r);
+  if (!now) replay_from(it, t, a);
+  streak_ = false;
+  ++counts_.relocalised;
+  return Outcome::relocalised;
+}
+
+double PoseFusion::rewind_into(std::deque<Step>::iterator it, double t) {
+  // Back to the state before that step, then the part of it before t.
   const double span = it->t1 - it->t0;
   const double a = span > 0 ? std::clamp((t - it->t0) / span, 0.0, 1.0) : 1.0;
   ekf_.reset(it->pose, it->covariance);
   ekf_.predict(a * it->left, a * it->right, a * span);
-  if (!ekf_.update(z, r, gate)) {
-    ekf_.reset(pose_now, cov_now);
-    ++counts_.gated;
-    return Outcome::gated;
-  }
-  // The step splits at t: its second part starts from the corrected state (a later
+  return a;
+}
+
+void PoseFusion::replay_from(std::deque<Step>::iterator it, double t, double a) {
+  // The step splits at t: its second part starts from the changed state (a later
   // measurement inside it keeps this one). Then the rest of it and every step since are
   // replayed, each keeping the state before it.
   const auto at = static_cast<std::size_t>(it - history_.begin());
@@ -70,8 +89,29 @@ PoseFusion::Outcome PoseFusion::correct(double t, const Eigen::Vector3d& z,
     s.covariance = ekf_.covariance();
     ekf_.predict(s.left, s.right, s.t1 - s.t0);
   }
-  ++counts_.applied;
-  return Outcome::applied;
+}
+
+bool PoseFusion::refused(double t, const Eigen::Vector3d& z, const Eigen::Matrix3d& r,
+                         const Eigen::Vector3d& estimate, double gate) {
+  Eigen::Vector3d nu = z - estimate;
+  nu[2] = std::remainder(nu[2], 2 * std::numbers::pi);
+  bool agrees = false;
+  if (streak_) {
+    Eigen::Vector3d d = nu - innovation_;
+    d[2] = std::remainder(d[2], 2 * std::numbers::pi);
+    const Eigen::Matrix3d s = r + innovation_cov_;
+    agrees = d.dot(s.inverse() * d) <= gate;  // false for a NaN
+    if (!agrees) ++counts_.inconsistent;
+  }
+  if (!agrees) {
+    streak_ = true;
+    refused_since_ = refused_last_ = t;
+  }
+  refused_last_ = std::max(refused_last_, t);
+  innovation_ = nu;
+  innovation_cov_ = r;
+  counts_.longest_refused = std::max(counts_.longest_refused, refused_last_ - refused_since_);
+  return refused_last_ - refused_since_ >= relocalise_after_;
 }
 
 }  // namespace mmprint::control

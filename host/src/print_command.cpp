@@ -87,8 +87,23 @@ void print_report(const std::string& name, const PrintOptions& o, const runtime:
               : std::string();
   if (!r.vision.empty()) {
     row("cameras", r.vision);
-    row("fusion", fmt::format("{} poses fused, {} refused by the gate{}",
+    // Re-localised: the cameras agreed with each other against the estimate for
+    // control.odometry.relocalise_after; inconsistent: refused poses that disagreed with each
+    // other too (a camera to look at, if there are many).
+    const std::string recovered =
+        r.vision_relocalised > 0
+            ? fmt::format(", re-localised {} time{} (refused at most {:.1f} s)",
+                          r.vision_relocalised, r.vision_relocalised == 1 ? "" : "s",
+                          r.vision_longest_refused)
+            : std::string();
+    const std::string erratic =
+        r.vision_inconsistent > 0
+            ? fmt::format(", {} refused disagreeing with the one before",
+                          format_count(r.vision_inconsistent))
+            : std::string();
+    row("fusion", fmt::format("{} poses fused, {} refused by the gate{}{}{}",
                               format_count(r.vision_applied), format_count(r.vision_gated),
+                              recovered, erratic,
                               r.truth ? fmt::format("; {}, heading {:.2f} mrad RMS", against,
                                                     r.heading_rms * 1e3)
                                       : std::string()));

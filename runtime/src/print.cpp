@@ -124,6 +124,9 @@ class ClosedLoop {
       rep_.vision = vision_->summary();
       rep_.vision_applied = estimate_.fusion().counts().applied;
       rep_.vision_gated = estimate_.fusion().counts().gated;
+      rep_.vision_relocalised = estimate_.fusion().counts().relocalised;
+      rep_.vision_inconsistent = estimate_.fusion().counts().inconsistent;
+      rep_.vision_longest_refused = estimate_.fusion().counts().longest_refused;
     }
     rep_.wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();

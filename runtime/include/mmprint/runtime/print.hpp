@@ -57,6 +57,9 @@ struct PrintReport {
   double heading_rms = 0;             // [rad]
   std::string vision;                 // the cameras' figures ("" without them)
   std::uint64_t vision_applied = 0, vision_gated = 0;
+  std::uint64_t vision_relocalised = 0;    // times the cameras' pose replaced the estimate
+  std::uint64_t vision_inconsistent = 0;   // refused poses that disagreed with the one before
+  double vision_longest_refused = 0;       // [s]
 };
 
 // Runs the plan on the machine to its end, or until the operator, the machine or the file

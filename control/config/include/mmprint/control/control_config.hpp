@@ -36,6 +36,9 @@ struct OdometryConfig {
   double wheel_noise = 1e-5;  // [m²/m] variance of each wheel's travel per metre rolled
   // [m²/s, rad²/s] variance the pose gains a second whatever the wheels do: x and y, heading
   double drift_noise[2] = {1e-8, 1e-8};
+  // [s] camera poses that agree with each other, refused by the gate this long, replace the
+  // estimate (control/pose_fusion.hpp)
+  double relocalise_after = 1.0;
 };
 
 struct ControlConfig {
@@ -160,6 +163,16 @@ inline const std::vector<ConfigKey<ControlConfig>>& control_keys() {
            "so that the cameras are heard again after the platform has stood still a while (0.1 mm "
            "and 0.1 mrad in a second); assumed",
        .number = [](ControlConfig& s) { return &s.odometry.drift_noise[0]; }},
+      {.name = "odometry.relocalise_after",
+       .unit = "s",
+       .min = 0.2,
+       .max = 60.0,
+       .source =
+           "camera poses that agree with each other and are refused by the fusion's gate this "
+           "long replace the estimate: the odometry is what is wrong (a slip, a bump, a start "
+           "far from where it was told). 1 s: a few tens of camera poses, enough to tell one "
+           "steady offset from outliers, short enough that the nozzle is not led astray long",
+       .number = [](ControlConfig& s) { return &s.odometry.relocalise_after; }},
   };
   return keys;
 }
