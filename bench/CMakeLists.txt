@@ -72,10 +72,13 @@ if(MMPRINT_BUILD_TESTS)
                    "BM_IkStep:faster_than:BM_IkStep_KdlWdls>=5")
   add_test(NAME figures.bench_vision
            COMMAND ${_check} $<TARGET_FILE:bench_vision> "BM_LocatePair:time<=5e6")
-  # The dry run's lines/s (its rows/s target, 2 M, is met in this machine's fast phase only:
-  # docs/performance.md).
+  # The dry run's speed against the host's own in the same run (docs/performance.md): the
+  # machine's speed comes and goes by half, so lines/s alone measured the phase, not the code.
+  # The target, 500 k lines/s at the reference's 10.8 ns a call, is 200 000 lines in at most
+  # 1/0.027 of the reference job's time (measured 0.0326 … 0.0462 on 2026-12-21).
   add_test(NAME figures.bench_dryrun
-           COMMAND ${_check} $<TARGET_FILE:bench_dryrun> "BM_DryRun200kMoves:lines/s>=5e5")
+           COMMAND ${_check} $<TARGET_FILE:bench_dryrun>
+                   "BM_DryRun200kMoves:faster_than:BM_HostReference>=0.027")
   set_tests_properties(figures.sim figures.vision figures.link figures.link_firmware
                        figures.bench_gcode figures.bench_kinematics figures.bench_vision
                        figures.bench_dryrun
