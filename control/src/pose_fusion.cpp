@@ -103,11 +103,12 @@ bool PoseFusion::refused(double t, const Eigen::Vector3d& z, const Eigen::Matrix
     agrees = d.dot(s.inverse() * d) <= gate;  // false for a NaN
     if (!agrees) ++counts_.inconsistent;
   }
-  if (!agrees) {
+  if (agrees) {
+    refused_last_ = std::max(refused_last_, t);
+  } else {
     streak_ = true;
     refused_since_ = refused_last_ = t;
   }
-  refused_last_ = std::max(refused_last_, t);
   innovation_ = nu;
   innovation_cov_ = r;
   counts_.longest_refused = std::max(counts_.longest_refused, refused_last_ - refused_since_);

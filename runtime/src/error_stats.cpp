@@ -21,20 +21,24 @@ std::size_t bin_of(double e) {
 double upper_edge(std::size_t bin) { return kLow * std::exp(static_cast<double>(bin) * kLogWidth); }
 }  // namespace
 
-ErrorStats::ErrorStats(std::uint64_t keep) : keep_(keep), bins_(kBins, 0) {}
+ErrorStats::ErrorStats(std::uint64_t keep) : keep_(keep) {}
 
 void ErrorStats::add(double e) {
   if (e != e) e = std::numeric_limits<double>::infinity();
   ++n_;
   sum2_ += e * e;
   max_ = std::max(max_, e);
-  ++bins_[bin_of(e)];
   if (n_ <= keep_) {
     kept_.push_back(static_cast<float>(e));
-  } else if (!kept_.empty()) {
+    return;
+  }
+  if (bins_.empty()) {  // past the samples kept: they go into the bins, and so does the rest
+    bins_.assign(kBins, 0);
+    for (const float k : kept_) ++bins_[bin_of(k)];
     kept_.clear();
     kept_.shrink_to_fit();
   }
+  ++bins_[bin_of(e)];
 }
 
 double ErrorStats::rms() const {

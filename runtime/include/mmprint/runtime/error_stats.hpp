@@ -1,7 +1,7 @@
 // The nozzle error's distribution over a print: exact RMS and maximum, and an exact 95th
 // percentile — of every sample kept (as float, 4 bytes a period: 23 h at 200 Hz in 64 MiB).
-// Past that many, the percentile comes from logarithmic bins a ten-thousandth wide, from
-// 1 nm to 1 km (2 MiB, held from the start), and says it is approximate. Nothing is clamped.
+// Past that many, they and the rest go into logarithmic bins a ten-thousandth wide, from
+// 1 nm to 1 km (2 MiB), and the percentile says it is approximate. Nothing is clamped.
 #pragma once
 
 #include <cstdint>
@@ -29,7 +29,7 @@ class ErrorStats {
   std::uint64_t n_ = 0;
   double sum2_ = 0, max_ = 0;
   mutable std::vector<float> kept_;  // reordered by quantile()
-  std::vector<std::uint64_t> bins_;
+  std::vector<std::uint64_t> bins_;  // empty while every sample is kept
 };
 
 }  // namespace mmprint::runtime
