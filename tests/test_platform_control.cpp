@@ -173,3 +173,33 @@ TEST(OdometryEkf, UpdateIsTheWeightedMeanAndTheGateRejectsOutliers) {
   EXPECT_EQ(f.pose(), before);
   EXPECT_GT(f.last_mahalanobis2(), OdometryEkf::kGate999);
 }
+
+// Above control.platform.gain_speed the gains scale so that the lateral error's response
+// keeps the time it has at that speed instead of quickening with v: a 2-mm offset closes to
+// 0.2 mm in the same time at the derived gain_speed and at four times it; uncapped, in about a
+// quarter of it. The derived speed is the revolute joint's acceleration over its speed limit
+// over k3: 1.5 / (0.55 · 100) m/s.
+TEST(PlatformLaw, AboveGainSpeedTheLateralResponseKeepsItsTime) {
+  const Config c = default_config();
+  const double gs = PlatformTracking::derived_gain_speed(c);
+  EXPECT_DOUBLE_EQ(gs, 1.5 / (0.55 * 100));
+  const auto settle = [](const PlatformTracking& t, double v) {
+    const double h = 1e-3;
+    Eigen::Vector3d ref(0, 0, 0), x(0, -2e-3, 0);
+    for (int n = 0; n < 200000; ++n) {
+      if (std::abs(PlatformTracking::errors(x, ref).l) < 0.2e-3) return n * h;
+      const PlatformCommand u = t.command(x, {ref, v, 0});
+      x = unicycle(x, u.v, u.omega, h);
+      ref = unicycle(ref, v, 0, h);
+    }
+    return 1e9;
+  };
+  const PlatformTracking capped = PlatformTracking::from_config(c);
+  const double at = settle(capped, gs), above = settle(capped, 4 * gs);
+  EXPECT_NEAR(above / at, 1.0, 0.02) << at << " s, " << above << " s";
+  Config uncapped_config = c;
+  uncapped_config.control.platform.gain_speed = 10;  // never reached
+  const PlatformTracking uncapped = PlatformTracking::from_config(uncapped_config);
+  // A quarter of the time, a little less with k5's share, which does not scale (measured 0.213).
+  EXPECT_NEAR(settle(uncapped, 4 * gs) / at, 0.213, 0.02);
+}

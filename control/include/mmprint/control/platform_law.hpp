@@ -44,6 +44,11 @@ class PlatformTracking {
 
   PlatformTracking(Law law, const PlatformLawConfig& gains) : law_(law), k_(gains) {}
   static PlatformTracking from_config(const Config& config);
+  // [m/s] the speed at which the heading bandwidth |v|·k3 reaches the revolute joint's own,
+  // its acceleration over its speed limit: a heading swing of any size at a higher frequency
+  // needs more acceleration of the joint than it has for the speed it needs, so the joint lags
+  // and the heading error reaches the nozzle. 1.5/(0.55·100) = 0.027 m/s by default.
+  static double derived_gain_speed(const Config& config);
 
   static PlatformErrors errors(const Eigen::Vector3d& pose, const Eigen::Vector3d& reference);
   PlatformCommand command(const Eigen::Vector3d& pose, const PlatformReference& reference) const;

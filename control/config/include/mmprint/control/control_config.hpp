@@ -20,6 +20,10 @@ struct PlatformLawConfig {
   double k3 = 100;   // [1/m] heading (k3² = 4·k2: critically damped)
   double k4 = 50;    // [1/(m·s)] the thesis' k4·sign(e_D)·e_L² term (law 0 only)
   double k5 = 0.5;   // [1/s] heading gain that does not vanish at standstill (law 1 only)
+  // [m/s] above this reference speed the feedback keeps the bandwidth it has at it (law 1):
+  // k2 and k3 scale by (gain_speed/|v_d|)² and gain_speed/|v_d|. 0: derived from the arm
+  // (PlatformTracking::derived_gain_speed).
+  double gain_speed = 0;
 };
 
 // The arm joints' control law (control/arm_control.hpp).
@@ -107,6 +111,16 @@ inline const std::vector<ConfigKey<ControlConfig>>& control_keys() {
        .source = "heading gain independent of the speed (law 1): Kanayama's law alone cannot turn "
                  "a standing platform; k5*sin(e_theta) keeps its Lyapunov function decreasing",
        .number = [](ControlConfig& s) { return &s.platform.k5; }},
+      {.name = "platform.gain_speed",
+       .unit = "m/s",
+       .min = 0.0,
+       .max = 10.0,
+       .source = "above this reference speed the law's heading bandwidth v*k3 (and the lateral "
+                 "v*sqrt(k2)) stops growing with v (law 1); 0: derived, limits.acceleration.rot_dot"
+                 " / (limits.velocity.rot_dot * k3) = 0.027 m/s by default, so that the platform's "
+                 "heading corrections stay slow enough for the revolute joint to take them out of "
+                 "the nozzle's path",
+       .number = [](ControlConfig& s) { return &s.platform.gain_speed; }},
       {.name = "arm.law",
        .unit = "1",
        .min = 0,
