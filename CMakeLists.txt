@@ -37,7 +37,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 
 # Each library's sections of the configuration (header-only), then the libraries.
-foreach(_lib kinematics drivers control sim vision gcode planner)
+foreach(_lib kinematics drivers control sim vision gcode planner runtime)
   add_subdirectory(${_lib}/config)
 endforeach()
 add_subdirectory(core)

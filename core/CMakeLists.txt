@@ -11,4 +11,5 @@ mmprint_library(core
   src/stop.cpp
   PUBLIC Eigen3::Eigen mmprint::kinematics_config mmprint::drivers_config mmprint::control_config
          mmprint::sim_config mmprint::vision_config mmprint::gcode_config mmprint::planner_config
+         mmprint::runtime_config
   PRIVATE fmt::fmt yaml-cpp Threads::Threads)

@@ -23,7 +23,7 @@ namespace mmprint::host {
 namespace {
 constexpr const char* kExitCodes =
     "\nExit status: 0 ok, 1 usage or configuration error, 2 bad input file, 3 the robot's "
-    "link failed, 130 interrupted.";
+    "link failed, 4 print fault (the tolerance missed, a following error), 130 interrupted.";
 
 // The options several commands share, said the same way in each.
 void add_gcode_file(CLI::App* cmd, std::string& file) {

@@ -387,6 +387,69 @@ TEST(Cli, ThesisExperimentOnTheSimulatorAndItsFigures) {
   EXPECT_EQ(read_file(png.string()).substr(1, 3), "PNG");
 }
 
+// Under --sim the summary ends with a verdict against print.tolerance: within it exit 0,
+// outside it exit 4 ("print fault"), naming what was missed. The 40-mm square that drives the
+// platform, on odometry alone (measured: 1.099 mm RMS, 3.513 mm max), judged against a
+// tolerance it meets and against ones it misses by RMS, by max, and by both.
+TEST(Cli, PrintOnTheSimulatorEndsWithAVerdict) {
+  const fs::path square = temp("square40_verdict.gcode");
+  std::ofstream(square) << "G21\nG90\nM83\nG1 Z0.3 F600\nG1 X80 Y80 F3000\n"
+                           "G1 X120 Y80 E2 F1800\nG1 X120 Y120 E2\nG1 X80 Y120 E2\nG1 X80 Y80 E2\n";
+  const auto with = [&](const std::string& tolerance) {
+    const fs::path cfg = temp("tolerance.yaml");
+    std::ofstream(cfg) << "print:\n  tolerance: " << tolerance << "\n";
+    return sh("print -q --sim --fast --no-vision --config " + cfg.string() + " " +
+              square.string());
+  };
+  Result r = with("{rms: 1.4e-3, max: 4.4e-3}");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("verdict         within tolerance: rms 1.099 ≤ 1.400 mm, max 3.513 ≤ "
+                       "4.400 mm (print.tolerance)"),
+            std::string::npos)
+      << r.out;
+  r = with("{rms: 0.9e-3, max: 4.4e-3}");
+  EXPECT_EQ(r.code, 4);
+  EXPECT_NE(r.err.find("square40_verdict.gcode: print fault: the true nozzle missed "
+                       "print.tolerance while extruding: rms 1.099 > 0.900 mm\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("OUTSIDE TOLERANCE: rms 1.099 > 0.900 mm (print.tolerance)"),
+            std::string::npos)
+      << r.out;
+  r = with("{rms: 1.4e-3, max: 2.8e-3}");
+  EXPECT_EQ(r.code, 4);
+  EXPECT_NE(r.err.find("max 3.513 > 2.800 mm"), std::string::npos) << r.err;
+  r = with("{rms: 0.3e-3, max: 1e-3}");  // the defaults
+  EXPECT_EQ(r.code, 4);
+  EXPECT_NE(r.err.find("rms 1.099 > 0.300 mm and max 3.513 > 1.000 mm"), std::string::npos)
+      << r.err;
+  // An RMS above the maximum is no tolerance: refused, naming the key.
+  r = with("{rms: 2e-3, max: 1e-3}");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("print.tolerance.rms"), std::string::npos) << r.err;
+}
+
+// A following error with nobody at the terminal: the print pauses (lifted, retracted), then
+// stops as a print fault, exit 4, naming the line and the error — and the verdict is not
+// given for a print that did not end.
+TEST(Cli, AFollowingErrorUnattendedIsAPrintFault) {
+  const fs::path square = temp("square40_fault.gcode");
+  std::ofstream(square) << "G21\nG90\nM83\nG1 Z0.3 F600\nG1 X80 Y80 F3000\n"
+                           "G1 X120 Y80 E2 F1800\nG1 X120 Y120 E2\nG1 X80 Y120 E2\nG1 X80 Y80 E2\n";
+  const fs::path cfg = temp("following.yaml");
+  std::ofstream(cfg) << "print: {max_following_error: 1.0e-5}\n";
+  const Result r =
+      sh("print -q --sim --fast --no-vision --config " + cfg.string() + " " + square.string());
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("square40_fault.gcode: print fault: following error at line 6: the nozzle "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("stopped after line 6, the nozzle lifted and the filament retracted"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.out.find("verdict"), std::string::npos) << r.out;
+}
+
 TEST(Cli, PrintOnTheSimulatorSeesWithItsCameras) {
   // The default configuration has the cameras and the map: print --sim uses them (in
   // mmprint-vision, which mmprint hands over to), unless --no-vision. A 40-mm square that
@@ -395,20 +458,23 @@ TEST(Cli, PrintOnTheSimulatorSeesWithItsCameras) {
   std::ofstream(square) << "G21\nG90\nM83\nG1 Z0.3 F600\nG1 X80 Y80 F3000\n"
                            "G1 X120 Y80 E2 F1800\nG1 X120 Y120 E2\nG1 X80 Y120 E2\nG1 X80 Y80 E2\n";
   const std::string part = square.string();
+  // Its figures are not this test's (the verdict's below): a print outside print.tolerance
+  // still shows its cameras, and exits 4.
   Result r = sh("print -q --sim --fast " + part);
-  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(r.code == 0 || r.code == 4) << r.code << r.err;
+  EXPECT_NE(r.out.find("verdict"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("cameras"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("poses from"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("poses fused"), std::string::npos) << r.out;
   r = sh("print -q --sim --fast --no-vision " + part);
-  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(r.code == 0 || r.code == 4) << r.code << r.err;
   EXPECT_EQ(r.out.find("poses fused"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("odometry alone"), std::string::npos) << r.out;
   // vision.enabled: 0 in the configuration does the same.
   const fs::path cfg = temp("no_vision.yaml");
   std::ofstream(cfg) << "vision:\n  enabled: 0\n";
   r = sh("print -q --sim --fast --config " + cfg.string() + " " + part);
-  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(r.code == 0 || r.code == 4) << r.code << r.err;
   EXPECT_NE(r.out.find("odometry alone"), std::string::npos) << r.out;
   // A real robot's cameras that cannot be opened: named, before the robot is touched.
   const fs::path real = temp("real_cameras.yaml");

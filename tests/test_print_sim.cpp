@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -112,4 +113,48 @@ TEST(PrintSim, ATrueArmLongerThanDrawnPrintsThatMuchOff) {
     EXPECT_LT(r.rms, 1.25e-3);
     EXPECT_GT(r.rms - drawn.rms, 0.7e-3);
   }
+}
+
+// A following error pauses the print at once — along its path in 0.1 s, the filament pulled
+// back, the nozzle lifted — and, with nobody to resume it (the default operator), stops it as
+// a print fault naming the line and the error. The limit is set below what the loop leaves
+// (10 µm), so that the alarm trips 0.2 s into the first extruding move.
+TEST(PrintSim, AFollowingErrorPausesLiftsRetractsAndStopsUnattended) {
+  Config c = here(default_config());
+  c.print.max_following_error = 10e-6;
+  const std::string path = mmprint::testing::temp_path("fault_truth.csv");
+  const runtime::PrintReport r = print(c, path);
+  EXPECT_TRUE(r.fault);
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_EQ(r.failure.rfind("following error at line 7: the nozzle ", 0), 0u) << r.failure;
+  EXPECT_NE(r.failure.find("(print.max_following_error 0.01 mm); the most of it "),
+            std::string::npos)
+      << r.failure;
+  // The truth: extruding from the first move's start, the nozzle at z = 0.3 mm; at the end it
+  // stands pause_lift above that, the filament pause_retract below the most it was pushed.
+  std::istringstream in(mmprint::testing::read_file(path));
+  std::string row;
+  std::getline(in, row);
+  double e_max = -1e9, last_z = 0, last_e = 0, t_end = 0, t_first = -1, e_first = -1;
+  std::vector<double> v;
+  while (std::getline(in, row)) {
+    v.clear();
+    std::stringstream cells(row);
+    for (std::string x; std::getline(cells, x, ',');) v.push_back(std::stod(x));
+    t_end = v[0];
+    if (e_first < 0) e_first = v[10];
+    if (t_first < 0 && v[10] > e_first) t_first = v[0];  // the first step pushed
+    last_z = v[9];
+    last_e = v[10];
+    e_max = std::max(e_max, last_e);
+  }
+  const double z_print = c.part.origin[2] + 0.3e-3;
+  EXPECT_NEAR(last_z - z_print, c.print.pause_lift, 0.3e-3) << last_z;
+  EXPECT_NEAR(e_max - last_e, 1e3 * c.print.pause_retract, 0.05) << e_max << " " << last_e;
+  // Tripped 0.2 s into the plan's extruding, stopped along the path in 0.1 s, lifted at
+  // 10 mm/s in 0.5 s: the truth's last row 0.8 s after the extruding began, the first step
+  // pushed a little after that (measured: 0.66 s from it).
+  EXPECT_GT(t_first, 0);
+  EXPECT_NEAR(t_end - t_first, 0.66, 0.1);
+  std::filesystem::remove(path);
 }

@@ -80,6 +80,8 @@ std::vector<ConfigEntry> make_entries() {
   add_section(
       e, "motion", +[](Config& c) -> MotionLimits& { return c.motion; }, planner::motion_keys());
   add_section(
+      e, "print", +[](Config& c) -> PrintConfig& { return c.print; }, runtime::print_keys());
+  add_section(
       e, "sim", +[](Config& c) -> SimConfig& { return c.sim; }, sim::sim_keys());
   add_section(
       e, "vision", +[](Config& c) -> VisionConfig& { return c.vision; }, vision::vision_keys());
@@ -416,6 +418,10 @@ void validate(const Config& c) {
     fail("motion.min_feed.print", "exceeds motion.max_velocity.xy");
   if (m.min_feed_travel > m.max_velocity_xy)
     fail("motion.min_feed.travel", "exceeds motion.max_velocity.xy");
+  if (c.print.tolerance_rms > c.print.tolerance_max)
+    fail("print.tolerance.rms", fmt::format("{} m exceeds print.tolerance.max ({} m): an RMS "
+                                            "is never above the largest value",
+                                            c.print.tolerance_rms, c.print.tolerance_max));
   if (c.gcode.default_feed > m.max_velocity_xy)
     fail("gcode.default_feed", fmt::format("{} m/s exceeds motion.max_velocity.xy ({} m/s)",
                                            c.gcode.default_feed, m.max_velocity_xy));

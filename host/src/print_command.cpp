@@ -169,9 +169,10 @@ int run_print(const PrintOptions& o, const runtime::Cameras& cameras) {
       if (!progress.enabled()) return;
       progress.update_now(p.bytes_read,
                           fmt::format("line {}, layer {}{}", format_count(p.line), p.layer,
-                                      p.paused    ? "  PAUSED (p resumes)"
-                                      : p.pausing ? "  pausing..."
-                                                  : ""));
+                                      !p.fault.empty() ? "  PAUSED on a fault (p resumes)"
+                                      : p.paused       ? "  PAUSED (p resumes)"
+                                      : p.pausing      ? "  pausing..."
+                                                       : ""));
     });
     progress.clear();
   } catch (const DeviceError& e) {
@@ -188,6 +189,13 @@ int run_print(const PrintOptions& o, const runtime::Cameras& cameras) {
                name, r.last_line);
     return kExitInput;
   }
+  if (r.fault) {  // paused by itself, lifted and retracted, with nobody to resume it
+    fmt::print(stderr,
+               "{}: print fault: {}: stopped after line {}, the nozzle lifted and the filament "
+               "retracted; all motors stopped (β = 128)\n",
+               name, r.failure, r.last_line);
+    return kExitFault;
+  }
   if (!r.failure.empty()) {
     fmt::print(stderr, "{}: {}: stopped after line {}; all motors stopped (β = 128)\n", name,
                r.failure, r.last_line);
@@ -200,6 +208,31 @@ int run_print(const PrintOptions& o, const runtime::Cameras& cameras) {
   }
   fmt::print("  {:<15} line {}, {:.3f} mm from the planned end\n", "ended", r.last_line,
              units::m_to_mm(r.final_error));
+  // Under --sim the true nozzle is there to judge a G-code print by: outside print.tolerance
+  // it is a print fault, as a part out of tolerance is scrap however smoothly it ran.
+  if (r.truth && !joints && r.samples > 0) {
+    const double rms = units::m_to_mm(r.rms), max = units::m_to_mm(r.max);
+    const double rms_tol = units::m_to_mm(config.print.tolerance_rms),
+                 max_tol = units::m_to_mm(config.print.tolerance_max);
+    if (r.rms <= config.print.tolerance_rms && r.max <= config.print.tolerance_max) {
+      fmt::print("  {:<15} within tolerance: rms {:.3f} ≤ {:.3f} mm, max {:.3f} ≤ {:.3f} mm "
+                 "(print.tolerance)\n",
+                 "verdict", rms, rms_tol, max, max_tol);
+      return kExitOk;
+    }
+    const std::string missed =
+        r.rms > config.print.tolerance_rms && r.max > config.print.tolerance_max
+            ? fmt::format("rms {:.3f} > {:.3f} mm and max {:.3f} > {:.3f} mm", rms, rms_tol, max,
+                          max_tol)
+        : r.rms > config.print.tolerance_rms
+            ? fmt::format("rms {:.3f} > {:.3f} mm", rms, rms_tol)
+            : fmt::format("max {:.3f} > {:.3f} mm", max, max_tol);
+    fmt::print("  {:<15} OUTSIDE TOLERANCE: {} (print.tolerance)\n", "verdict", missed);
+    fmt::print(stderr,
+               "{}: print fault: the true nozzle missed print.tolerance while extruding: {}\n",
+               name, missed);
+    return kExitFault;
+  }
   return kExitOk;
 }
 

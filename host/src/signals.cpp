@@ -80,6 +80,7 @@ runtime::Operator terminal_operator(TerminalKeys* keys) {
     k->read();
     return std::exchange(k->stop, false);
   };
+  op.attended = [k] { return k->terminal != nullptr && k->terminal->active(); };
   op.note = [](const std::string& m) { fmt::print(stderr, "{}\n", m); };
   return op;
 }

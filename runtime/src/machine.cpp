@@ -28,13 +28,17 @@ TrueState truth_of(const sim::Robot& robot) {
 // The plant in process, behind the device seam: time passes when the loop ends a period.
 class SimMachine final : public Machine {
  public:
-  SimMachine(const Config& config, bool fast) : device_(config), fast_(fast) {}
+  SimMachine(const Config& config, bool fast)
+      : device_(config), fast_(fast), per_m_(config.print_head.extruder_steps) {}
   void connect(const drivers::BoardSettings& s, drivers::Telemetry* first) override {
     device_.configure(s);
     if (first) device_.read(*first);
     start_ = Clock::now();
   }
-  void write(const drivers::MotorCommand& c) override { device_.write(c); }
+  void write(const drivers::MotorCommand& c) override {
+    device_.write(c);
+    extruder_ += c.extruder;  // an ideal stepper: every step sent is taken
+  }
   bool read(drivers::Telemetry& t) override { return device_.read(t); }
   void end_period(double T) override {
     if (!fast_)  // paced: this period ends T after the last one, on the wall clock
@@ -42,7 +46,11 @@ class SimMachine final : public Machine {
     device_.advance(T);
   }
   double time() const override { return device_.time(); }
-  std::optional<TrueState> truth() const override { return truth_of(device_.robot()); }
+  std::optional<TrueState> truth() const override {
+    TrueState s = truth_of(device_.robot());
+    s.extruded = static_cast<double>(extruder_) / per_m_;
+    return s;
+  }
   void stop(bool) override { device_.stop(); }
   void emergency_stop() override { device_.stop(); }
   bool settle() override {
@@ -54,6 +62,8 @@ class SimMachine final : public Machine {
  private:
   sim::SimDevice device_;
   bool fast_;
+  double per_m_;              // [steps/m] print_head.extruder_steps
+  std::int64_t extruder_ = 0;  // [steps] sent since the start
   Clock::time_point start_ = Clock::now();
 };
 

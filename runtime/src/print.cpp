@@ -44,7 +44,10 @@ class ClosedLoop {
         controller_(config, o.thesis_method),
         md25_(board_config(config, o.thesis_method)),
         model_(config.geometry),
-        extruder_(config.print_head.extruder_steps, 0.0) {
+        extruder_(config.print_head.extruder_steps, 0.0),
+        pc_(config.print),
+        z_max_(config.limits.z_q[1]),
+        lift_rate_(0.5 * config.limits.velocity.z_dot) {
     machine_.connect(md25_.settings(), &tel_);
     md25_.reset(tel_);
     estimate_.reset(control::Feedforward::initial_q(config), md25_.reading(tel_));
@@ -83,6 +86,7 @@ class ClosedLoop {
   }
   bool paused() const { return pause_ && s_ == 0; }
   bool pausing() const { return pause_; }
+  const std::string& fault() const { return fault_; }
   // Every motor stops at once: the operator's key, the file's M112.
   void emergency_stop(std::string why) {
     estop_ = true;
@@ -136,6 +140,8 @@ class ClosedLoop {
   }
   std::uint64_t last_line() const { return rep_.last_line; }
   static constexpr double kRamp = 0.5;  // [s] from full speed to standing, and back
+  // [s] a fault's stop along the path: 160 mm/s² from 16 mm/s, within the limits
+  static constexpr double kFaultRamp = 0.1;
 
  private:
   // The plan at `x` periods from the buffer's front, its rates those of the scaled clock.
@@ -155,15 +161,97 @@ class ClosedLoop {
     r.command.eta *= s_;
     return r;
   }
-  // The operator's requests; the pause's ramp.
+  // The operator's requests; the pause's ramp. A resume clears a fault (the operator has
+  // seen it) and waits for the nozzle to be down and primed before the plan's clock moves.
   void controls() {
-    for (int n = op_.pause_toggles(); n > 0; --n) pause_ = !pause_;
+    for (int n = op_.pause_toggles(); n > 0; --n) {
+      pause_ = !pause_;
+      if (!pause_) {
+        fault_.clear();
+        over_since_ = -1;
+      }
+    }
     if (op_.emergency_stop()) emergency_stop("emergency stop (the x key)");
-    const double step = T_ / kRamp;
-    s_ = pause_ ? std::max(0.0, s_ - step) : std::min(1.0, s_ + step);
+    const double step = T_ / (fault_.empty() ? kRamp : kFaultRamp);
+    s_ = pause_ || lift_ > 0 ? std::max(0.0, s_ - step) : std::min(1.0, s_ + step);
+  }
+
+  // A fault: the print pauses at once — along its path in kFaultRamp, then lifted and
+  // retracted — and waits for the operator; with nobody there, it stops (exit 4).
+  void fault(std::string why) {
+    if (!fault_.empty()) return;
+    fault_ = std::move(why);
+    fault_told_ = false;
+    pause_ = true;
+  }
+  void after_lift() {
+    if (fault_.empty() || !lifted_) return;
+    if (!op_.attended()) {
+      failure_ = fault_;
+      rep_.fault = true;
+    } else if (!fault_told_) {
+      op_.note(fmt::format("{}: paused, the nozzle lifted {:.1f} mm; p resumes, Ctrl-C stops",
+                           fault_, units::m_to_mm(lift_)));
+      fault_told_ = true;
+    }
+  }
+
+  // The following error (the estimated nozzle against the plan while extruding) and the
+  // estimate's trust (camera poses refused, none taken, for print.max_untrusted).
+  void watch(const PlanPoint& a, const PlanPoint& b, bool extruding) {
+    const double now = machine_.time();
+    if (vision_) {
+      const control::PoseFusion::Counts& k = estimate_.fusion().counts();
+      if (k.applied + k.relocalised != taken_) taken_ = k.applied + k.relocalised, last_taken_ = now;
+      if (k.gated != refused_) refused_ = k.gated, last_refused_ = now;
+      if (last_refused_ - last_taken_ > pc_.max_untrusted)
+        fault(fmt::format("the estimate is lost at line {}: every camera pose refused for "
+                          "{:.1f} s (print.max_untrusted {:.1f} s), disagreeing with the "
+                          "odometry and with each other",
+                          a.line, last_refused_ - last_taken_, pc_.max_untrusted));
+    }
+    const kinematics::Q q = estimate_.q();
+    const double error = (model_.nozzle(q) - b.nozzle).norm();
+    if (!extruding || error <= pc_.max_following_error) {
+      over_since_ = -1;
+      return;
+    }
+    if (over_since_ < 0) over_since_ = now;
+    if (now - over_since_ < pc_.following_error_time) return;
+    // Its cause: each joint's share of the nozzle's error, the platform's heading over the
+    // arm's reach, the revolute joint's over r_q.
+    const double reach = std::hypot(b.nozzle.x() - q[0], b.nozzle.y() - q[1]);
+    const double share[5] = {std::hypot(q[0] - a.q[0], q[1] - a.q[1]),
+                             reach * std::abs(std::remainder(q[2] - a.q[2], 2 * std::numbers::pi)),
+                             q[5] * std::abs(q[3] - a.q[3]), std::abs(q[4] - a.q[4]),
+                             std::abs(q[5] - a.q[5])};
+    static constexpr const char* kName[5] = {"the platform's position", "the platform's heading",
+                                              "the revolute joint", "the vertical leadscrew",
+                                              "the horizontal leadscrew"};
+    const int worst = static_cast<int>(std::max_element(share, share + 5) - share);
+    fault(fmt::format("following error at line {}: the nozzle {:.2f} mm from the plan for {:.2f} s "
+                      "(print.max_following_error {:.2f} mm); the most of it {} ({:.2f} mm at "
+                      "the nozzle, as estimated)",
+                      a.line, units::m_to_mm(error), now - over_since_,
+                      units::m_to_mm(pc_.max_following_error), kName[worst],
+                      units::m_to_mm(share[worst])));
   }
 
   void period(const PlanPoint& a, const PlanPoint& b, const PlanPoint& c) {
+    // Paused: the filament pulled back as the nozzle stops, then the nozzle lifted (within
+    // z_q's stroke) at half the leadscrew's speed; resuming, it comes down and is primed
+    // before the plan's clock moves again (controls()).
+    const bool up = pause_ && s_ == 0;
+    if (up && lift_ == 0) retract_ = pc_.pause_retract;
+    const double target = up ? std::clamp(z_max_ - a.q[4] - 1e-3, 0.0, pc_.pause_lift) : 0.0;
+    const double d = lift_rate_ * T_;
+    const auto toward = [&](double l) {
+      return l < target ? std::min(l + d, target) : std::max(l - d, target);
+    };
+    const double l0 = lift_, l1 = toward(l0), l2 = toward(l1);
+    lift_ = l1;
+    lifted_ = up && lift_ == target;
+    if (!up && lift_ == 0) retract_ = 0;
     control::JointReference ref;
     ref.q = a.q;
     ref.eta = a.command.eta;
@@ -172,6 +260,13 @@ class ClosedLoop {
     ref.nozzle_next = b.nozzle;
     ref.nozzle_ahead = c.nozzle;
     eta_previous_ = a.command.eta;
+    if (l0 > 0 || l1 > 0) {
+      ref.q[4] += l0;
+      ref.eta[3] += (l1 - l0) / T_;
+      ref.nozzle.z() += l0;
+      ref.nozzle_next.z() += l1;
+      ref.nozzle_ahead.z() += l2;
+    }
     if (machine_.read(tel_)) {
       estimate_.update(md25_.reading(tel_));
       device_clock_ = tel_.time - machine_.time();  // the encoders' clock against the machine's
@@ -186,7 +281,7 @@ class ClosedLoop {
     }
     const JointCommand joints = controller_.step(ref, estimate_);
     drivers::MotorCommand cmd = md25_.command(joints);
-    cmd.extruder = extruder_.to(b.e);
+    cmd.extruder = extruder_.to(b.e - retract_);
     machine_.write(cmd);
     rep_.beta_clamped += static_cast<std::uint64_t>(md25_.clamped());
     machine_.end_period(T_);
@@ -204,8 +299,11 @@ class ClosedLoop {
       ++pose_n_;
       rep_.pose_max = std::max(rep_.pose_max, e);
     }
-    if (every_ || a.e > e_before_ + 1e-12) err_.add((nozzle - b.nozzle).norm());
+    const bool extruding = a.e > e_before_ + 1e-12;
+    if (every_ || extruding) err_.add((nozzle - b.nozzle).norm());
     e_before_ = a.e;
+    if (fault_.empty() && s_ == 1 && lift_ == 0) watch(a, b, extruding);
+    after_lift();
     if (truth_) {
       const auto& q = truth->q;
       truth_->row({truth->time, q[0], q[1], q[2], q[3], q[4], q[5], nozzle.x(), nozzle.y(),
@@ -270,6 +368,17 @@ class ClosedLoop {
   double device_clock_ = 0;  // [s] the telemetry's time less the machine's
   double pose_sum2_ = 0, heading_sum2_ = 0;
   std::uint64_t pose_n_ = 0;
+  PrintConfig pc_;
+  double z_max_;      // [m] the vertical stroke's top
+  double lift_rate_;  // [m/s]
+  double lift_ = 0;     // [m] the nozzle lifted above the plan (paused)
+  bool lifted_ = false;  // as far as it goes
+  double retract_ = 0;  // [m] of filament held back (paused)
+  std::string fault_;   // why the print paused by itself ("" unless it did)
+  bool fault_told_ = false;
+  double over_since_ = -1;  // [s] the following error over its limit since (−1: it is not)
+  std::uint64_t taken_ = 0, refused_ = 0;  // camera poses the fusion took and refused
+  double last_taken_ = 0, last_refused_ = 0;  // [s]
 };
 
 // `print --sim` in real time: the simulated cameras as `mmprint sim` serves them (MJPEG on
@@ -328,6 +437,7 @@ PrintReport print(Plan& plan, Machine& machine, const Config& config, const Prin
       where.layer = plan.layer();
       where.pausing = loop.pausing();
       where.paused = loop.paused();
+      where.fault = loop.fault();
       progress(where);
     }
     if (loop.stopping()) break;

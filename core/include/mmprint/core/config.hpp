@@ -3,7 +3,7 @@
 // Each library owns its sections — the structs with their defaults and the table of their
 // keys (name, unit, range, source) — in its config/ headers: kinematics (geometry, limits,
 // dynamics, control.ik), drivers (platform, drive, motor, md25, print_head), control
-// (control), gcode (part, gcode), planner (motion), sim (sim), vision (vision). Loading,
+// (control), gcode (part, gcode), planner (motion), runtime (print), sim (sim), vision (vision). Loading,
 // validation and `mmprint config show` are made of those tables alone, so a key cannot be
 // read under one name and printed under another.
 #pragma once
@@ -22,6 +22,7 @@
 #include "mmprint/gcode/gcode_config.hpp"
 #include "mmprint/kinematics/kinematics_config.hpp"
 #include "mmprint/planner/planner_config.hpp"
+#include "mmprint/runtime/runtime_config.hpp"
 #include "mmprint/sim/sim_config.hpp"
 #include "mmprint/vision/vision_config.hpp"
 
@@ -42,6 +43,7 @@ struct Config {
   SimConfig sim;
   VisionConfig vision;
   MotionLimits motion = planner::default_motion_limits();
+  PrintConfig print;
 };
 
 // One key of the whole configuration: its section's description (ConfigKey) with its path

@@ -15,6 +15,9 @@ struct Operator {
   std::function<int()> pause_toggles = [] { return 0; };
   // Every motor to stop at once (the operator's emergency key).
   std::function<bool()> emergency_stop = [] { return false; };
+  // Someone is there to resume a print that paused on a fault (a terminal's keys); without
+  // one, a fault stops the print (exit 4).
+  std::function<bool()> attended = [] { return false; };
   // A message for the operator (the link's, as they happen).
   std::function<void(const std::string&)> note = [](const std::string&) {};
 };

@@ -37,6 +37,7 @@ struct PrintProgress {
   std::uint64_t bytes_read = 0, line = 0;
   int layer = 0;
   bool pausing = false, paused = false;
+  std::string fault;  // why the print paused by itself ("" unless it did)
 };
 
 struct PrintReport {
@@ -51,6 +52,7 @@ struct PrintReport {
   bool interrupted = false;  // stopped early: Ctrl-C, an emergency stop, `failure`
   std::string failure;       // why the print stopped before its end ("" if it did not)
   bool bad_input = false;    // the failure is the file's (an InputError at its line)
+  bool fault = false;        // the failure is a print fault: a following error, a lost estimate
   std::vector<std::pair<std::string, std::string>> machine;  // the machine's own lines
   bool truth = false;                 // the figures below are against the simulator's truth
   double pose_rms = 0, pose_max = 0;  // [m] the platform's estimate against the truth
