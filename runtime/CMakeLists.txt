@@ -14,6 +14,7 @@ mmprint_library(runtime
   src/replay.cpp
   src/sim_bridge.cpp
   src/sim_server.cpp
+  src/start_move.cpp
   src/trajectory_csv.cpp
   PUBLIC mmprint::core mmprint::gcode mmprint::planner mmprint::kinematics mmprint::control
          mmprint::drivers mmprint::sim

@@ -9,7 +9,11 @@
 #include <sstream>
 
 #include "mmprint/runtime/joint_plan.hpp"
+#include "mmprint/control/feedforward.hpp"
+#include "mmprint/core/error.hpp"
+#include "mmprint/runtime/machine.hpp"
 #include "mmprint/runtime/print.hpp"
+#include "mmprint/runtime/start_move.hpp"
 #include "testing.hpp"
 
 using namespace mmprint;
@@ -157,4 +161,56 @@ TEST(PrintSim, AFollowingErrorPausesLiftsRetractsAndStopsUnattended) {
   EXPECT_GT(t_first, 0);
   EXPECT_NEAR(t_end - t_first, 0.66, 0.1);
   std::filesystem::remove(path);
+}
+
+// A plan that starts elsewhere than the robot stands: the robot is brought to its start
+// first — link_moves.yaml starts with the nozzle 45 mm higher and, here, the platform 0.2 m
+// ahead and turned — and then tracks it as well as a robot that stood there (the plan's own
+// periods judged alone). Without the move the plan's first periods were 16.5 mm off. A start
+// beyond print.max_start_drive is refused, naming the distance.
+TEST(PrintSim, TheRobotIsBroughtToThePlansStart) {
+  const std::string yaml = std::string(MMPRINT_SOURCE_DIR) + "/tests/parts/link_moves.yaml";
+  Config c = default_config();
+  const auto run = [&](const Config& robot, bool move_expected) {
+    planner::JointTrajectory traj = runtime::load_joint_plan(yaml, c);
+    runtime::JointPlan plan(std::move(traj), c);
+    runtime::MachineOptions m;
+    m.fast = true;
+    const runtime::Operator op;
+    const std::unique_ptr<runtime::Machine> machine = runtime::make_machine(robot, m, op);
+    runtime::PrintOptions o;
+    o.every_period = true;
+    EXPECT_EQ(runtime::StartMove::needed(control::Feedforward::initial_q(robot), plan.start()),
+              move_expected);
+    return runtime::print(plan, *machine, robot, o, op);
+  };
+  planner::JointTrajectory traj = runtime::load_joint_plan(yaml, c);
+  const kinematics::Q start = traj.at(0);
+  const runtime::PrintReport there = run(runtime::starting_at(c, start), false);
+  Config away = runtime::starting_at(c, start);
+  away.platform.initial_pose = {-0.2, 0.05, 0.3};
+  away.platform.initial_arm = c.platform.initial_arm;  // z_q 5 mm, the plan's 50 mm
+  const runtime::PrintReport moved = run(away, true);
+  EXPECT_FALSE(moved.interrupted) << moved.failure;
+  EXPECT_EQ(moved.samples, there.samples);  // the plan's periods: the move is not the job's
+  EXPECT_GT(moved.duration, there.duration + 3);
+  // Measured: stood there 0.793 mm RMS, 2.401 mm max; brought there 0.936 and 3.081 (the
+  // platform's odometry after a 0.2-m drive and two turns).
+  EXPECT_LT(moved.rms, 1.25 * there.rms) << moved.rms << " against " << there.rms;
+  EXPECT_LT(moved.max, 1.35 * there.max) << moved.max << " against " << there.max;
+  Config far = away;
+  far.platform.initial_pose = {-1.5, 0, 0};
+  EXPECT_THROW(
+      {
+        try {
+          run(far, true);
+        } catch (const InputError& e) {
+          EXPECT_NE(std::string(e.what()).find("the plan starts 1.500 m from where the robot "
+                                               "stands"),
+                    std::string::npos)
+              << e.what();
+          throw;
+        }
+      },
+      InputError);
 }

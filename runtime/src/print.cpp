@@ -18,6 +18,7 @@
 #include "mmprint/runtime/error_stats.hpp"
 #include "mmprint/runtime/extruder_steps.hpp"
 #include "mmprint/runtime/number_csv.hpp"
+#include "mmprint/runtime/start_move.hpp"
 
 namespace mmprint::runtime {
 
@@ -300,7 +301,7 @@ class ClosedLoop {
       rep_.pose_max = std::max(rep_.pose_max, e);
     }
     const bool extruding = a.e > e_before_ + 1e-12;
-    if (every_ || extruding) err_.add((nozzle - b.nozzle).norm());
+    if ((every_ && !a.staging) || extruding) err_.add((nozzle - b.nozzle).norm());
     e_before_ = a.e;
     if (fault_.empty() && s_ == 1 && lift_ == 0) watch(a, b, extruding);
     after_lift();
@@ -416,8 +417,15 @@ class StreamedCameras final : public PoseSource {
 
 }  // namespace
 
-PrintReport print(Plan& plan, Machine& machine, const Config& config, const PrintOptions& o,
+PrintReport print(Plan& job, Machine& machine, const Config& config, const PrintOptions& o,
                   const Operator& op, const std::function<void(const PrintProgress&)>& progress) {
+  // The robot stands where the configuration says (the estimate starts there); a plan that
+  // starts elsewhere is preceded by the move there, or refused before anything moves.
+  const kinematics::Q here = control::Feedforward::initial_q(config);
+  std::optional<StartMove> move;
+  if (StartMove::needed(here, job.start()))
+    move.emplace(job, here, config, o.inputs.empty() ? std::string() : o.inputs.front());
+  Plan& plan = move ? static_cast<Plan&>(*move) : job;
   ClosedLoop loop(config, o, machine, op);
   PlanPoint p;
   PrintProgress where;

@@ -33,6 +33,7 @@ struct PlanPoint {
   JointCommand command;  // η_d over the period, and the arm's loads for it
   kinematics::IkStatus ik = kinematics::IkStatus::ok;
   double ik_error = 0;  // [m] |x_d − FK(q_d)| before the IK's step
+  bool staging = false;  // the move to the job's start (start_move.hpp), not the job itself
 };
 
 class Plan {

@@ -22,6 +22,8 @@ struct PrintConfig {
   double max_untrusted = 5.0;
   double pause_lift = 5e-3;     // [m] the nozzle rises this much (within z_q's stroke) …
   double pause_retract = 1e-3;  // [m] … and the filament is pulled back this much
+  // [m] the farthest the platform is driven to a plan's start (runtime/start_move.hpp)
+  double max_start_drive = 1.0;
 };
 
 }  // namespace mmprint
@@ -93,6 +95,16 @@ inline const std::vector<ConfigKey<PrintConfig>>& print_keys() {
                  "resumes; 1 mm: a little more than the slicers' own retraction for a direct-drive "
                  "head (0.8 mm in PrusaSlicer's MK3S profile), as the pause lasts longer; assumed",
        .number = [](PrintConfig& s) { return &s.pause_retract; }},
+      {.name = "max_start_drive",
+       .unit = "m",
+       .min = 0.0,
+       .max = 100.0,
+       .source = "the robot is brought to where a plan starts before it prints (nozzle lifted, "
+                 "platform turned, driven and turned, arm set, nozzle lowered, at half speed); "
+                 "a start further than this from where the robot stands is refused — 1 m: a "
+                 "robot driven blind, on odometry, across more than a table's width is more "
+                 "likely placed wrong than meant to go there",
+       .number = [](PrintConfig& s) { return &s.max_start_drive; }},
   };
   return keys;
 }
