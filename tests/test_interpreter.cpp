@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -396,4 +397,26 @@ TEST(Interpreter, CrlfAndBlankLines) {
   ASSERT_EQ(m.size(), 2u);
   EXPECT_EQ(m[1].line, 5u);
   EXPECT_EQ(r.warnings(), 0u);
+}
+
+// Extruding with the hotend's target unset (no M104/M109 S above 0 before it, or an S0 since)
+// is warned at its line, once: a file sliced without its start G-code, or one that turns the
+// heater off and goes on.
+TEST(Interpreter, ExtrudingColdIsWarnedOnce) {
+  const auto cold = [](const std::string& text) {
+    std::vector<std::string> where;
+    for (const gcode::Diagnostic& d : run(text).diagnostics)
+      if (d.key == "cold_extrusion") where.push_back(fmt::format("{}:{}", d.where.line, d.where.column));
+    return where;
+  };
+  EXPECT_EQ(cold("M83\nG1 X10 E0.5\nG1 X20 E0.5\n"), std::vector<std::string>{"2:8"});
+  EXPECT_TRUE(cold("M104 S210\nM83\nG1 X10 E0.5\n").empty());
+  EXPECT_TRUE(cold("M109 S210\nM83\nG1 X10 E0.5\n").empty());
+  EXPECT_TRUE(cold("M83\nG1 X10 E-0.5\nG1 X20\n").empty());  // a retraction is no extrusion
+  EXPECT_EQ(cold("M104 S210\nM83\nG1 X10 E0.5\nM104 S0\nG1 E2\n"),
+            std::vector<std::string>{"5:4"});
+  // An error under --strict, at its place.
+  EXPECT_NE(error_of("M83\nG1 X10 E0.5\n", machine_frame_config(), true)
+                .find("2:8: extrudes with no hotend temperature set"),
+            std::string::npos);
 }

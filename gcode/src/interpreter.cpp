@@ -491,6 +491,15 @@ double Interpreter::filament_change(const Block& b) {
   return de;
 }
 
+void Interpreter::check_hot(const Block& b, double de) {
+  if (de * flow_ <= 0 || hotend_set_ || cold_warned_) return;
+  cold_warned_ = true;
+  warn(b.column('E'),
+       "extrudes with no hotend temperature set (no M104 or M109 with S above 0 before it): "
+       "the filament would be pushed into a cold nozzle (said once)",
+       "cold_extrusion");
+}
+
 void Interpreter::check_extrusion(const Block& b, double de, double xy, double path) const {
   const PrintHeadConfig& head = config_.print_head;
   const double e = de * flow_;  // [mm] what the extruder will push (M221 included)
@@ -527,6 +536,7 @@ void Interpreter::linear(const Block& b, const Command& c) {
   if (de != 0) {
     const double dx = target[0] - pos_[0], dy = target[1] - pos_[1], dz = target[2] - pos_[2];
     check_extrusion(b, de, std::hypot(dx, dy), std::sqrt(dx * dx + dy * dy + dz * dz));
+    check_hot(b, de);
   }
   const double feed = feed_param(b);
   if (target[0] == pos_[0] && target[1] == pos_[1] && target[2] == pos_[2] && de == 0) return;
@@ -664,6 +674,7 @@ void Interpreter::arc(const Block& b, const Command& c, bool cw) {
   if (de != 0) {  // the whole arc at once: its chords share its cross-section
     const double around = std::abs(sweep) * (r0 + r1) / 2;
     check_extrusion(b, de, around, std::hypot(around, target[2] - pos_[2]));
+    check_hot(b, de);
   }
 
   arc_.active = true;
@@ -811,6 +822,7 @@ void Interpreter::command_m(const Block& b, const Command& c) {
                                       "(gcode.max_{}_temperature)",
                                       t, heater == Heater::bed ? "bed" : "hotend", max,
                                       heater == Heater::bed ? "bed" : "hotend"));
+      if (heater == Heater::hotend) hotend_set_ = t > 0;
     } else if (!wait) {
       return;  // M104/M140 without S: nothing to set
     }

@@ -119,6 +119,8 @@ class Interpreter {
   // pushes or pulls more than print_head.max_extrude_only_distance without moving X or Y
   // (Klipper's two checks). de: [mm] of filament; xy, path: [mm] moved in X-Y and in all.
   void check_extrusion(const Block& b, double de, double xy, double path) const;
+  // The first extrusion with no hotend temperature set: warned, once.
+  void check_hot(const Block& b, double de);
   void linear(const Block& b, const Command& c);
   void arc(const Block& b, const Command& c, bool clockwise);
   void home(const Block& b, const Command& c);
@@ -163,6 +165,8 @@ class Interpreter {
   double swap_extra_ = 0;        // [m] extra filament after a swap retraction (M208 W)
   MotionLimits limits_;
   bool halted_ = false;
+  bool hotend_set_ = false;  // an M104/M109 set the hotend above 0 °C (and no S0 since)
+  bool cold_warned_ = false;
   Percent percent_ = Percent::none;
   bool started_ = false;    // a line with words was executed (a '%' after it closes)
   std::uint64_t line_ = 0;  // the line being executed
