@@ -6,7 +6,7 @@ in (`mmprint config keys --tsv`; a minimum that is itself refused is approached 
 it — the issue's limits of 1e-300), over CONFIG. Each value the configuration accepts must be
 one the runtime can live with: `dry-run` and `print --sim --fast` of PART end in time (60 s
 each, for a part of 16 s; CONFIG_EXTREMES_TIMEOUT sets it) with an exit status the README
-documents (0, 1, 2 or 3 — never an internal error, a crash or a signal) and, when not 0, one
+documents (0, 1, 2, 3 or 4 — never an internal error, a crash or a signal) and, when not 0, one
 message on standard error; the CSV holds the rows its summary reports, each under 512 bytes
 (the job itself is bounded by gcode.max_job_duration); and, for a key of the host's own tuning
 (TUNING below), a print that reports success has kept the nozzle within 5 mm of the plan while
@@ -33,7 +33,7 @@ TIMEOUT = float(os.environ.get("CONFIG_EXTREMES_TIMEOUT", 60))
 COMMANDS = os.environ.get("CONFIG_EXTREMES_COMMANDS", "dry-run,print").split(",")
 MAX_ROW = 512         # bytes a CSV row, at most (about 170 written)
 MAX_ERROR_MM = 5.0    # the worst tracking a print may call a success with
-DOCUMENTED = {0, 1, 2, 3}
+DOCUMENTED = {0, 1, 2, 3, 4}  # 4: a print fault (its tolerance missed, a following error)
 # The keys of the host's own making — its limits, controllers, planner, G-code reading and the
 # boards' settings it writes — which no value in range may turn into a bad print called a
 # success. The others describe the robot (geometry, platform, drive, motor, dynamics, the
