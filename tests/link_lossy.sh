@@ -24,6 +24,12 @@ expected=$(/usr/bin/python3 -c "print(round($last_e * $per_m / 1000))")
 [ -z "${QUOTED_STEPS:-}" ] || [ "$expected" -eq "$QUOTED_STEPS" ] ||
   fail "the part's extruder makes $expected steps, README.md quotes $QUOTED_STEPS"
 
+# This judges the link, not the print: a 200-ms stall leaves the arm's leadscrew running on
+# for a fifth of a second, 5 mm off at the nozzle, and the following-error alarm stops such a
+# print (checked last, below). The link's runs raise it out of the way.
+link_config=$work/link.yaml
+{ cat "$config"; printf '\nprint: {max_following_error: 0.05}\n'; } > "$link_config"
+
 replaced_all=0 stops_all=0
 for seed in $(seq "$runs"); do
   dev=$work/$seed.dev.pty host=$work/$seed.host.pty
@@ -34,7 +40,7 @@ for seed in $(seq "$runs"); do
     --stall-every 1500 --stall 200 --seed "$seed" > "$work/$seed.relay.out" 2>&1 &
   relay_pid=$!
   wait_for "$host"
-  "$mmprint" print -q "$part" --config "$config" --port "$host" > "$work/$seed.print.out" 2>&1 ||
+  "$mmprint" print -q "$part" --config "$link_config" --port "$host" > "$work/$seed.print.out" 2>&1 ||
     fail "seed $seed: print exited with $?: $(tail -n 1 "$work/$seed.print.out")"
   grep -q "ended " "$work/$seed.print.out" || fail "seed $seed: print did not reach the file's end"
   kill -TERM "$relay_pid"; wait "$relay_pid" || true
@@ -53,6 +59,26 @@ for seed in $(seq "$runs"); do
   echo "seed $seed: $sent set-points sent and applied, $replaced replaced waiting, $stops watchdog stops; extruder $made of $expected steps; $(cat "$work/$seed.relay.out")"
   replaced_all=$((replaced_all + replaced)) stops_all=$((stops_all + stops))
 done
+# With the default following-error limit (2 mm) the same line's stalls stop the print as a
+# print fault, naming the error (measured: 3.9 and 5.2 mm at the nozzle, the horizontal
+# leadscrew running on through a stall).
+dev=$work/fault.dev.pty host=$work/fault.host.pty
+"$mmprint" sim --pty-link "$dev" --seconds 120 -q --no-cameras --config "$config" > "$work/fault.sim.out" 2>&1 &
+sim=$!
+wait_for "$dev"
+"$relay" --device "$dev" --link "$host" --loss 0.01 --bit-error 0.001 --burst-every 700 \
+  --stall-every 1500 --stall 200 --seed 1 > "$work/fault.relay.out" 2>&1 &
+relay_pid=$!
+wait_for "$host"
+code=0
+"$mmprint" print -q "$part" --config "$config" --port "$host" > "$work/fault.print.out" 2>&1 || code=$?
+kill -TERM "$relay_pid"; wait "$relay_pid" || true
+kill -TERM "$sim"; wait "$sim" || fail "fault run: the simulator exited with $?"
+[ "$code" -eq 4 ] || fail "the stalling line with the default following-error limit: print exited $code, not 4"
+grep -q "print fault: following error at line" "$work/fault.print.out" ||
+  fail "the print fault did not name the following error"
+echo "default limits on the same line: $(grep -Eo 'following error at line [0-9]+: the nozzle [0-9.]+ mm' "$work/fault.print.out"), exit 4"
+
 [ "$runs" -eq "${QUOTED_RUNS:-$runs}" ] || fail "$runs runs, README.md quotes $QUOTED_RUNS"
 [ "$replaced_all" -gt 0 ] || fail "no set-point was ever replaced: the line was not lossy enough to test anything"
 echo "$runs runs completed, every extruder step made once ($expected a run); $replaced_all set-points replaced, $stops_all watchdog stops in all"
