@@ -56,11 +56,19 @@ echo "SIGKILL: the firmware's watchdog stopped every motor"
 
 # 4. The device reset mid-print (SIGUSR1 to the simulator: its reset button), the firmware and
 #    the in-process bridge: the host stops, says why and after which line, exit 3.
+#    The robot stands where the plan starts (its start: posture), so that the reset comes in
+#    the plan's own periods, not in the 10-s move to its start that print makes first.
+at_start=$work/at_start.yaml
+/usr/bin/python3 - "$plan" > "$at_start" <<'PY'
+import sys, yaml
+s = yaml.safe_load(open(sys.argv[1]))["start"]
+print(f"platform: {{initial_arm: [{s['rot_q']}, {s['z_q']}, {s['r_q']}]}}")
+PY
 for bridge in firmware logic; do
-  args=(); [ "$bridge" = firmware ] && args=(--firmware "$elf")
+  args=(--config "$at_start"); [ "$bridge" = firmware ] && args+=(--firmware "$elf")
   start_sim "reset-$bridge" "${args[@]}"
   set +e
-  "$mmprint" print -q "$plan" --port "$pty" > "$work/reset-$bridge.out" 2> "$work/reset-$bridge.err.out" &
+  "$mmprint" print -q "$plan" --port "$pty" --config "$at_start" > "$work/reset-$bridge.out" 2> "$work/reset-$bridge.err.out" &
   host=$!
   sleep 3.5  # the connection, then about three seconds of the plan
   kill -USR1 "$sim_pid"
