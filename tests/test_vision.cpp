@@ -2,12 +2,12 @@
 // and 20 against the rectified projection, the triangulation's covariance against finite
 // differences and a Monte Carlo, the sub-pixel centroid of a rendered disc, the pose from
 // rendered pairs against the true pose, outliers, and the thesis' eq. 19–26.
-#include <numbers>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -197,7 +197,7 @@ TEST(Vision, PoseFromRenderedPairsAgreesWithTheTruthAndItsCovariance) {
   }
   const double rms_xy = std::sqrt(e_xy2 / n), rms_th = std::sqrt(e_th2 / n);
   EXPECT_LT(rms_xy, 0.165e-3) << "position RMS";  // measured 0.132 mm
-  EXPECT_LT(rms_th, 0.28e-3) << "heading RMS";     // measured 0.222 mrad
+  EXPECT_LT(rms_th, 0.28e-3) << "heading RMS";    // measured 0.222 mrad
   // The covariance errs on the safe side: the mean normalised error, 3 if it were exact, is
   // measured 1.18 (the centroids' true noise is below vision.pixel_noise's 0.025 px).
   EXPECT_GT(nees / n, 0.9) << "covariance too pessimistic";
@@ -297,8 +297,10 @@ TEST(Vision, RegionRenderingEqualsTheWholeFrameInsideItsRegions) {
   cv::Mat whole[2], part[2];
   std::vector<cv::Rect> regions[2];
   for (const auto& e : loc.expect(truth)) {
-    regions[0].emplace_back(static_cast<int>(e.left.x) - 40, static_cast<int>(e.left.y) - 40, 80, 80);
-    regions[1].emplace_back(static_cast<int>(e.right.x) - 40, static_cast<int>(e.right.y) - 40, 80, 80);
+    regions[0].emplace_back(static_cast<int>(e.left.x) - 40, static_cast<int>(e.left.y) - 40, 80,
+                            80);
+    regions[1].emplace_back(static_cast<int>(e.right.x) - 40, static_cast<int>(e.right.y) - 40, 80,
+                            80);
   }
   ASSERT_GE(regions[0].size(), 3u);
   for (int k = 0; k < 2; ++k) {
@@ -317,4 +319,76 @@ TEST(Vision, RegionRenderingEqualsTheWholeFrameInsideItsRegions) {
   ASSERT_TRUE(a && b);
   EXPECT_LT((a->pose.head<2>() - b->pose.head<2>()).norm(), 5e-6);
   EXPECT_LT(std::abs(a->pose.z() - b->pose.z()), 1e-5);
+}
+
+TEST(Vision, WhereTwoTargetsAreFindableTheRenderedPairGivesAPose) {
+  // What `mmprint check` counts (findable: in view of both cameras, imaged at least the
+  // detector's smallest radius) against what the pipeline makes of the simulator's frames: a
+  // pose where it says two or more, none where it says fewer.
+  const Config c = default_config();
+  const sim::CameraRenderer renderer(c);
+  const vision::StereoLocaliser loc(c.vision);
+  int with = 0, without = 0;
+  for (const Eigen::Vector3d& truth :
+       {Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Vector3d(1.5, -0.4, 0.3),
+        Eigen::Vector3d(5.0, -0.4, 0.0), Eigen::Vector3d(10.0, -0.4, 0.0),
+        Eigen::Vector3d(5.0, -0.4, std::numbers::pi), Eigen::Vector3d(10.0, -0.4, std::numbers::pi),
+        Eigen::Vector3d(0.8, 0.4, 1.2)}) {
+    cv::Mat frame[2];
+    for (int k = 0; k < 2; ++k) renderer.render(k, truth, 3, frame[k]);
+    const int findable = loc.findable(truth);
+    const bool located = loc.locate(frame[0], frame[1], truth).has_value();
+    EXPECT_EQ(located, findable >= 2) << truth.transpose() << ": " << findable << " findable";
+    (findable >= 2 ? with : without)++;
+  }
+  EXPECT_GE(with, 2);
+  EXPECT_GE(without, 2);
+}
+TEST(Vision, WherePosesAreFindableTheRenderedPairsGiveThem) {
+  // The same over a grid of poses in the default room and out of it (up to 3 m beyond its
+  // east wall, facing every way): where findable says two or more, the pipeline gives a pose.
+  const Config c = default_config();
+  const sim::CameraRenderer renderer(c);
+  const vision::StereoLocaliser loc(c.vision);
+  int yes = 0, yes_located = 0, no = 0;
+  for (double x = -0.5; x <= 6.0; x += 0.5)
+    for (double y = -1.2; y <= 0.5; y += 0.4)
+      for (double th = 0; th < 6.28; th += 0.785) {
+        const Eigen::Vector3d truth(x, y, th);
+        if (loc.findable(truth) < 2) {
+          ++no;
+          continue;
+        }
+        cv::Mat frame[2];
+        for (int k = 0; k < 2; ++k) renderer.render(k, truth, 3, frame[k]);
+        ++yes;
+        yes_located += loc.locate(frame[0], frame[1], truth).has_value();
+      }
+  // Measured: findable at 287 of the 560 poses, located at 286 of them.
+  EXPECT_GE(yes_located, yes * 99 / 100) << yes_located << " of " << yes;
+  EXPECT_GE(yes, 250) << "of " << yes + no;
+}
+
+TEST(Vision, ACardSeenFromBehindItsWallIsNotDrawn) {
+  // One target on a wall facing +x: from in front the disc is in the image, from behind the
+  // wall (facing it, a metre away) the image is the wall's grey alone.
+  Config c = default_config();
+  c.vision.targets = {{1.0, 0.0, 0.2, 0.0}};
+  c.sim.camera.clutter = 0;
+  c.sim.camera.noise = 0;
+  const sim::CameraRenderer renderer(c);
+  const auto darkest = [&](const Eigen::Vector3d& pose) {
+    cv::Mat frame;
+    renderer.render(0, pose, 1, frame);
+    double least = 0, most = 0;
+    cv::minMaxLoc(frame, &least, &most);
+    return least;
+  };
+  // A heading from which the left camera sees it, a metre in front; the mirror pose behind.
+  const vision::StereoLocaliser loc(c.vision);
+  double heading = 0;
+  while (heading < 7 && loc.expect(Eigen::Vector3d(2.0, 0.0, heading)).empty()) heading += 0.05;
+  ASSERT_LT(heading, 7.0);
+  EXPECT_LT(darkest(Eigen::Vector3d(2.0, 0.0, heading)), 60.0);  // the disc: 30 levels
+  EXPECT_GT(darkest(Eigen::Vector3d(0.0, 0.0, heading + std::numbers::pi)), 100.0);  // the wall
 }

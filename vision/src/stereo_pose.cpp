@@ -1,12 +1,14 @@
 #include "mmprint/vision/stereo_pose.hpp"
 
-#include <numbers>
 #include <fmt/format.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+
+#include "mmprint/vision/disc_detector.hpp"
 
 namespace mmprint::vision {
 
@@ -98,6 +100,13 @@ std::vector<StereoLocaliser::Expected> StereoLocaliser::expect(const Eigen::Vect
       out.push_back({ids[i], pl[at], pr[at], radius[i], bias(pl, at), bias(pr, at)});
   }
   return out;
+}
+
+int StereoLocaliser::findable(const Eigen::Vector3d& pose) const {
+  const std::vector<Expected> in_view = expect(pose);
+  const double least = std::max(kFindableRadius, DiscParams{}.min_radius);
+  return static_cast<int>(std::count_if(in_view.begin(), in_view.end(),
+                                        [&](const Expected& e) { return e.radius >= least; }));
 }
 
 bool StereoLocaliser::triangulate(Sighting& s) const {

@@ -115,15 +115,15 @@ CameraRenderer::CameraRenderer(const Config& config)
         // Slightly in front of the wall, so that it draws over it.
         const Eigen::Vector3d front(std::cos(t[3]) * 1e-4, std::sin(t[3]) * 1e-4, 0);
         shapes_.push_back({on_wall(at + front, t[3], decoy ? circle(d / 2) : rectangle(w, h)),
-                           decoy ? kBlack + 10 * u(rng) : 20 + 220 * u(rng)});
+                           decoy ? kBlack + 10 * u(rng) : 20 + 220 * u(rng), t[3]});
         break;
       }
     }
   }
   for (const auto& t : v.targets) {
     const Eigen::Vector3d c(t[0], t[1], t[2]);
-    shapes_.push_back({on_wall(c, t[3], rectangle(1.5 * d, 1.5 * d)), kWhite});
-    shapes_.push_back({on_wall(c, t[3], circle(d / 2)), kBlack});
+    shapes_.push_back({on_wall(c, t[3], rectangle(1.5 * d, 1.5 * d)), kWhite, t[3]});
+    shapes_.push_back({on_wall(c, t[3], circle(d / 2)), kBlack, t[3]});
   }
   for (Shape& sh : shapes_) {  // each shape's bounding sphere, for the culling
     sh.centre.setZero();
@@ -156,7 +156,13 @@ void CameraRenderer::draw(int camera, const Eigen::Vector3d& pose, cv::Mat& img)
   // The lens model's field, with a margin for the distortion: a shape whose bounding sphere
   // lies outside it (or behind) is not projected at all.
   const double fx = cam.k(0, 0), fy = cam.k(1, 1), cx = cam.k(0, 2), cy = cam.k(1, 2);
+  // The camera's centre in the world: a shape on a wall it stands behind is not drawn.
+  const Eigen::Vector2d eye =
+      pose.head<2>() + Eigen::Vector2d(c * cam.centre.x() - s * cam.centre.y(),
+                                       s * cam.centre.x() + c * cam.centre.y());
   for (const Shape& sh : shapes_) {
+    if ((eye - sh.centre.head<2>()).dot(Eigen::Vector2d(std::cos(sh.yaw), std::sin(sh.yaw))) <= 0)
+      continue;
     {
       const double dx = sh.centre.x() - pose.x(), dy = sh.centre.y() - pose.y();
       const Eigen::Vector3d q =

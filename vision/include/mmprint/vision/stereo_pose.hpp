@@ -73,6 +73,13 @@ class StereoLocaliser {
   };
   // The targets the pose (x_q, y_q, θ_q) puts in view of both cameras.
   std::vector<Expected> expect(const Eigen::Vector3d& pose) const;
+  // How many of them image at least kFindableRadius: two or more give a pose.
+  int findable(const Eigen::Vector3d& pose) const;
+  // [px] A disc imaged smaller is not counted on: measured on the simulator's frames at 2 505
+  // poses in and around the default room (tests/test_vision.cpp), a pair with two discs of at
+  // least 3 px gave a pose at 2 253 of its 2 266 (99.4 %); with 2.5 px, the detector's own
+  // least, 43 such pairs gave none (at 3.5 m and more, small discs 10 cm apart).
+  static constexpr double kFindableRadius = 3.0;
 
   // The whole pipeline on an 8-bit grey pair.
   std::optional<PoseFix> locate(const cv::Mat& left, const cv::Mat& right,

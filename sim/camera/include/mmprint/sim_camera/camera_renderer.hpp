@@ -42,6 +42,7 @@ class CameraRenderer {
   struct Shape {
     std::vector<Eigen::Vector3d> outline;              // [m] world, a closed polygon
     double level;                                      // [grey] before exposure
+    double yaw = 0;  // [rad] where the wall it hangs on faces: seen from behind, the wall hides it
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // [m] of its bounding sphere
     double radius = 0;                                 // [m]
   };
