@@ -66,7 +66,7 @@ def main():
         lines = count_lines(job)
         size_mb = os.path.getsize(job) / 1e6
 
-        ours = min(run_measured([mmprint, 'check', '-q', job])[0] for _ in range(a.runs))
+        ours = min(run_measured([mmprint, 'check', '-q', '--no-review', job])[0] for _ in range(a.runs))
         # The front end alone, as a process: the work gcode-toolpath's loadFromFile does.
         front = min(run_measured([reader, job])[0] for _ in range(a.runs))
         peer_runs, peer_walls = [], []
@@ -101,7 +101,7 @@ def main():
             path = os.path.join(tmp, 'big.gcode')
             subprocess.run([gen, path, str(n)], check=True)
             nl = count_lines(path)
-            wall, rss, _ = run_measured([mmprint, 'check', '-q', path])
+            wall, rss, _ = run_measured([mmprint, 'check', '-q', '--no-review', path])
             print(f'| {os.path.getsize(path) / 1e6:,.0f} MB | {nl:,} | {wall:.2f} | {nl / wall / 1e6:.2f} M | {rss:.1f} |')
             os.remove(path)
 
@@ -109,7 +109,7 @@ def main():
         with open(small, 'w') as f:
             f.write('G21\nG90\nM83\nG28\nG1 Z0.2 F720\nG1 X10 Y10 F6000\nG1 X20 E1 F1200\n'
                     'G2 X30 Y10 I5 J0 E0.5\nG1 E-0.8 F2100\nM84\n')
-        walls = [run_measured([mmprint, 'check', '-q', small])[0] * 1e3 for _ in range(50)]
+        walls = [run_measured([mmprint, 'check', '-q', '--no-review', small])[0] * 1e3 for _ in range(50)]
         print('\n## `mmprint check` of a 10-line file (50 runs)\n')
         print(f'median {statistics.median(walls):.2f} ms, max {max(walls):.2f} ms')
     finally:

@@ -63,6 +63,10 @@ int run_command_line(int argc, char** argv, const CameraCommands& with) {
       ->type_name("OUT.csv");
   add_robot_config(check_cmd, check.config);
   check_cmd->add_flag("--strict", check.strict, "Treat warnings as errors");
+  check_cmd->add_flag("--no-vision", check.no_vision, "Review the plan as odometry alone");
+  check_cmd->add_flag(
+      "--no-review", check.no_review,
+      "Read the file alone: no plan of the platform's motion and the cameras' view");
   add_quiet(check_cmd, check.quiet);
   check_cmd->footer(kExitCodes);
 
@@ -310,7 +314,7 @@ int run_command_line(int argc, char** argv, const CameraCommands& with) {
 
   install_signal_handlers();
   try {
-    if (check_cmd->parsed()) return run_check(check);
+    if (check_cmd->parsed()) return run_check(check, with.cameras);
     if (dry_cmd->parsed()) return run_dry_run(dry);
     if (print_cmd->parsed()) return run_print(print, with.cameras);
     if (show_cmd->parsed()) return run_config_show(show_file);

@@ -8,6 +8,7 @@
 #include "mmprint/camera/video_frames.hpp"
 #include "mmprint/sim_camera/camera_stream.hpp"
 #include "mmprint/sim_camera/sim_frames.hpp"
+#include "mmprint/vision/stereo_pose.hpp"
 
 namespace {
 
@@ -47,6 +48,10 @@ int main(int argc, char** argv) {
   with.cameras.captured = [](const mmprint::Config& c) -> std::unique_ptr<mmprint::PoseSource> {
     return std::make_unique<mmprint::vision::CameraPoseSource>(
         c.vision, std::make_unique<mmprint::camera::VideoFrames>(c.vision));
+  };
+  with.cameras.in_view = [](const mmprint::Config& c) -> mmprint::runtime::TargetsInView {
+    auto map = std::make_shared<const mmprint::vision::StereoLocaliser>(c.vision);
+    return [map](const Eigen::Vector3d& pose) { return map->findable(pose); };
   };
   with.calibrate = &run_calibrate_cameras;
   return run_command_line(argc, argv, with);

@@ -9,7 +9,9 @@ mmprint_library(runtime
   src/job_stats.cpp
   src/joint_plan.cpp
   src/machine.cpp
+  src/moves_csv.cpp
   src/plan.cpp
+  src/plan_review.cpp
   src/print.cpp
   src/replay.cpp
   src/sim_bridge.cpp

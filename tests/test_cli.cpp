@@ -112,7 +112,54 @@ TEST(Cli, CheckABundledPart) {
   EXPECT_NE(r.out.find("print time"), std::string::npos);
   EXPECT_NE(r.out.find("on this robot (planned as dry-run plans it"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("for a Cartesian printer with these limits"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("warnings        none"), std::string::npos) << r.out;
+  // Its skirt starts while the platform still drives from where it stood (the review's).
+  EXPECT_NE(r.out.find("warnings        2"), std::string::npos) << r.out;
+}
+
+TEST(Cli, CheckSaysWhereThePlatformDrivesWhileTheNozzleExtrudes) {
+  const Result r = sh("check " + kCube);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("platform        drives while the nozzle extrudes, in 2 stretches: 65.6 mm "
+                       "of the 24.660 m extruded (0.3 %)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("lines 31–46: 62.7 mm extruded, the platform driving 162.7 mm"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("cameras         at least two targets of the map in view of both cameras "
+                       "all along"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("cube20.gcode:31:1: warning: the nozzle extrudes 62.7 mm from here to line "
+                       "46 while the platform drives 162.7 mm"),
+            std::string::npos)
+      << r.out;
+  const Result strict = sh("check --strict " + kCube);
+  EXPECT_EQ(strict.code, 2);
+  EXPECT_NE(strict.err.find("cube20.gcode:31:1: error: the nozzle extrudes"), std::string::npos)
+      << strict.err;
+}
+
+TEST(Cli, CheckSaysWhereThePartLeavesTheTargetMap) {
+  // The cube 10 m away, out of the default room: the cameras lose the map on the way.
+  const fs::path far = temp("far.yaml");
+  std::ofstream(far) << "part:\n  origin: [10.0, -0.375, 0.0]\n";
+  const Result r = sh("check --config " + far.string() + " " + kCube);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("cameras         fewer than two targets of the map in view, in 1 stretch: "
+                       "odometry alone there"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("warning: the platform leaves the cameras' view of the target map here"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("drift expected by its end"), std::string::npos) << r.out;
+  const Result blind = sh("check --no-vision " + kCube);
+  EXPECT_EQ(blind.code, 0) << blind.err;
+  EXPECT_NE(blind.out.find("cameras         none (vision.enabled 0, or --no-vision): odometry "
+                           "alone, the platform rolling"),
+            std::string::npos)
+      << blind.out;
 }
 
 TEST(Cli, CheckFromStandardInput) {

@@ -3,15 +3,16 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "console.hpp"
-#include "mmprint/core/atomic_file.hpp"
 #include "mmprint/core/config.hpp"
 #include "mmprint/core/error.hpp"
 #include "mmprint/core/progress.hpp"
+#include "mmprint/core/stop.hpp"
 #include "mmprint/core/text.hpp"
 #include "mmprint/core/units.hpp"
 #include "mmprint/gcode/reader.hpp"
@@ -20,44 +21,17 @@
 #include "mmprint/planner/trajectory.hpp"
 #include "mmprint/runtime/job_bounds.hpp"
 #include "mmprint/runtime/job_stats.hpp"
+#include "mmprint/runtime/moves_csv.hpp"
+#include "mmprint/runtime/plan_review.hpp"
 
 namespace mmprint::host {
 
 namespace {
 
-// Rounds away the noise below the printed precision so that no "-0.000000000" appears.
-inline double clean(double v, double quantum) { return std::abs(v) < quantum / 2 ? 0.0 : v; }
-
-// The --moves CSV: line, kind, x, y, z [m world], e [mm cumulative], feed [m/s].
-class MovesCsv {
- public:
-  MovesCsv(const std::string& path, const std::vector<std::string>& inputs) : file_(path, inputs) {
-    buffer_.append(std::string_view("line,kind,x,y,z,e,feed\n"));
-  }
-  void add(const Move& m) {
-    fmt::format_to(std::back_inserter(buffer_), "{},{},{:.9f},{:.9f},{:.9f},{:.6f},{:.6f}\n",
-                   m.line, to_string(m.kind), clean(m.end.x(), 1e-9), clean(m.end.y(), 1e-9),
-                   clean(m.end.z(), 1e-9), clean(units::m_to_mm(m.e), 1e-6), m.feed);
-    if (buffer_.size() > (1 << 16)) flush();
-  }
-  void commit() {
-    flush();
-    file_.commit();
-  }
-
- private:
-  void flush() {
-    file_.write(std::string_view(buffer_.data(), buffer_.size()));
-    buffer_.clear();
-  }
-  AtomicFile file_;
-  fmt::memory_buffer buffer_;
-};
-
 std::string mm(double metres) { return fmt::format("{:.3f}", units::m_to_mm(metres)); }
 
 void print_report(const gcode::Reader& reader, const runtime::JobStats& s, const DiagnosticLog& log,
-                  bool halted, double planned) {
+                  bool halted, double planned, const runtime::ReviewReport& review) {
   const gcode::SlicerInfo& info = reader.interpreter().slicer_info();
   std::string title = reader.name();
   if (!info.generator.empty()) title += " — " + info.generator;
@@ -103,6 +77,7 @@ void print_report(const gcode::Reader& reader, const runtime::JobStats& s, const
   if (info.estimated_time)
     cartesian += fmt::format("; the slicer says {}", format_duration(*info.estimated_time));
   row("", cartesian);
+  for (const auto& [key, text] : review.rows) row(key.c_str(), text);
   std::string heat;
   if (s.hotend_target) heat += fmt::format("hotend {:g} °C", *s.hotend_target);
   if (s.bed_target) heat += fmt::format("{}bed {:g} °C", heat.empty() ? "" : ", ", *s.bed_target);
@@ -131,10 +106,14 @@ std::optional<Config> command_config(const std::string& file) {
   }
 }
 
-int run_check(const CheckOptions& o) {
+int run_check(const CheckOptions& o, const runtime::Cameras& cameras) {
   const std::optional<Config> loaded = command_config(o.config);
   if (!loaded) return kExitUsage;
   const Config& config = *loaded;
+  std::error_code ec;  // a pipe is read once: the plan's review reads the file a second time
+  const bool reread = o.file != "-" && std::filesystem::is_regular_file(o.file, ec);
+  const bool vision = reread && !o.no_review && config.vision.enabled && !o.no_vision;
+  if (vision && !cameras.in_view) return run_with_cameras();  // mmprint-vision has the map
   DiagnosticLog log;
   gcode::Options options;
   options.strict = o.strict;
@@ -142,11 +121,14 @@ int run_check(const CheckOptions& o) {
 
   runtime::JobStats stats;
   try {
-    std::unique_ptr<MovesCsv> csv;
+    std::unique_ptr<runtime::MovesCsv> csv;
     gcode::Reader reader(open_source(o.file), o.file == "-" ? "<stdin>" : o.file, config, options);
     if (!o.moves_csv.empty())
-      csv = std::make_unique<MovesCsv>(o.moves_csv, std::vector<std::string>{o.file, o.config});
-    Progress progress("check", reader.size(), !o.quiet && stderr_is_terminal());
+      csv = std::make_unique<runtime::MovesCsv>(o.moves_csv,
+                                                std::vector<std::string>{o.file, o.config});
+    const auto size = reader.size();  // read twice (a second time for the plan's review)
+    Progress progress("check", size && o.file != "-" ? std::optional(2 * *size) : size,
+                      !o.quiet && stderr_is_terminal());
     // The print time as the dry-run would plan it: the sum of the timeline's segments.
     planner::Planner planner(config);
     double planned = 0;
@@ -188,9 +170,27 @@ int run_check(const CheckOptions& o) {
     stats.time.finish();
     planner.finish();
     time_segments();
+    runtime::ReviewReport review;  // the plan's periods, as dry-run makes them: a second reading
+    if (!o.no_review && (!reread || too_long)) {
+      review.rows.emplace_back("plan", too_long ? "not reviewed: the job is too long"
+                                                : "not reviewed: a pipe is read once (name a file "
+                                                  "to have the platform's motion reviewed)");
+    } else if (!o.no_review) {
+      const auto shown = [&](std::uint64_t b) {
+        if (interrupted()) throw Stopped();  // Ctrl-C: no report
+        progress.update_now(reader.bytes_read() + b, "the plan");
+      };
+      const auto plan =
+          runtime::review_job(o.file, config, vision ? cameras.in_view(config) : nullptr, shown);
+      review = runtime::report(plan, reader.name(), config);
+    }
+    for (const gcode::Diagnostic& w : review.warnings) {
+      if (o.strict) throw InputError(w.where, w.message);
+      log.add(w);
+    }
     progress.clear();
     if (csv) csv->commit();
-    print_report(reader, stats, log, reader.halted(), planned);
+    print_report(reader, stats, log, reader.halted(), planned, review);
   } catch (const Error& e) {  // bad input, or the output cannot be written
     fmt::print(stderr, "{}\n", e.what());
     return kExitInput;

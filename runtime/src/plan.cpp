@@ -94,6 +94,7 @@ void GcodePlan::emit(const planner::Sample& a, const planner::Sample& b, PlanPoi
   out.command = st.command;
   out.ik = st.ik.status;
   out.ik_error = st.ik.error;
+  out.leash = feedforward_.leash_point();
   if (out.t > config_.gcode.max_job_duration)
     throw InputError({reader_.name(), out.line, 1},
                      job_too_long(out.t, config_.gcode.max_job_duration));

@@ -16,9 +16,9 @@
 namespace mmprint::control {
 
 struct FeedforwardStep {
-  kinematics::Q q;          // at the start of the period (what the row shows)
-  Eigen::Vector3d nozzle;   // FK(q)
-  JointCommand command;     // η over the period, and the arm's loads for it
+  kinematics::Q q;         // at the start of the period (what the row shows)
+  Eigen::Vector3d nozzle;  // FK(q)
+  JointCommand command;    // η over the period, and the arm's loads for it
   kinematics::IkResult ik;
 };
 
@@ -35,6 +35,9 @@ class Feedforward {
 
   const kinematics::Q& q() const { return q_; }  // now (after the last step)
   Eigen::Vector3d nozzle() const { return model_.nozzle(q_); }
+  // [m] the platform guide's leash point: it moves only when the nozzle pulls it, beyond the
+  // arm's reach from where the platform stands (control.ik.leash).
+  Eigen::Vector2d leash_point() const { return guide_.leash_point(); }
   const kinematics::RobotModel& model() const { return model_; }
   double period() const { return period_; }
 

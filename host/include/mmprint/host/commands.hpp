@@ -17,9 +17,12 @@ struct CheckOptions {
   std::string moves_csv;  // --moves (empty: none)
   std::string config;     // --config (empty: built-in defaults)
   bool strict = false;
-  bool quiet = false;  // no progress display
+  bool no_vision = false;  // --no-vision: the plan reviewed as odometry alone
+  bool no_review = false;  // --no-review: the file read alone, its plan not made
+  bool quiet = false;      // no progress display
 };
-int run_check(const CheckOptions& options);
+// `cameras.in_view` (mmprint-vision's) reviews the plan against the target map.
+int run_check(const CheckOptions& options, const runtime::Cameras& cameras);
 
 struct DryRunOptions {
   std::string file;               // G-code file or joint plan, "-" = standard input

@@ -1,7 +1,7 @@
 // The cameras a print may use, handed to the runtime by the executable that has them: their
 // image processing needs OpenCV's imgproc and calib3d, whose libraries every other command
-// would load at start-up for nothing (+63 MB resident, +170 ms before main). mmprint itself has none of these;
-// mmprint-vision fills them in (host/vision_main.cpp).
+// would load at start-up for nothing (+63 MB resident, +170 ms before main). mmprint itself has
+// none of these; mmprint-vision fills them in (host/vision_main.cpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -29,6 +29,10 @@ class CameraStreams {
   virtual std::string summary() const = 0;
 };
 
+// How many targets of the map the platform's pose (x_q, y_q, θ_q) puts in view of both
+// cameras: two or more give a pose.
+using TargetsInView = std::function<int(const Eigen::Vector3d& pose)>;
+
 struct Cameras {
   // The simulated robot's cameras, rendered from its true pose (`fast`: the image only where
   // the targets are, for --fast).
@@ -39,6 +43,8 @@ struct Cameras {
   // The simulated cameras served on 127.0.0.1:sim.camera.stream_port; throws DeviceError when
   // it cannot listen there.
   std::function<std::unique_ptr<CameraStreams>(const Config&)> served;
+  // The cameras' view of the map (vision.cameras, vision.targets), for `mmprint check`.
+  std::function<TargetsInView(const Config&)> in_view;
 };
 
 }  // namespace mmprint::runtime

@@ -32,8 +32,11 @@ struct PlanPoint {
   kinematics::Q q = kinematics::Q::Zero();              // q_d at the start of the period
   JointCommand command;  // η_d over the period, and the arm's loads for it
   kinematics::IkStatus ik = kinematics::IkStatus::ok;
-  double ik_error = 0;  // [m] |x_d − FK(q_d)| before the IK's step
+  double ik_error = 0;   // [m] |x_d − FK(q_d)| before the IK's step
   bool staging = false;  // the move to the job's start (start_move.hpp), not the job itself
+  // [m] where the platform guide's leash stands (platform_guide.hpp): it moves when the path
+  // leaves what the arm reaches from where the platform stands (a joint plan's: zero).
+  Eigen::Vector2d leash = Eigen::Vector2d::Zero();
 };
 
 class Plan {
