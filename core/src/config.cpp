@@ -41,6 +41,8 @@ void add_section(std::vector<ConfigEntry>& out, const std::string& prefix, S& (*
     if (k.integer) e.integer = [of, f = k.integer](Config& c) { return f(of(c)); };
     if (k.text) e.text = [of, f = k.text](Config& c) { return f(of(c)); };
     if (k.rows) e.rows = [of, f = k.rows](Config& c) { return f(of(c)); };
+    if (k.records) e.records = [of, f = k.records](Config& c) { return f(of(c)); };
+    e.kinds = k.kinds;
     e.max_rows = k.max_rows;
     out.push_back(std::move(e));
   }
@@ -163,6 +165,87 @@ double read_number(const YAML::Node& n, const ConfigEntry& f, const std::string&
   return v;
 }
 
+// A list of mappings, each `kind: NAME` and the fields its kind takes (sim.faults).
+void read_records(const YAML::Node& n, const ConfigEntry& f, const std::string& file,
+                  std::vector<ConfigRecord>& out) {
+  const std::vector<RecordKind>& kinds = *f.kinds;
+  std::string names;
+  for (const RecordKind& k : kinds) names += (names.empty() ? "" : ", ") + std::string(k.kind);
+  if (!n.IsSequence())
+    throw ConfigError(mark_of(n, file), f.key,
+                      fmt::format("expected a list of mappings ({{kind: …, …}}, the kinds: {}), "
+                                  "got {}",
+                                  names, describe(n)));
+  if (static_cast<int>(n.size()) > f.max_rows)
+    throw ConfigError(mark_of(n, file), f.key,
+                      fmt::format("has {} entries: at most {} are allowed", n.size(), f.max_rows));
+  out.clear();
+  for (std::size_t r = 0; r < n.size(); ++r) {
+    const YAML::Node& row = n[r];
+    const std::string at = fmt::format("{}[{}]", f.key, r);
+    if (!row.IsMap())
+      throw ConfigError(mark_of(row, file), at,
+                        fmt::format("expected a mapping {{kind: …, …}}, got {}", describe(row)));
+    const YAML::Node kind = static_cast<const YAML::Node&>(row)["kind"];
+    if (!kind.IsDefined() || !kind.IsScalar())
+      throw ConfigError(mark_of(row, file), at, fmt::format("has no kind (one of: {})", names));
+    const auto k = std::find_if(kinds.begin(), kinds.end(),
+                                [&](const RecordKind& x) { return kind.Scalar() == x.kind; });
+    if (k == kinds.end())
+      throw ConfigError(mark_of(kind, file), at + ".kind",
+                        fmt::format("{} is not a kind (one of: {})", quoted(kind.Scalar()), names));
+    ConfigRecord rec;
+    rec.kind = k->kind;
+    std::string fields;
+    for (const RecordField& x : k->fields)
+      fields += (fields.empty() ? "" : ", ") + std::string(x.name);
+    std::set<std::string> given;
+    for (auto it = row.begin(); it != row.end(); ++it) {
+      const std::string field = it->first.IsScalar() ? it->first.Scalar() : std::string();
+      if (field == "kind") continue;
+      const std::string where = at + "." + field;
+      if (!given.insert(field).second)
+        throw ConfigError(mark_of(it->first, file), where, "is given twice: keep one");
+      const auto x = std::find_if(k->fields.begin(), k->fields.end(),
+                                  [&](const RecordField& y) { return field == y.name; });
+      if (x == k->fields.end())
+        throw ConfigError(mark_of(it->first, file), where,
+                          fmt::format("is not a field of a {} (its fields: {})", k->kind, fields));
+      if (!x->choices.empty()) {
+        const YAML::Node& v = it->second;
+        if (!v.IsScalar() ||
+            std::find(x->choices.begin(), x->choices.end(), v.Scalar()) == x->choices.end())
+          throw ConfigError(
+              mark_of(v, file), where,
+              fmt::format("expected one of {}, got {}", fmt::join(x->choices, ", "), describe(v)));
+        rec.names[field] = v.Scalar();
+        continue;
+      }
+      ConfigEntry e;
+      e.key = where;
+      e.unit = x->unit;
+      e.min = x->min;
+      e.max = x->max;
+      rec.numbers[field] = read_number(it->second, e, file);
+    }
+    for (const RecordField& x : k->fields) {
+      if (given.count(x.name)) continue;
+      if (x.required)
+        throw ConfigError(
+            mark_of(row, file), at,
+            fmt::format("a {} needs its {} (its fields: {})", k->kind, x.name, fields));
+      if (x.choices.empty())
+        rec.numbers[x.name] = x.fallback;
+      else
+        rec.names[x.name] = x.choices.front();
+    }
+    out.push_back(std::move(rec));
+  }
+}
+
+// A record as a YAML flow mapping, its fields in its kind's order.
+std::string yaml_record(const ConfigRecord& r, const std::vector<RecordKind>& kinds);
+
 // Recursively checks a mapping against the schema prefixes; reports the first unknown key.
 // A key given twice in one mapping is refused with both its places: YAML readers keep one of
 // the two (yaml-cpp the first), and an edit in the other would be lost without a word.
@@ -273,6 +356,10 @@ Config parse_config_unchecked(std::string_view yaml_text, const std::string& nam
         throw ConfigError(mark_of(n, name), f.key,
                           fmt::format("is longer than {} characters", f.max));
       *f.text(cfg) = n.Scalar();
+      continue;
+    }
+    if (f.records) {
+      read_records(n, f, name, *f.records(cfg));
       continue;
     }
     if (f.rows) {
@@ -482,6 +569,18 @@ std::string yaml_number(double v, bool integer) {
   return s;
 }
 
+std::string yaml_record(const ConfigRecord& r, const std::vector<RecordKind>& kinds) {
+  std::string out = "{kind: " + r.kind;
+  for (const RecordKind& k : kinds) {
+    if (r.kind != k.kind) continue;
+    for (const RecordField& x : k.fields) {
+      out += fmt::format(", {}: ", x.name);
+      out += x.choices.empty() ? yaml_number(r.number(x.name), false) : r.name(x.name);
+    }
+  }
+  return out + "}";
+}
+
 }  // namespace
 
 namespace {
@@ -501,6 +600,13 @@ namespace {
 
 // A key's value as YAML text (rows: each on its own line, `indent` deeper).
 std::string yaml_value(const ConfigEntry& f, Config& c, const std::string& indent) {
+  if (f.records) {
+    const auto& records = *f.records(c);
+    if (records.empty()) return "[]";
+    std::string out;
+    for (const ConfigRecord& r : records) out += "\n" + indent + "  - " + yaml_record(r, *f.kinds);
+    return out;
+  }
   if (f.rows) {
     const auto& rows = *f.rows(c);
     if (rows.empty()) return "[]";
@@ -582,9 +688,15 @@ std::string key_table(const Config& config, bool tsv) {
   std::string out;
   if (tsv) out = "key\tkind\tcount\tunit\tmin\tmin_open\tmax\tvalue\n";
   for (const ConfigEntry& f : config_entries()) {
-    const char* kind = f.rows ? "rows" : f.text ? "text" : f.integer ? "integer" : "number";
+    const char* kind = f.records   ? "records"
+                       : f.rows    ? "rows"
+                       : f.text    ? "text"
+                       : f.integer ? "integer"
+                                   : "number";
     std::string value;
-    if (f.rows) {
+    if (f.records) {
+      value = fmt::format("{}", f.records(c)->size());
+    } else if (f.rows) {
       value = fmt::format("{}", f.rows(c)->size());
     } else if (f.text) {
       value = *f.text(c);
@@ -598,11 +710,14 @@ std::string key_table(const Config& config, bool tsv) {
     }
     if (tsv) {
       out += fmt::format("{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\n", f.key, kind, f.count, f.unit, f.min,
-                         f.min_open ? 1 : 0, f.rows ? f.max_rows : f.max, value);
+                         f.min_open ? 1 : 0, f.rows || f.records ? f.max_rows : f.max, value);
       continue;
     }
     std::string range = fmt::format("{}{}, {}]", f.min_open ? "(" : "[", f.min, f.max);
-    if (f.rows) {
+    if (f.records) {
+      range = fmt::format("at most {} mappings", f.max_rows);
+      value += " mappings";
+    } else if (f.rows) {
       range = fmt::format("at most {} rows of {}", f.max_rows, f.count);
       value += " rows";
     } else if (f.text) {
@@ -644,6 +759,10 @@ std::string set_config_keys(std::string_view yaml_text, const std::string& name,
       value = *f->text(c);
     } else if (f->integer) {
       value = fmt::format("{}", *f->integer(c));
+    } else if (f->records) {
+      value = YAML::Node(YAML::NodeType::Sequence);
+      for (const ConfigRecord& r : *f->records(c))
+        value.push_back(YAML::Load(yaml_record(r, *f->kinds)));
     } else if (f->rows) {
       for (const auto& row : *f->rows(c)) {
         YAML::Node r(YAML::NodeType::Sequence);

@@ -56,10 +56,12 @@ struct ConfigEntry {
   double min = 0, max = 0;
   bool min_open = false;
   std::string source;
-  std::function<double*(Config&)> number;  // exactly one of these four
+  std::function<double*(Config&)> number;  // exactly one of these five
   std::function<int*(Config&)> integer;
   std::function<std::string*(Config&)> text;
   std::function<std::vector<std::array<double, 4>>*(Config&)> rows;
+  std::function<std::vector<ConfigRecord>*(Config&)> records;
+  const std::vector<RecordKind>* kinds = nullptr;
   int max_rows = 0;
 };
 

@@ -10,10 +10,44 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <string>
 #include <vector>
 
 namespace mmprint {
+
+// One mapping of a list of them (sim.faults): its `kind`, and its fields — each a number or,
+// where its kind names the choices, one of them. Fields not given hold their fallback.
+struct ConfigRecord {
+  std::string kind;
+  std::map<std::string, double> numbers;
+  std::map<std::string, std::string> names;
+  double number(const std::string& field) const {
+    const auto it = numbers.find(field);
+    return it == numbers.end() ? 0.0 : it->second;
+  }
+  std::string name(const std::string& field) const {
+    const auto it = names.find(field);
+    return it == names.end() ? std::string() : it->second;
+  }
+  bool operator==(const ConfigRecord&) const = default;
+};
+
+// A field of one kind of record.
+struct RecordField {
+  const char* name;
+  const char* unit;  // "text" for a choice
+  double min = 0, max = 0;
+  bool required = false;
+  double fallback = 0;               // a number not given (not required)
+  std::vector<std::string> choices;  // a text's values (the first: its fallback)
+};
+
+// One kind of record, `kind: NAME` in the mapping, and the fields it takes.
+struct RecordKind {
+  const char* kind;
+  std::vector<RecordField> fields;
+};
 
 template <class Section>
 struct ConfigKey {
@@ -30,7 +64,9 @@ struct ConfigKey {
   int* (*integer)(Section&) = nullptr;
   std::string* (*text)(Section&) = nullptr;
   std::vector<std::array<double, 4>>* (*rows)(Section&) = nullptr;  // rows of 4 numbers
-  int max_rows = 0;                                                 // (rows only)
+  std::vector<ConfigRecord>* (*records)(Section&) = nullptr;        // mappings of `kinds`
+  const std::vector<RecordKind>* kinds = nullptr;                   // (records only)
+  int max_rows = 0;                                                 // (rows, records)
 };
 
 }  // namespace mmprint
