@@ -17,7 +17,7 @@ class ServedStreams : public mmprint::runtime::CameraStreams {
  public:
   explicit ServedStreams(const mmprint::Config& c)
       : s_(c, static_cast<std::uint16_t>(c.sim.camera.stream_port)) {}
-  void set_pose(const Eigen::Vector3d& pose) override { s_.set_pose(pose); }
+  void set_pose(const Eigen::Vector3d& pose, double time) override { s_.set_pose(pose, time); }
   std::string url(int camera) const override { return s_.url(camera); }
   std::string summary() const override { return s_.summary(); }
 

@@ -5,6 +5,7 @@
 mmprint_library(sim
   src/bridge_sim.cpp
   src/emg30.cpp
+  src/faults.cpp
   src/md25.cpp
   src/robot.cpp
   src/sim_device.cpp

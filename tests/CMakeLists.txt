@@ -274,6 +274,8 @@ mmprint_test(test_vision test_vision.cpp)
 target_link_libraries(test_vision PRIVATE mmprint::vision mmprint::sim_camera opencv_imgproc)
 mmprint_test(test_pose_fusion test_pose_fusion.cpp)
 target_link_libraries(test_pose_fusion PRIVATE mmprint::control)
+mmprint_test(test_faults test_faults.cpp)  # sim.faults: the plant's and the print's
+target_link_libraries(test_faults PRIVATE mmprint::sim_camera)
 mmprint_test(test_camera SERIAL test_camera.cpp)  # the streams' frames against the clock
 target_link_libraries(test_camera PRIVATE mmprint::camera mmprint::sim_camera)
 if(MMPRINT_SANITIZE)  # without the vptr check, as the server it starves of descriptors

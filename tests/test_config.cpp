@@ -215,15 +215,18 @@ TEST(Config, KeyTableListsEveryKeyWithItsRange) {
   Config c = default_config();
   c.limits.velocity.v = 0.25;
   const std::string table = key_table(c, false);
-  EXPECT_NE(table.find("limits.velocity.v                        m/s      [0.001, 10]              0.25\n"),
-            std::string::npos)
+  EXPECT_NE(
+      table.find(
+          "limits.velocity.v                        m/s      [0.001, 10]              0.25\n"),
+      std::string::npos)
       << table.substr(0, 2000);
   EXPECT_NE(table.find("platform.track_width                     m        [0.02, 5]"),
             std::string::npos);
   EXPECT_NE(table.find("control.platform.k1                      1/s      (0, 15]"),
             std::string::npos);
-  EXPECT_NE(table.find("vision.targets                           m, m, m, rad at most 100000 rows of 4"),
-            std::string::npos);
+  EXPECT_NE(
+      table.find("vision.targets                           m, m, m, rad at most 100000 rows of 4"),
+      std::string::npos);
   const std::string tsv = key_table(c, true);
   std::istringstream lines(tsv);
   std::string line;
@@ -235,8 +238,9 @@ TEST(Config, KeyTableListsEveryKeyWithItsRange) {
   EXPECT_EQ(n, config_entries().size() + 1);  // and the header
   EXPECT_NE(tsv.find("\nlimits.velocity.v\tnumber\t1\tm/s\t0.001\t0\t10\t0.25\n"),
             std::string::npos);
-  EXPECT_NE(tsv.find("\nplatform.initial_arm\tnumber\t3\trad, m, m\t-6.3\t0\t6.3\t0.0 0.005 0.175\n"),
-            std::string::npos);
+  EXPECT_NE(
+      tsv.find("\nplatform.initial_arm\tnumber\t3\trad, m, m\t-6.3\t0\t6.3\t0.0 0.005 0.175\n"),
+      std::string::npos);
 }
 
 // Messages quote at most a line, 60 characters, of the value at fault.
@@ -332,6 +336,19 @@ TEST(Config, ShowReadsBackExactlyForEveryKey) {
         *e.integer(c) = static_cast<int>(std::clamp(*e.integer(c) + direction, e.min, e.max));
       } else if (e.text) {
         *e.text(c) = "http://127.0.0.1:8090/a \"b\" c\\d ü";
+      } else if (e.records) {  // one of each kind, its numbers far from round
+        auto& records = *e.records(c);
+        for (const RecordKind& k : *e.kinds) {
+          ConfigRecord r;
+          r.kind = k.kind;
+          for (const RecordField& f : k.fields) {
+            if (!f.choices.empty())
+              r.names[f.name] = f.choices.back();
+            else
+              r.numbers[f.name] = f.min + (f.max - f.min) * (0.5 + direction * 0.123456789012345);
+          }
+          records.push_back(r);
+        }
       } else {
         auto& rows = *e.rows(c);
         rows.resize(rows.size() / 2);
@@ -351,6 +368,9 @@ TEST(Config, ShowReadsBackExactlyForEveryKey) {
         EXPECT_EQ(*e.integer(a), *e.integer(b)) << e.key;
       } else if (e.text) {
         EXPECT_EQ(*e.text(a), *e.text(b)) << e.key;
+      } else if (e.records) {
+        EXPECT_EQ(*e.records(a), *e.records(b)) << e.key;
+        EXPECT_EQ(e.records(b)->size(), e.kinds->size()) << e.key;
       } else {
         EXPECT_EQ(*e.rows(a), *e.rows(b)) << e.key;
       }
@@ -362,6 +382,52 @@ TEST(Config, ShowReadsBackExactlyForEveryKey) {
     EXPECT_TRUE(shown) << e.key << ": no change of it passes validation";
   }
   EXPECT_EQ(changed, static_cast<int>(entries.size()));
+}
+
+// sim.faults: a list of mappings, each of a kind and the fields it takes; the fields not
+// given hold their fallbacks; anything else is refused at its place, naming the kinds or the
+// fields there are.
+TEST(Config, FaultsAreReadWithTheirKindsAndFields) {
+  const Config c = parse_config(
+      "sim:\n  faults:\n    - {kind: slip, at: 60, for: 2, wheel: left, fraction: 0.5}\n"
+      "    - {kind: camera_blackout, at: 100, for: 30}\n"
+      "    - {kind: bump, at: 200, dx: 0.01, dy: 0.0, dtheta: 0.02}\n"
+      "    - {kind: stall, at: 300, for: 5, motor: right_wheel}\n"
+      "    - {kind: encoder_dead, at: 400, motor: z}\n",
+      "robot.yaml");
+  ASSERT_EQ(c.sim.faults.size(), 5u);
+  EXPECT_EQ(c.sim.faults[0].kind, "slip");
+  EXPECT_EQ(c.sim.faults[0].name("wheel"), "left");
+  EXPECT_EQ(c.sim.faults[0].number("fraction"), 0.5);
+  EXPECT_EQ(c.sim.faults[3].name("motor"), "right_wheel");
+  EXPECT_EQ(c.sim.faults[4].number("for"), 0.0);  // not given: the rest of the run
+  EXPECT_TRUE(default_config().sim.faults.empty());
+  const auto error = [](const std::string& faults) {
+    return error_of("sim:\n  faults:\n" + faults);
+  };
+  EXPECT_NE(error("    - {kind: quake, at: 3}\n")
+                .find("robot.yaml:3:14: error: sim.faults[0].kind: 'quake' is not a kind (one "
+                      "of: slip, stall, encoder_dead, camera_blackout, bump)"),
+            std::string::npos);
+  EXPECT_NE(error("    - {at: 3}\n").find("sim.faults[0]: has no kind"), std::string::npos);
+  EXPECT_NE(error("    - {kind: slip, at: 3, for: 1, wheel: left}\n")
+                .find("sim.faults[0]: a slip needs its fraction (its fields: at, for, wheel, "
+                      "fraction)"),
+            std::string::npos);
+  EXPECT_NE(error("    - {kind: slip, at: 3, for: 1, wheel: middle, fraction: 0.5}\n")
+                .find("sim.faults[0].wheel: expected one of left, right, got 'middle'"),
+            std::string::npos);
+  EXPECT_NE(error("    - {kind: bump, at: 3, dz: 1}\n")
+                .find("sim.faults[0].dz: is not a field of a bump (its fields: at, dx, dy, "
+                      "dtheta)"),
+            std::string::npos);
+  EXPECT_NE(error("    - {kind: bump, at: 3}\n    - {kind: bump, at: -1}\n")
+                .find("sim.faults[1].at: -1 [s] is out of range"),
+            std::string::npos);
+  EXPECT_NE(error("    - {kind: bump, at: 3, dx: 0.1, dx: 0.2}\n").find("is given twice"),
+            std::string::npos);
+  EXPECT_NE(error("    - 4\n").find("sim.faults[0]: expected a mapping"), std::string::npos);
+  EXPECT_NE(error("    3\n").find("sim.faults: expected a list of mappings"), std::string::npos);
 }
 
 // A key given twice — a whole section, or a key within one — is an error that names both

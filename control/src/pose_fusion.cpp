@@ -60,6 +60,9 @@ PoseFusion::Outcome PoseFusion::correct(double t, const Eigen::Vector3d& z,
   if (!now) replay_from(it, t, a);
   streak_ = false;
   ++counts_.relocalised;
+  counts_.relocalised_at = t;
+  counts_.relocalised_by = z - estimate;
+  counts_.relocalised_by.z() = std::remainder(counts_.relocalised_by.z(), 2 * std::numbers::pi);
   return Outcome::relocalised;
 }
 

@@ -1,12 +1,20 @@
 #include "mmprint/drivers/md25_interface.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace mmprint::drivers {
 
 Md25Interface::Md25Interface(const Config& c, Rounding rounding)
-    : carry_(rounding == Rounding::carried), half_track_(0.5 * c.platform.track_width) {
+    : carry_(rounding == Rounding::carried),
+      half_track_(0.5 * c.platform.track_width),
+      // A step is md25.speed_per_step regulated, 1/128 of the full duty (at most the no-load
+      // speed's share) unregulated.
+      counts_per_step_(
+          (c.md25.regulation != 0 ? c.md25.speed_per_step : c.motor.no_load_speed / 128) *
+          c.motor.encoder_counts / (2 * std::numbers::pi)),
+      ramp_(c.md25.acceleration / 0.025) {
   settings_.acceleration = static_cast<std::uint8_t>(c.md25.acceleration);
   settings_.regulation = c.md25.regulation != 0;
   settings_.timeout = c.md25.timeout != 0;
@@ -60,6 +68,7 @@ MotorCommand Md25Interface::command(const JointCommand& c) {
       residual_[k] = 0;
     }
     clamped_ += clamped ? 1 : 0;
+    steps_[k] = static_cast<int>(out.beta[k]) - 128;
   }
   return out;
 }
@@ -79,17 +88,41 @@ void Md25Interface::reset(const Telemetry& t) {
   last_ = t.encoders;
   counts_ = {};
   residual_ = {};
+  steps_ = {};
+  applied_ = {};
+  asked_ = {};
+  quiet_ = {};
+  last_time_ = t.time;
+}
+
+Md25Interface::Silence Md25Interface::silence(int motor) const {
+  const auto k = static_cast<std::size_t>(motor);
+  return {motor, asked_[k], quiet_[k], currents_[k]};
 }
 
 JointReading Md25Interface::reading(const Telemetry& t) {
   JointReading r;
   r.time = t.time;
+  const double dt = std::max(0.0, t.time - last_time_);
+  last_time_ = t.time;
   for (std::size_t k = 0; k < kMotors; ++k) {
     // The difference modulo 2³²: right across a wrap of the 32-bit counter.
-    counts_[k] += static_cast<std::int32_t>(static_cast<std::uint32_t>(t.encoders[k]) -
-                                            static_cast<std::uint32_t>(last_[k]));
+    const auto moved = static_cast<std::int32_t>(static_cast<std::uint32_t>(t.encoders[k]) -
+                                                 static_cast<std::uint32_t>(last_[k]));
+    counts_[k] += moved;
     last_[k] = t.encoders[k];
+    // The bytes of the period just ended, as the board ramps to them.
+    const double before = applied_[k], to = steps_[k];
+    applied_[k] =
+        before < to ? std::min(to, before + ramp_ * dt) : std::max(to, before - ramp_ * dt);
+    if (moved != 0) {
+      asked_[k] = quiet_[k] = 0;
+    } else {
+      asked_[k] += 0.5 * (before + applied_[k]) * counts_per_step_ * dt;
+      quiet_[k] += dt;
+    }
   }
+  currents_ = t.currents;
   r.wheel = {static_cast<double>(counts_[0]) * per_count_[0],
              static_cast<double>(counts_[1]) * per_count_[1]};
   for (int j = 0; j < 3; ++j)

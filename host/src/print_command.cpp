@@ -72,8 +72,7 @@ void print_report(const std::string& name, const PrintOptions& o, const runtime:
       fmt::format("rms {:.3f} mm, p95 {}{:.3f} mm, max {:.3f} mm over {} periods ({} nozzle "
                   "against the plan)",
                   units::m_to_mm(r.rms), r.p95_exact ? "" : "≈ ", units::m_to_mm(r.p95),
-                  units::m_to_mm(r.max),
-                  format_count(r.samples), r.truth ? "true" : "measured"));
+                  units::m_to_mm(r.max), format_count(r.samples), r.truth ? "true" : "measured"));
   if (r.beta_clamped > 0)
     row("beta", fmt::format("{} bytes clamped to 0..255", format_count(r.beta_clamped)));
   for (const auto& [label, text] : r.machine) row(label.c_str(), text);
@@ -96,17 +95,23 @@ void print_report(const std::string& name, const PrintOptions& o, const runtime:
                           r.vision_relocalised, r.vision_relocalised == 1 ? "" : "s",
                           r.vision_longest_refused)
             : std::string();
-    const std::string erratic =
-        r.vision_inconsistent > 0
-            ? fmt::format(", {} refused disagreeing with the one before",
-                          format_count(r.vision_inconsistent))
-            : std::string();
-    row("fusion", fmt::format("{} poses fused, {} refused by the gate{}{}{}",
-                              format_count(r.vision_applied), format_count(r.vision_gated),
-                              recovered, erratic,
-                              r.truth ? fmt::format("; {}, heading {:.2f} mrad RMS", against,
-                                                    r.heading_rms * 1e3)
-                                      : std::string()));
+    const std::string erratic = r.vision_inconsistent > 0
+                                    ? fmt::format(", {} refused disagreeing with the one before",
+                                                  format_count(r.vision_inconsistent))
+                                    : std::string();
+    std::string gaps;  // odometry alone: the cameras blacked out, or out of the map
+    for (std::size_t i = 0; i < r.vision_gaps.size(); ++i) {
+      const auto [from, to] = r.vision_gaps[i];
+      if (i < 3)
+        gaps += fmt::format("{} {:.1f} s from {:.1f} s", i ? "," : "; none for", to - from, from);
+    }
+    if (r.vision_gaps.size() > 3) gaps += fmt::format(" and {} more", r.vision_gaps.size() - 3);
+    row("fusion",
+        fmt::format(
+            "{} poses fused, {} refused by the gate{}{}{}{}", format_count(r.vision_applied),
+            format_count(r.vision_gated), recovered, erratic, gaps,
+            r.truth ? fmt::format("; {}, heading {:.2f} mrad RMS", against, r.heading_rms * 1e3)
+                    : std::string()));
   } else if (r.truth && r.pose_rms > 0) {
     row("platform", "odometry alone: " + against);
   }
@@ -215,18 +220,18 @@ int run_print(const PrintOptions& o, const runtime::Cameras& cameras) {
     const double rms_tol = units::m_to_mm(config.print.tolerance_rms),
                  max_tol = units::m_to_mm(config.print.tolerance_max);
     if (r.rms <= config.print.tolerance_rms && r.max <= config.print.tolerance_max) {
-      fmt::print("  {:<15} within tolerance: rms {:.3f} ≤ {:.3f} mm, max {:.3f} ≤ {:.3f} mm "
-                 "(print.tolerance)\n",
-                 "verdict", rms, rms_tol, max, max_tol);
+      fmt::print(
+          "  {:<15} within tolerance: rms {:.3f} ≤ {:.3f} mm, max {:.3f} ≤ {:.3f} mm "
+          "(print.tolerance)\n",
+          "verdict", rms, rms_tol, max, max_tol);
       return kExitOk;
     }
     const std::string missed =
         r.rms > config.print.tolerance_rms && r.max > config.print.tolerance_max
             ? fmt::format("rms {:.3f} > {:.3f} mm and max {:.3f} > {:.3f} mm", rms, rms_tol, max,
                           max_tol)
-        : r.rms > config.print.tolerance_rms
-            ? fmt::format("rms {:.3f} > {:.3f} mm", rms, rms_tol)
-            : fmt::format("max {:.3f} > {:.3f} mm", max, max_tol);
+        : r.rms > config.print.tolerance_rms ? fmt::format("rms {:.3f} > {:.3f} mm", rms, rms_tol)
+                                             : fmt::format("max {:.3f} > {:.3f} mm", max, max_tol);
     fmt::print("  {:<15} OUTSIDE TOLERANCE: {} (print.tolerance)\n", "verdict", missed);
     fmt::print(stderr,
                "{}: print fault: the true nozzle missed print.tolerance while extruding: {}\n",

@@ -48,6 +48,7 @@ class ClosedLoop {
         extruder_(config.print_head.extruder_steps, 0.0),
         pc_(config.print),
         z_max_(config.limits.z_q[1]),
+        stall_current_(config.motor.stall_current),
         lift_rate_(0.5 * config.limits.velocity.z_dot) {
     machine_.connect(md25_.settings(), &tel_);
     md25_.reset(tel_);
@@ -132,6 +133,8 @@ class ClosedLoop {
       rep_.vision_relocalised = estimate_.fusion().counts().relocalised;
       rep_.vision_inconsistent = estimate_.fusion().counts().inconsistent;
       rep_.vision_longest_refused = estimate_.fusion().counts().longest_refused;
+      if (rep_.duration - last_fused_ > PrintReport::kVisionGap)
+        rep_.vision_gaps.emplace_back(last_fused_, rep_.duration);
     }
     rep_.wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
@@ -183,6 +186,7 @@ class ClosedLoop {
     if (!fault_.empty()) return;
     fault_ = std::move(why);
     fault_told_ = false;
+    rep_.fault_time = machine_.time();
     pause_ = true;
   }
   void after_lift() {
@@ -197,19 +201,64 @@ class ClosedLoop {
     }
   }
 
-  // The following error (the estimated nozzle against the plan while extruding) and the
+  // A motor asked to turn whose encoder counts nothing (drivers: Md25Interface::silence), the
+  // following error (the estimated nozzle against the plan while extruding) and the
   // estimate's trust (camera poses refused, none taken, for print.max_untrusted).
+  //
+  // A silent motor is a fault when its bytes asked for kSilentCounts counts and none came, or
+  // kStallCounts while it draws kStallShare of its stall current, for kSilentTime at least.
+  // Measured on the simulated robot's healthy motors (the README's cube, rail600, tube_prusa
+  // and the MK3S-profile cube, each motor): silent at most for 10.4 counts asked as they start
+  // from rest or turn about through their boards' sluggish regulation; 5.4 while drawing 0.5 A;
+  // never while drawing 1 A. 20 counts is twice the first: a jammed leadscrew at its printing
+  // speed (about 50 steps, 460 counts/s) is caught after kSilentTime, a motor at one step (9.2
+  // counts/s) after 2.2 s — 0.55 s if it is stalled and draws the current. kSilentTime: a motor
+  // starting from rest takes its mechanical time (40 ms), the board's regulator the time to
+  // make up its friction (0.1 s), the counts a period or two to come back.
+  static constexpr double kSilentCounts = 20;
+  static constexpr double kStallCounts = 5;
+  static constexpr double kStallShare = 0.4;
+  static constexpr double kSilentTime = 0.15;  // [s]
+  // A following error this soon after a re-localisation is laid to the platform's being moved.
+  static constexpr double kMovedWithin = 3.0;  // [s]
+  void silent_motors(const PlanPoint& a) {
+    static constexpr const char* kMotor[5] = {
+        "the left wheel's motor", "the right wheel's motor", "the revolute joint's motor",
+        "the vertical leadscrew's motor", "the horizontal leadscrew's motor"};
+    for (int m = 0; m < 5; ++m) {
+      const drivers::Md25Interface::Silence s = md25_.silence(m);
+      const bool stalled = s.current >= kStallShare * stall_current_;
+      if (s.seconds < kSilentTime || std::abs(s.asked) < (stalled ? kStallCounts : kSilentCounts))
+        continue;
+      const std::string cause =
+          stalled ? fmt::format(
+                        "stalled: it draws {:.1f} A (its stall current {:.1f} A), its "
+                        "shaft held",
+                        s.current, stall_current_)
+                  : fmt::format("its encoder dead or its drive broken: it draws only {:.1f} A",
+                                s.current);
+      fault(
+          fmt::format("{} at line {}: its encoder has counted nothing for {:.2f} s while its "
+                      "speed bytes asked for {:.0f} counts — {}",
+                      kMotor[m], a.line, s.seconds, std::abs(s.asked), cause));
+      return;
+    }
+  }
   void watch(const PlanPoint& a, const PlanPoint& b, bool extruding) {
     const double now = machine_.time();
+    silent_motors(a);
+    if (!fault_.empty()) return;
     if (vision_) {
       const control::PoseFusion::Counts& k = estimate_.fusion().counts();
-      if (k.applied + k.relocalised != taken_) taken_ = k.applied + k.relocalised, last_taken_ = now;
+      if (k.applied + k.relocalised != taken_)
+        taken_ = k.applied + k.relocalised, last_taken_ = now;
       if (k.gated != refused_) refused_ = k.gated, last_refused_ = now;
       if (last_refused_ - last_taken_ > pc_.max_untrusted)
-        fault(fmt::format("the estimate is lost at line {}: every camera pose refused for "
-                          "{:.1f} s (print.max_untrusted {:.1f} s), disagreeing with the "
-                          "odometry and with each other",
-                          a.line, last_refused_ - last_taken_, pc_.max_untrusted));
+        fault(
+            fmt::format("the estimate is lost at line {}: every camera pose refused for "
+                        "{:.1f} s (print.max_untrusted {:.1f} s), disagreeing with the "
+                        "odometry and with each other",
+                        a.line, last_refused_ - last_taken_, pc_.max_untrusted));
     }
     const kinematics::Q q = estimate_.q();
     const double error = (model_.nozzle(q) - b.nozzle).norm();
@@ -227,15 +276,26 @@ class ClosedLoop {
                              q[5] * std::abs(q[3] - a.q[3]), std::abs(q[4] - a.q[4]),
                              std::abs(q[5] - a.q[5])};
     static constexpr const char* kName[5] = {"the platform's position", "the platform's heading",
-                                              "the revolute joint", "the vertical leadscrew",
-                                              "the horizontal leadscrew"};
+                                             "the revolute joint", "the vertical leadscrew",
+                                             "the horizontal leadscrew"};
     const int worst = static_cast<int>(std::max_element(share, share + 5) - share);
-    fault(fmt::format("following error at line {}: the nozzle {:.2f} mm from the plan for {:.2f} s "
-                      "(print.max_following_error {:.2f} mm); the most of it {} ({:.2f} mm at "
-                      "the nozzle, as estimated)",
-                      a.line, units::m_to_mm(error), now - over_since_,
-                      units::m_to_mm(pc_.max_following_error), kName[worst],
-                      units::m_to_mm(share[worst])));
+    // A re-localisation just before: the platform was moved where the odometry did not see it.
+    std::string moved;
+    if (vision_) {
+      const control::PoseFusion::Counts& k = estimate_.fusion().counts();
+      if (k.relocalised > 0 && now + device_clock_ - k.relocalised_at < kMovedWithin)
+        moved = fmt::format(
+            "; {:.1f} s before, the cameras re-localised the platform {:.1f} mm and {:.1f} mrad "
+            "from where its odometry had it: it was moved (a bump, a wheel's slip)",
+            now + device_clock_ - k.relocalised_at,
+            units::m_to_mm(k.relocalised_by.head<2>().norm()), 1e3 * k.relocalised_by.z());
+    }
+    fault(fmt::format(
+        "following error at line {}: the nozzle {:.2f} mm from the plan for {:.2f} s "
+        "(print.max_following_error {:.2f} mm); the most of it {} ({:.2f} mm at "
+        "the nozzle, as estimated){}",
+        a.line, units::m_to_mm(error), now - over_since_, units::m_to_mm(pc_.max_following_error),
+        kName[worst], units::m_to_mm(share[worst]), moved));
   }
 
   void period(const PlanPoint& a, const PlanPoint& b, const PlanPoint& c) {
@@ -278,6 +338,14 @@ class ClosedLoop {
       for (TimedPose& m : poses_) {
         m.time += device_clock_;  // the exposure in the clock of the odometry
         estimate_.vision(m);
+      }
+      const control::PoseFusion::Counts& k = estimate_.fusion().counts();
+      if (const std::uint64_t n = k.applied + k.relocalised; n != fused_) {
+        const double now = machine_.time();
+        if (now - last_fused_ > PrintReport::kVisionGap)
+          rep_.vision_gaps.emplace_back(last_fused_, now);
+        fused_ = n;
+        last_fused_ = now;
       }
     }
     const JointCommand joints = controller_.step(ref, estimate_);
@@ -370,16 +438,19 @@ class ClosedLoop {
   double pose_sum2_ = 0, heading_sum2_ = 0;
   std::uint64_t pose_n_ = 0;
   PrintConfig pc_;
-  double z_max_;      // [m] the vertical stroke's top
-  double lift_rate_;  // [m/s]
-  double lift_ = 0;     // [m] the nozzle lifted above the plan (paused)
-  bool lifted_ = false;  // as far as it goes
-  double retract_ = 0;  // [m] of filament held back (paused)
-  std::string fault_;   // why the print paused by itself ("" unless it did)
+  double z_max_;          // [m] the vertical stroke's top
+  double stall_current_;  // [A] motor.stall_current
+  double lift_rate_;      // [m/s]
+  double lift_ = 0;       // [m] the nozzle lifted above the plan (paused)
+  bool lifted_ = false;   // as far as it goes
+  double retract_ = 0;    // [m] of filament held back (paused)
+  std::string fault_;     // why the print paused by itself ("" unless it did)
   bool fault_told_ = false;
   double over_since_ = -1;  // [s] the following error over its limit since (−1: it is not)
-  std::uint64_t taken_ = 0, refused_ = 0;  // camera poses the fusion took and refused
+  std::uint64_t taken_ = 0, refused_ = 0;     // camera poses the fusion took and refused
   double last_taken_ = 0, last_refused_ = 0;  // [s]
+  std::uint64_t fused_ = 0;  // camera poses taken, as the gaps between them are looked for
+  double last_fused_ = 0;    // [s]
 };
 
 // `print --sim` in real time: the simulated cameras as `mmprint sim` serves them (MJPEG on
@@ -409,7 +480,7 @@ class StreamedCameras final : public PoseSource {
   }
 
  private:
-  void set_pose() { streams_->set_pose(machine_.truth()->q.head<3>()); }
+  void set_pose() { streams_->set_pose(machine_.truth()->q.head<3>(), machine_.truth()->time); }
   const Machine& machine_;
   std::unique_ptr<CameraStreams> streams_;
   std::unique_ptr<PoseSource> capture_;

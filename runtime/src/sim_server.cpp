@@ -44,7 +44,7 @@ SimServerReport SimServer::run(const Operator& op, const std::function<int()>& r
     }
     for (std::size_t n; (n = pty_.read(in, sizeof in)) > 0;) bridge.receive(in, n);
     pty_.write(bridge.advance(1));
-    if (cameras_) cameras_->set_pose(bridge.robot().q().head<3>());
+    if (cameras_) cameras_->set_pose(bridge.robot().q().head<3>(), bridge.robot().time());
     if (truth_ && bridge.now_ms() % period_ms == 0) {
       const sim::Robot& robot = bridge.robot();
       const sim::TrueQ& q = robot.q();

@@ -1,8 +1,8 @@
 #include "mmprint/sim/emg30.hpp"
 
-#include <numbers>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace mmprint::sim {
 
@@ -38,6 +38,10 @@ void Emg30::substep(double h, double volts, double load) {
   // Armature: implicit in i (unconditionally stable), with ω of the sub-step's start.
   i_ = (i_ + h / p_.inductance * (volts - p_.k * w_)) / (1 + h * p_.resistance / p_.inductance);
   const double drive = p_.k * i_ - load;  // torque before friction
+  if (jammed_) {  // the shaft held whatever the torque: the current climbs to V/R
+    w_ = 0;
+    return;
+  }
   if (w_ == 0 && std::abs(drive) <= p_.coulomb) return;  // static friction holds it
   // Rotor: viscous friction implicit; Coulomb friction opposes the motion, and cannot reverse
   // it within a sub-step (it stops the shaft instead).
@@ -49,7 +53,14 @@ void Emg30::substep(double h, double volts, double load) {
 }
 
 std::int64_t Emg30::counts() const {
+  if (dead_) return frozen_;
   return static_cast<std::int64_t>(std::floor(theta_ * p_.counts_per_rev / kTwoPi));
+}
+
+void Emg30::set_faults(bool jammed, bool encoder_dead) {
+  jammed_ = jammed;
+  if (encoder_dead && !dead_) frozen_ = counts();
+  dead_ = encoder_dead;
 }
 
 }  // namespace mmprint::sim

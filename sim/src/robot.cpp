@@ -1,8 +1,8 @@
 #include "mmprint/sim/robot.hpp"
 
-#include <numbers>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace mmprint::sim {
 
@@ -48,6 +48,7 @@ std::array<Md25, Robot::kBoards> make_boards(const Config& c) {
 
 Robot::Robot(const Config& config)
     : c_(config),
+      faults_(config.sim),
       geometry_(TrueGeometry::of(config)),
       boards_(make_boards(config)),
       rng_(static_cast<std::uint64_t>(config.sim.seed)) {
@@ -87,6 +88,13 @@ void Robot::advance(double dt) {
 void Robot::step(double h) {
   const SimConfig& s = c_.sim;
   const bool ideal = s.ideal != 0;
+  // sim.faults: each motor's jam and encoder as they are now.
+  if (!faults_.empty()) {
+    static constexpr int kAt[kFaultMotors][2] = {{0, 0}, {0, 1}, {1, 0}, {2, 0}, {2, 1}};
+    for (int m = 0; m < kFaultMotors; ++m)
+      boards_[static_cast<std::size_t>(kAt[m][0])].set_faults(kAt[m][1], faults_.stalled(m, t_),
+                                                              faults_.encoder_dead(m, t_));
+  }
   // Motors: the vertical screw carries the arm's weight (positive z_q lifts it).
   std::array<double, 2> before{};
   for (int i = 0; i < 2; ++i) before[static_cast<std::size_t>(i)] = boards_[0].motor(i).angle();
@@ -97,7 +105,8 @@ void Robot::step(double h) {
   // The arm's joints through their gaps.
   for (int j = 0; j < 3; ++j) {
     const Drive& dr = drives_[static_cast<std::size_t>(j)];
-    const double pushed = dr.k * boards_[static_cast<std::size_t>(dr.board)].motor(dr.motor).angle() + dr.offset;
+    const double pushed =
+        dr.k * boards_[static_cast<std::size_t>(dr.board)].motor(dr.motor).angle() + dr.offset;
     double& joint = q_[3 + j];
     // The joint sits anywhere in [pushed − gap, pushed]: pushed from below it follows the upper
     // contact, from above the lower one.
@@ -113,8 +122,10 @@ void Robot::step(double h) {
       const double a = std::exp(-h / s.platform.slip_time);
       slip_[i] = a * slip_[i] + s.platform.slip * std::sqrt(1 - a * a) * normal_(rng_);
     }
-    const double rim = (boards_[0].motor(static_cast<int>(i)).angle() - before[i]) * wheel_radius_[i];
+    const double rim =
+        (boards_[0].motor(static_cast<int>(i)).angle() - before[i]) * wheel_radius_[i];
     v_wheel[i] = rim * (1 - slip_[i]);  // displacement over h
+    if (!faults_.empty()) v_wheel[i] *= 1 - faults_.slip(static_cast<int>(i), t_);
   }
   const double ds = 0.5 * (v_wheel[0] + v_wheel[1]);
   double dtheta = (v_wheel[1] - v_wheel[0]) / track_;
@@ -126,6 +137,7 @@ void Robot::step(double h) {
   q_[0] += chord * std::cos(q_[2] + half);
   q_[1] += chord * std::sin(q_[2] + half);
   q_[2] += dtheta;
+  if (!faults_.empty()) q_.head<3>() += faults_.bumps(t_, t_ + h);
   t_ += h;
 }
 

@@ -12,6 +12,7 @@ constexpr int kJpegQuality = 90;  // a UVC camera's MJPEG is about this
 
 CameraStream::CameraStream(const Config& config, std::uint16_t port, const std::string& address)
     : renderer_(config),
+      faults_(config.sim),
       server_(address, port, {"/left.mjpg", "/right.mjpg"}),
       period_(std::chrono::duration_cast<Clock::duration>(
           std::chrono::duration<double>(1.0 / config.sim.camera.fps))),
@@ -28,11 +29,12 @@ CameraStream::~CameraStream() {
   worker_.join();
 }
 
-void CameraStream::set_pose(const Eigen::Vector3d& pose) {
+void CameraStream::set_pose(const Eigen::Vector3d& pose, double time) {
   bool first = false;
   {
     std::lock_guard lock(mutex_);
     pose_ = pose;
+    time_ = time;
     first = !started_;
     started_ = true;
   }
@@ -51,16 +53,19 @@ void CameraStream::run() {
   }
   for (;;) {
     Eigen::Vector3d pose;
+    double time = 0;
     std::uint64_t frame;
     {
       std::unique_lock lock(mutex_);
       if (wake_.wait_until(lock, exposure, [this] { return stop_; })) return;
       pose = pose_;  // the shutter: the pose the simulation last gave
+      time = time_;
       frame = frame_++;
     }
     MjpegServer::Jpeg jpeg[2];
     for (int k = 0; k < 2; ++k) {
       renderer_.render(k, pose, frame, image);
+      if (faults_.blackout(time)) image.setTo(cv::Scalar(0));  // sim.faults
       auto bytes = std::make_shared<std::vector<std::uint8_t>>();
       cv::imencode(".jpg", image, *bytes, params);
       jpeg[k] = std::move(bytes);

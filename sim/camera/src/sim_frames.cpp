@@ -8,6 +8,7 @@ namespace mmprint::sim {
 
 SimFrames::SimFrames(const Config& c, std::function<Eigen::Vector3d()> truth, bool regions_only)
     : renderer_(c),
+      faults_(c.sim),
       expect_(c.vision),
       regions_only_(regions_only),
       gate_(c.vision.match_gate),
@@ -52,6 +53,10 @@ bool SimFrames::next(double now, vision::FramePair& out) {
     } else {
       renderer_.render(0, pose, frame_, f.pair.left);
       renderer_.render(1, pose, frame_, f.pair.right);
+    }
+    if (faults_.blackout(now)) {  // sim.faults: the lenses covered, the light gone
+      f.pair.left.setTo(cv::Scalar(0));
+      f.pair.right.setTo(cv::Scalar(0));
     }
     f.pair.truth = pose;
     ++frame_;

@@ -56,6 +56,9 @@ class PoseFusion {
     std::uint64_t relocalised = 0;   // times the cameras' pose replaced the estimate
     std::uint64_t inconsistent = 0;  // refused poses that disagreed with the one before
     double longest_refused = 0;      // [s] the longest run of refused poses
+    // The last re-localisation: when (the pose's time) and by how much the estimate moved.
+    double relocalised_at = 0;  // [s]
+    Eigen::Vector3d relocalised_by = Eigen::Vector3d::Zero();  // [m, m, rad] camera − estimate
   };
   const Counts& counts() const { return counts_; }
   // [s] how long the poses have been refused without a break (0 while they are applied).

@@ -25,6 +25,14 @@
 // flickers to 128 at every other period does not start at all (the plant's model, measured:
 // the platform then went 11 % short). Below one step a carried byte rounds as a plain one.
 //
+// A motor whose bytes ask it to turn while its encoder counts nothing is silent: stalled (its
+// shaft jammed: the current climbs to the stall's) or its encoder dead (the current stays low,
+// and a regulating board, which measures the speed from it, drives the motor harder). The
+// counts the bytes asked for since its count last moved, signed (a byte flickering ±1 about a
+// stop asks for nothing), tell it from a slow motor: a working one shows a count for each. The
+// bytes' speed is taken as the board applies it, ramped by md25.acceleration steps every 25 ms
+// (its register 14).
+//
 // Reading: each wheel rolls 2π·r/N per count, the revolute joint turns 2π/(N·worm_ratio), each
 // leadscrew travels lead/N (N = motor.encoder_counts). The boards' 32-bit counters wrap: the
 // counts since the reset are summed from differences modulo 2³².
@@ -67,6 +75,14 @@ class Md25Interface {
   void reset(const Telemetry& telemetry);
   JointReading reading(const Telemetry& telemetry);
 
+  struct Silence {
+    int motor = -1;
+    double asked = 0;    // [counts] the bytes asked for since its count last moved (signed)
+    double seconds = 0;  // [s] since then
+    double current = 0;  // [A] its current now
+  };
+  Silence silence(int motor) const;  // Motor
+
  private:
   static std::uint8_t byte_of_steps(double steps, bool* clamped);
   std::array<double, kMotors> joint_rates(const QuasiVelocity& eta) const;  // per motor
@@ -79,8 +95,15 @@ class Md25Interface {
   std::array<double, kMotors> steps_per_load_{};  // per N·m or N (unregulated only)
   std::array<double, kMotors> per_count_{};       // [m, m, rad, m, m] joint travel a count
   std::array<std::int32_t, kMotors> last_{};
-  std::array<std::int64_t, kMotors> counts_{};  // since the reset
-  std::array<double, kMotors> residual_{};      // [steps] the last bytes' rounding
+  std::array<std::int64_t, kMotors> counts_{};     // since the reset
+  std::array<double, kMotors> residual_{};         // [steps] the last bytes' rounding
+  double counts_per_step_;                         // [counts/s] a byte's step asks for
+  std::array<int, kMotors> steps_{};               // the last bytes, from 128
+  double ramp_;                                    // [steps/s] the boards' acceleration
+  std::array<double, kMotors> applied_{};          // [steps] as the boards ramp to steps_
+  std::array<double, kMotors> asked_{}, quiet_{};  // since each count last moved
+  std::array<double, kMotors> currents_{};
+  double last_time_ = 0;
   int clamped_ = 0;
 };
 

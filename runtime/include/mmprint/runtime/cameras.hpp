@@ -22,9 +22,9 @@ using TruePose = std::function<Eigen::Vector3d()>;
 class CameraStreams {
  public:
   virtual ~CameraStreams() = default;
-  // From the simulation at each step: the true pose now (the cameras keep their own time,
-  // starting at the first call).
-  virtual void set_pose(const Eigen::Vector3d& pose) = 0;
+  // From the simulation at each step: the true pose at `time` [s] of the simulation (the
+  // cameras keep their own time, starting at the first call; sim.faults' blackouts go by it).
+  virtual void set_pose(const Eigen::Vector3d& pose, double time) = 0;
   virtual std::string url(int camera) const = 0;  // 0 left, 1 right
   virtual std::string summary() const = 0;
 };

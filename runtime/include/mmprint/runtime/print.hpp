@@ -53,6 +53,7 @@ struct PrintReport {
   std::string failure;       // why the print stopped before its end ("" if it did not)
   bool bad_input = false;    // the failure is the file's (an InputError at its line)
   bool fault = false;        // the failure is a print fault: a following error, a lost estimate
+  double fault_time = 0;     // [s] of the machine's clock, when it paused the print
   std::vector<std::pair<std::string, std::string>> machine;  // the machine's own lines
   bool truth = false;                 // the figures below are against the simulator's truth
   double pose_rms = 0, pose_max = 0;  // [m] the platform's estimate against the truth
@@ -62,6 +63,10 @@ struct PrintReport {
   std::uint64_t vision_relocalised = 0;    // times the cameras' pose replaced the estimate
   std::uint64_t vision_inconsistent = 0;   // refused poses that disagreed with the one before
   double vision_longest_refused = 0;       // [s]
+  // [s] of the machine's clock: each stretch longer than kVisionGap without a pose fused (its
+  // start: the last pose fused before it, or the print's start).
+  std::vector<std::pair<double, double>> vision_gaps;
+  static constexpr double kVisionGap = 1.0;  // [s]: 15 frame pairs
 };
 
 // Runs the plan on the machine to its end, or until the operator, the machine or the file

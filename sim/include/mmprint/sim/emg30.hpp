@@ -23,13 +23,13 @@
 namespace mmprint::sim {
 
 struct Emg30Params {
-  double resistance;     // [Ω] R
-  double inductance;     // [H] L
-  double k;              // [V·s/rad] = [N·m/A] K at the output shaft
-  double inertia;        // [kg·m²] J at the output shaft
-  double coulomb;        // [N·m] τ_c
-  double viscous;        // [N·m·s/rad] b
-  double counts_per_rev; // [1/rev]
+  double resistance;      // [Ω] R
+  double inductance;      // [H] L
+  double k;               // [V·s/rad] = [N·m/A] K at the output shaft
+  double inertia;         // [kg·m²] J at the output shaft
+  double coulomb;         // [N·m] τ_c
+  double viscous;         // [N·m·s/rad] b
+  double counts_per_rev;  // [1/rev]
 
   // From the datasheet figures of the configuration and the simulator's assumptions.
   static Emg30Params from(const MotorConfig& motor, const SimMotorConfig& sim);
@@ -43,16 +43,20 @@ class Emg30 {
   // shaft [N·m], in sub-steps short against the electrical time constant L/R.
   void step(double dt, double volts, double load_torque);
 
-  double current() const { return i_; }      // [A]
-  double speed() const { return w_; }        // [rad/s] output shaft
-  double angle() const { return theta_; }    // [rad] output shaft, since the start
-  std::int64_t counts() const;               // encoder edges since the start
+  double current() const { return i_; }    // [A]
+  double speed() const { return w_; }      // [rad/s] output shaft
+  double angle() const { return theta_; }  // [rad] output shaft, since the start
+  std::int64_t counts() const;             // encoder edges since the start
   const Emg30Params& params() const { return p_; }
+  // sim.faults: a jammed shaft turns no more; a dead encoder's count stays where it was.
+  void set_faults(bool jammed, bool encoder_dead);
 
  private:
   void substep(double h, double volts, double load);
   Emg30Params p_;
   double i_ = 0, w_ = 0, theta_ = 0;
+  bool jammed_ = false, dead_ = false;
+  std::int64_t frozen_ = 0;  // the dead encoder's count
 };
 
 }  // namespace mmprint::sim

@@ -54,10 +54,13 @@ class Md25 {
   void step(double dt, double load1, double load2);
 
   const Emg30& motor(int i) const { return motors_[static_cast<std::size_t>(i)]; }
+  void set_faults(int i, bool jammed, bool encoder_dead) {  // sim.faults on motor i
+    motors_[static_cast<std::size_t>(i)].set_faults(jammed, encoder_dead);
+  }
   double duty(int i) const { return duty_[static_cast<std::size_t>(i)]; }  // [−1, 1]
-  double battery_voltage() const { return battery_; }                     // [V] under load
+  double battery_voltage() const { return battery_; }                      // [V] under load
   int applied_speed(int i) const { return applied_[static_cast<std::size_t>(i)]; }  // −128…127
-  int target_speed(int i) const;                                          // from the registers
+  int target_speed(int i) const;  // from the registers
   bool regulation() const { return regulation_; }
   bool timeout_enabled() const { return timeout_enabled_; }
   bool timed_out() const { return timed_out_; }

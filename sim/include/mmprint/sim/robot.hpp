@@ -14,7 +14,8 @@
 // kinetic energy in the wheel speeds) and rolling resistance c_rr·m·g/2. The ground speed of a
 // wheel is its rim speed ω·r_true·(1 − s), with s a first-order random process (slip); the
 // platform moves as a unicycle on v = (v_l + v_r)/2, ω = (v_r − v_l)/b_true, and an uneven
-// floor adds a heading random walk per √m rolled.
+// floor adds a heading random walk per √m rolled. sim.faults (faults.hpp) come on and off at
+// their times: a wheel's slip, a jammed motor, a dead encoder, a push of the platform.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,8 +23,9 @@
 #include <random>
 
 #include "mmprint/core/config.hpp"
-#include "mmprint/sim/true_geometry.hpp"
+#include "mmprint/sim/faults.hpp"
 #include "mmprint/sim/md25.hpp"
+#include "mmprint/sim/true_geometry.hpp"
 
 namespace mmprint::sim {
 
@@ -43,13 +45,14 @@ class Robot {
   // Advances the plant by dt [s], in steps of at most kStep.
   void advance(double dt);
 
-  double time() const { return t_; }            // [s] since the start
-  const TrueQ& q() const { return q_; }          // the true generalised coordinates
-  Eigen::Vector3d nozzle() const;                // [m] world, the true FK of the true q
+  double time() const { return t_; }     // [s] since the start
+  const TrueQ& q() const { return q_; }  // the true generalised coordinates
+  Eigen::Vector3d nozzle() const;        // [m] world, the true FK of the true q
   double wheel_slip(int i) const { return slip_[static_cast<std::size_t>(i)]; }
+  const Faults& faults() const { return faults_; }
 
  private:
-  struct Drive {      // a motor and its joint
+  struct Drive {  // a motor and its joint
     int board, motor;
     double k;         // joint units per motor radian
     double backlash;  // [joint units] the gap
@@ -58,6 +61,7 @@ class Robot {
   void step(double h);
 
   Config c_;
+  Faults faults_;          // sim.faults
   TrueGeometry geometry_;  // the robot as it really is, not as drawn
   std::array<Md25, kBoards> boards_;
   std::array<Drive, 3> drives_{};

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "mmprint/core/config.hpp"
+#include "mmprint/sim/faults.hpp"
 #include "mmprint/sim_camera/camera_renderer.hpp"
 #include "mmprint/sim_camera/mjpeg_server.hpp"
 
@@ -33,9 +34,10 @@ class CameraStream {
   CameraStream(const CameraStream&) = delete;
   CameraStream& operator=(const CameraStream&) = delete;
 
-  // From the simulation, as often as it steps: the platform's true (x_q, y_q, θ_q) now. The
-  // first call starts the cameras. Returns at once.
-  void set_pose(const Eigen::Vector3d& pose);
+  // From the simulation, as often as it steps: the platform's true (x_q, y_q, θ_q) at `time`
+  // [s] of the simulation (sim.faults' clock: a camera_blackout then). The first call starts
+  // the cameras. Returns at once.
+  void set_pose(const Eigen::Vector3d& pose, double time = 0);
 
   std::string url(int camera) const { return server_.url(static_cast<std::size_t>(camera)); }
   std::uint16_t port() const { return server_.port(); }
@@ -47,11 +49,13 @@ class CameraStream {
   using Clock = std::chrono::steady_clock;
   void run();
   CameraRenderer renderer_;
+  Faults faults_;  // sim.faults: the blackouts
   MjpegServer server_;
   Clock::duration period_, latency_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   Eigen::Vector3d pose_ = Eigen::Vector3d::Zero();
+  double time_ = 0;  // [s] the simulation's, at pose_
   bool started_ = false, stop_ = false;
   std::uint64_t frame_ = 0, dropped_ = 0;
   std::thread worker_;

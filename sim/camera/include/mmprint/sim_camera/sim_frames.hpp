@@ -7,6 +7,7 @@
 #include <deque>
 #include <functional>
 
+#include "mmprint/sim/faults.hpp"
 #include "mmprint/sim_camera/camera_renderer.hpp"
 #include "mmprint/vision/camera_pose_source.hpp"
 
@@ -27,6 +28,7 @@ class SimFrames : public vision::FrameSource {
     vision::FramePair pair;
   };
   CameraRenderer renderer_;
+  Faults faults_;                   // sim.faults: the blackouts
   vision::StereoLocaliser expect_;  // where the targets are, for the regions
   bool regions_only_;
   double gate_;

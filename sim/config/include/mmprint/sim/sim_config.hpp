@@ -89,11 +89,41 @@ struct SimConfig {
   SimLinkConfig link;
   SimCameraConfig camera;
   SimGeometry geometry;
+  // Timed faults of the robot (sim/faults.hpp reads them): slip, stall, encoder_dead,
+  // camera_blackout, bump — none by default.
+  std::vector<ConfigRecord> faults;
 };
 
 }  // namespace mmprint
 
 namespace mmprint::sim {
+
+// sim.faults: each kind and its fields (seconds of the job, metres, radians).
+inline const std::vector<RecordKind>& fault_kinds() {
+  static const std::vector<std::string> kMotors = {"left_wheel", "right_wheel", "rot", "z", "r"};
+  static const std::vector<RecordKind> kinds = {
+      {"slip",
+       {{"at", "s", 0, 1e7, true},
+        {"for", "s", 0, 1e6, true},
+        {"wheel", "text", 0, 0, true, 0, {"left", "right"}},
+        {"fraction", "1", 0, 1, true}}},
+      {"stall",
+       {{"at", "s", 0, 1e7, true},
+        {"for", "s", 0, 1e6, true},
+        {"motor", "text", 0, 0, true, 0, kMotors}}},
+      {"encoder_dead",
+       {{"at", "s", 0, 1e7, true},
+        {"for", "s", 0, 1e6, false, 0},
+        {"motor", "text", 0, 0, true, 0, kMotors}}},
+      {"camera_blackout", {{"at", "s", 0, 1e7, true}, {"for", "s", 0, 1e6, true}}},
+      {"bump",
+       {{"at", "s", 0, 1e7, true},
+        {"dx", "m", -1, 1, false, 0},
+        {"dy", "m", -1, 1, false, 0},
+        {"dtheta", "rad", -3.2, 3.2, false, 0}}},
+  };
+  return kinds;
+}
 
 // sim: every flaw and true parameter of the simulated robot.
 inline const std::vector<ConfigKey<SimConfig>>& sim_keys() {
@@ -360,6 +390,18 @@ inline const std::vector<ConfigKey<SimConfig>>& sim_keys() {
        .source = "the true distance between the two optical centres, about their calibrated "
                  "midpoint; 0: as calibrated",
        .number = [](SimConfig& s) { return &s.camera.baseline; }},
+      {.name = "faults",
+       .unit = "list",
+       .source = "timed faults of the simulated robot, at `at` seconds of the job (of the "
+                 "simulation for `mmprint sim`), each for `for` seconds: slip (a wheel loses "
+                 "`fraction` of its motion on the floor), stall (a motor's shaft jammed), "
+                 "encoder_dead (a motor's counts frozen: `for` 0, the rest of the run), "
+                 "camera_blackout (both cameras' frames black), bump (the platform pushed by dx, "
+                 "dy [m], dtheta [rad] at once); motors: left_wheel, right_wheel, rot, z, r; none "
+                 "by default",
+       .records = [](SimConfig& s) { return &s.faults; },
+       .kinds = &fault_kinds(),
+       .max_rows = 1000},
   };
   return keys;
 }
