@@ -2,7 +2,6 @@
 # folder that links everything but the plots (plot/, mmprint-plot's alone).
 mmprint_library(host
   src/check_command.cpp
-  src/diagnostics.cpp
   src/dry_run_command.cpp
   src/hand_over.cpp
   src/link_commands.cpp

@@ -132,6 +132,18 @@ int run_command_line(int argc, char** argv, const CameraCommands& with) {
       ->type_name("NAME");
   print_cmd->add_flag("--no-vision", print.no_vision,
                       "Odometry alone: no cameras, whatever vision.enabled says");
+  CLI::Option* resume =
+      print_cmd
+          ->add_option(
+              "--resume", print.resume_state,
+              "Go on from where a stopped print left off (FILE.resume, or STATE): the nozzle "
+              "lifted, brought there, lowered and primed")
+          ->expected(0, 1)
+          ->type_name("[STATE]");
+  print_cmd
+      ->add_option("--from-line", print.from_line, "Go on from the start of line N's first move")
+      ->check(CLI::PositiveNumber)
+      ->type_name("N");
   add_quiet(print_cmd, print.quiet);
   print_cmd->footer(kExitCodes);
 
@@ -316,7 +328,10 @@ int run_command_line(int argc, char** argv, const CameraCommands& with) {
   try {
     if (check_cmd->parsed()) return run_check(check, with.cameras);
     if (dry_cmd->parsed()) return run_dry_run(dry);
-    if (print_cmd->parsed()) return run_print(print, with.cameras);
+    if (print_cmd->parsed()) {
+      print.resume = resume->count() > 0;
+      return run_print(print, with.cameras);
+    }
     if (show_cmd->parsed()) return run_config_show(show_file);
     if (keys_cmd->parsed())
       return run_config_show(show_file, keys_tsv ? ConfigView::keys_tsv : ConfigView::keys);

@@ -3,6 +3,7 @@
 # serial port), the executive of the closed loop, the dry run, the replay, `mmprint sim`'s
 # server — and what they write. Nothing here prints, reads a key or exits: host/ does.
 mmprint_library(runtime
+  src/diagnostics.cpp
   src/dry_run.cpp
   src/error_stats.cpp
   src/job_bounds.cpp
@@ -14,6 +15,7 @@ mmprint_library(runtime
   src/plan_review.cpp
   src/print.cpp
   src/replay.cpp
+  src/resume.cpp
   src/sim_bridge.cpp
   src/sim_server.cpp
   src/start_move.cpp

@@ -445,8 +445,7 @@ TEST(Cli, PrintOnTheSimulatorEndsWithAVerdict) {
   const auto with = [&](const std::string& tolerance) {
     const fs::path cfg = temp("tolerance.yaml");
     std::ofstream(cfg) << "print:\n  tolerance: " << tolerance << "\n";
-    return sh("print -q --sim --fast --no-vision --config " + cfg.string() + " " +
-              square.string());
+    return sh("print -q --sim --fast --no-vision --config " + cfg.string() + " " + square.string());
   };
   Result r = with("{rms: 1.4e-3, max: 4.4e-3}");
   EXPECT_EQ(r.code, 0) << r.err;
@@ -551,4 +550,106 @@ TEST(Cli, MmprintItselfLoadsNoImageLibrary) {
   EXPECT_EQ(out.find("libcairo"), std::string::npos) << out;  // the plots are mmprint-plot's
   const std::string vision = fs::path(MMPRINT_BINARY).parent_path() / "mmprint-vision";
   EXPECT_TRUE(fs::exists(vision)) << "print --sim hands over to " << vision;
+}
+
+namespace {
+// A truth log's rows: t, x_q … r_q, x, y, z, e.
+std::vector<std::vector<double>> truth_rows(const fs::path& csv) {
+  std::vector<std::vector<double>> rows;
+  std::istringstream in(read_file(csv.string()));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream cells(line);
+    for (std::string x; std::getline(cells, x, ',');) v.push_back(std::stod(x));
+    rows.push_back(std::move(v));
+  }
+  return rows;
+}
+}  // namespace
+
+TEST(Cli, APrintStoppedWithSigintResumesWithTheWholePartOnce) {
+  // A 20-mm square, twelve layers, where the nozzle stands; printed with the cameras (about 4 s
+  // at --fast), stopped by SIGINT part-way, then resumed from FILE.resume. The two truths
+  // together: every point of the path printed (no gap over 1 mm), none printed twice (over
+  // 1 mm), every extruding sample within print.tolerance.max of the path.
+  const fs::path part = temp("resume_square.gcode");
+  {
+    std::ofstream g(part);
+    g << "G21\nG90\nM83\nM104 S200\nG1 Z0.3 F600\nG1 X-10 Y-10 F3000\n";
+    for (int layer = 0; layer < 12; ++layer)
+      g << "G1 Z" << 0.3 + 0.2 * layer << " F600\n"
+        << "G1 X10 Y-10 E0.8 F900\nG1 X10 Y10 E0.8\nG1 X-10 Y10 E0.8\nG1 X-10 Y-10 E0.8\n";
+  }
+  const fs::path cfg = temp("resume_here.yaml");
+  std::ofstream(cfg) << "part:\n  origin: [0.0, -0.275, 0.0047]\n";
+  const fs::path t1 = temp("resume_T1.csv"), t2 = temp("resume_T2.csv");
+  const fs::path state = fs::path(part.string() + ".resume");
+  fs::remove(state);
+  const std::string print = std::string(MMPRINT_BINARY) + " print -q --sim --fast --config " +
+                            cfg.string() + " " + part.string();
+  const Result first =
+      mmprint::testing::run_command("{ " + print + " --truth-log " + t1.string() +
+                                    " & p=$!; sleep 1.8; kill -INT $p; wait $p; }");
+  ASSERT_EQ(first.code, 130) << first.err;
+  ASSERT_TRUE(fs::exists(state)) << first.err;
+  EXPECT_NE(first.err.find("--resume"), std::string::npos) << first.err;
+  const Result second =
+      mmprint::testing::run_command(print + " --resume --truth-log " + t2.string());
+  EXPECT_EQ(second.code, 0) << second.err << second.out;
+
+  // The path: each layer's square, sampled every 0.25 mm.
+  const double z0 = 0.0047 + 0.3e-3;
+  std::vector<Eigen::Vector3d> path;
+  for (int layer = 0; layer < 12; ++layer)
+    for (int side = 0; side < 4; ++side)
+      for (int k = 0; k < 80; ++k) {
+        const double u = -0.010 + 0.020 * k / 80.0;
+        const double x = side == 0 ? u : side == 1 ? 0.010 : side == 2 ? -u : -0.010;
+        const double y = side == 0 ? -0.010 : side == 1 ? u : side == 2 ? 0.010 : -u;
+        path.emplace_back(x, -0.275 + y, z0 + 0.2e-3 * layer);
+      }
+  // Each run's extruding samples (the truth's filament pushed since the row before).
+  std::vector<Eigen::Vector3d> printed[2];
+  for (int run = 0; run < 2; ++run) {
+    const auto rows = truth_rows(run == 0 ? t1 : t2);
+    ASSERT_GT(rows.size(), 100u);
+    for (std::size_t i = 1; i < rows.size(); ++i)
+      if (rows[i][10] > rows[i - 1][10] + 1e-9)
+        printed[run].emplace_back(rows[i][7], rows[i][8], rows[i][9]);
+    ASSERT_GT(printed[run].size(), 200u) << run;  // stopped part-way, not at an end
+  }
+  // Each extruding sample marks the path's sample nearest it (0.15 mm apart at 15 mm/s: every
+  // one passed is marked); a loop's last sample and its first share a corner, as they would
+  // without a stop.
+  std::vector<int> covered[2] = {std::vector<int>(path.size()), std::vector<int>(path.size())};
+  for (int run = 0; run < 2; ++run)
+    for (const auto& s : printed[run]) {
+      std::size_t best = 0;
+      double d = 1e9;
+      for (std::size_t i = 0; i < path.size(); ++i)
+        if (const double di = (s - path[i]).norm(); di < d) d = di, best = i;
+      if (d < 0.5e-3) covered[run][best] = 1;
+    }
+  int missed = 0, twice = 0, worst_gap = 0, gap = 0;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const bool a = covered[0][i], b = covered[1][i];
+    gap = a || b ? 0 : gap + 1;
+    worst_gap = std::max(worst_gap, gap);
+    missed += !(a || b);
+    twice += a && b;
+  }
+  // 0.25 mm a sample: no run of 4 unprinted (1 mm), at most 4 printed by both (measured: 2,
+  // about the point the print went on from).
+  EXPECT_LT(worst_gap, 4) << missed << " samples missed";
+  EXPECT_LE(twice, 4);
+  double worst = 0;
+  for (int run = 0; run < 2; ++run)
+    for (const auto& s : printed[run]) {
+      double d = 1e9;
+      for (const auto& p : path) d = std::min(d, (s - p).norm());
+      worst = std::max(worst, d);
+    }
+  EXPECT_LT(worst, 1e-3);
 }

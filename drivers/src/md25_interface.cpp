@@ -14,7 +14,8 @@ Md25Interface::Md25Interface(const Config& c, Rounding rounding)
       counts_per_step_(
           (c.md25.regulation != 0 ? c.md25.speed_per_step : c.motor.no_load_speed / 128) *
           c.motor.encoder_counts / (2 * std::numbers::pi)),
-      ramp_(c.md25.acceleration / 0.025) {
+      ramp_(c.md25.acceleration / 0.025),
+      stale_(std::max(0.05, 3 / c.control.rate_hz)) {
   settings_.acceleration = static_cast<std::uint8_t>(c.md25.acceleration);
   settings_.regulation = c.md25.regulation != 0;
   settings_.timeout = c.md25.timeout != 0;
@@ -105,6 +106,10 @@ JointReading Md25Interface::reading(const Telemetry& t) {
   r.time = t.time;
   const double dt = std::max(0.0, t.time - last_time_);
   last_time_ = t.time;
+  // A reading long after the one before: the link stalled, and the board may have stopped its
+  // motors meanwhile (the bridge's watchdog): what the bytes asked for is not known — the
+  // silences start again, from a board at rest.
+  const bool stale = dt > stale_;
   for (std::size_t k = 0; k < kMotors; ++k) {
     // The difference modulo 2³²: right across a wrap of the 32-bit counter.
     const auto moved = static_cast<std::int32_t>(static_cast<std::uint32_t>(t.encoders[k]) -
@@ -112,10 +117,11 @@ JointReading Md25Interface::reading(const Telemetry& t) {
     counts_[k] += moved;
     last_[k] = t.encoders[k];
     // The bytes of the period just ended, as the board ramps to them.
-    const double before = applied_[k], to = steps_[k];
-    applied_[k] =
-        before < to ? std::min(to, before + ramp_ * dt) : std::max(to, before - ramp_ * dt);
-    if (moved != 0) {
+    const double before = stale ? 0.0 : applied_[k], to = steps_[k];
+    applied_[k] = stale         ? 0.0
+                  : before < to ? std::min(to, before + ramp_ * dt)
+                                : std::max(to, before - ramp_ * dt);
+    if (moved != 0 || stale) {
       asked_[k] = quiet_[k] = 0;
     } else {
       asked_[k] += 0.5 * (before + applied_[k]) * counts_per_step_ * dt;

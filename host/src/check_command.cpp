@@ -17,7 +17,7 @@
 #include "mmprint/core/units.hpp"
 #include "mmprint/gcode/reader.hpp"
 #include "mmprint/host/commands.hpp"
-#include "mmprint/host/diagnostics.hpp"
+#include "mmprint/runtime/diagnostics.hpp"
 #include "mmprint/planner/trajectory.hpp"
 #include "mmprint/runtime/job_bounds.hpp"
 #include "mmprint/runtime/job_stats.hpp"
@@ -30,7 +30,7 @@ namespace {
 
 std::string mm(double metres) { return fmt::format("{:.3f}", units::m_to_mm(metres)); }
 
-void print_report(const gcode::Reader& reader, const runtime::JobStats& s, const DiagnosticLog& log,
+void print_report(const gcode::Reader& reader, const runtime::JobStats& s, const runtime::DiagnosticLog& log,
                   bool halted, double planned, const runtime::ReviewReport& review) {
   const gcode::SlicerInfo& info = reader.interpreter().slicer_info();
   std::string title = reader.name();
@@ -114,7 +114,7 @@ int run_check(const CheckOptions& o, const runtime::Cameras& cameras) {
   const bool reread = o.file != "-" && std::filesystem::is_regular_file(o.file, ec);
   const bool vision = reread && !o.no_review && config.vision.enabled && !o.no_vision;
   if (vision && !cameras.in_view) return run_with_cameras();  // mmprint-vision has the map
-  DiagnosticLog log;
+  runtime::DiagnosticLog log;
   gcode::Options options;
   options.strict = o.strict;
   options.on_diagnostic = [&log](const gcode::Diagnostic& d) { log.add(d); };

@@ -13,7 +13,7 @@
 #include "mmprint/core/units.hpp"
 #include "mmprint/gcode/reader.hpp"
 #include "mmprint/host/commands.hpp"
-#include "mmprint/host/diagnostics.hpp"
+#include "mmprint/runtime/diagnostics.hpp"
 #include "mmprint/runtime/dry_run.hpp"
 #include "mmprint/runtime/job_bounds.hpp"
 #include "mmprint/runtime/joint_plan.hpp"
@@ -111,7 +111,7 @@ int run_dry_run(const DryRunOptions& o) {
     }
     config.control.rate_hz = *o.rate_hz;
   }
-  DiagnosticLog log;
+  runtime::DiagnosticLog log;
   gcode::Options options;
   options.on_diagnostic = [&log](const gcode::Diagnostic& d) { log.add(d); };
   const auto stop = [] { return interrupted(); };

@@ -11,10 +11,11 @@
 #include "mmprint/core/units.hpp"
 #include "mmprint/gcode/reader.hpp"
 #include "mmprint/host/commands.hpp"
-#include "mmprint/host/diagnostics.hpp"
+#include "mmprint/runtime/diagnostics.hpp"
 #include "mmprint/runtime/job_bounds.hpp"
 #include "mmprint/runtime/joint_plan.hpp"
 #include "mmprint/runtime/print.hpp"
+#include "mmprint/runtime/resume.hpp"
 
 namespace mmprint::host {
 
@@ -38,6 +39,10 @@ std::string conflict(const PrintOptions& o) {
         o.fast                 ? "--fast"
         : !o.truth_log.empty() ? "--truth-log"
                                : "--firmware");
+  if ((o.resume || o.from_line > 0) && (o.file == "-" || runtime::is_joint_plan_file(o.file)))
+    return "--resume and --from-line go on with a G-code file read twice: not a pipe, not a joint "
+           "plan";
+  if (o.resume && o.from_line > 0) return "--resume or --from-line: one place to go on from";
   return {};
 }
 
@@ -133,7 +138,7 @@ int run_print(const PrintOptions& o, const runtime::Cameras& cameras) {
   if (cameras_wanted && !(o.sim ? bool(cameras.simulated) : bool(cameras.captured)))
     return run_with_cameras();
 
-  DiagnosticLog log;
+  runtime::DiagnosticLog log;
   gcode::Options options;
   options.on_diagnostic = [&log](const gcode::Diagnostic& d) { log.add(d); };
   const bool joints = runtime::is_joint_plan_file(o.file);
@@ -158,7 +163,15 @@ int run_print(const PrintOptions& o, const runtime::Cameras& cameras) {
       runtime::size_job(o.file, config);
       reader.emplace(open_source(o.file), o.file == "-" ? "<stdin>" : o.file, config, options);
       name = reader->name();
-      plan = std::make_unique<runtime::GcodePlan>(*reader, config, run.thesis_method);
+      auto gcode = std::make_unique<runtime::GcodePlan>(*reader, config, run.thesis_method);
+      if (o.resume || o.from_line > 0)
+        gcode->resume_from(
+            o.resume ? runtime::read_resume(
+                           o.resume_state.empty() ? runtime::resume_path(o.file) : o.resume_state,
+                           o.file)
+                     : runtime::ResumePoint{o.from_line, false},
+            config.print.pause_lift, config.print.pause_retract);
+      plan = std::move(gcode);
     }
     // The simulated robot stands where the plan starts; a real one where it is.
     const Config start = o.sim ? runtime::starting_at(config, plan->start()) : config;
@@ -189,6 +202,13 @@ int run_print(const PrintOptions& o, const runtime::Cameras& cameras) {
   }
   for (const std::string& w : log.warning_lines()) fmt::print(stderr, "{}\n", w);
   print_report(name, o, *machine, r, joints);
+  if (r.stopped && !r.bad_input && !joints && o.file != "-") try {  // where to go on from
+      runtime::write_resume(runtime::resume_path(o.file), o.file, *r.stopped);
+      fmt::print(stderr, "{}: to go on from line {} (layer {}): mmprint print {} --resume\n", name,
+                 r.stopped->line, r.stopped->layer, o.file);
+    } catch (const Error& e) {
+      fmt::print(stderr, "{}\n", e.what());
+    }
   if (r.bad_input) {  // the file's own message names its place
     fmt::print(stderr, "{}\n{}: stopped after line {}; all motors stopped (β = 128)\n", r.failure,
                name, r.last_line);

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "mmprint/control/arm_loads.hpp"
 #include "mmprint/core/error.hpp"
 #include "mmprint/core/units.hpp"
@@ -23,7 +25,78 @@ GcodePlan::GcodePlan(gcode::Reader& reader, const Config& config, bool thesis_me
   sampler_.set_start(feedforward_.nozzle());
 }
 
+void GcodePlan::resume_from(const ResumePoint& point, double lift, double prime) {
+  resume_ = point;
+  lift_ = lift;
+  prime_ = prime;
+}
+
+void GcodePlan::approach(const Eigen::Vector3d& at, double e_at, std::uint64_t line) {
+  // Up from where the nozzle is, across above the point, down onto it, the filament primed:
+  // the plan's e counts from before the prime.
+  e_origin_ = e_at - prime_;
+  const Eigen::Vector3d from = feedforward_.nozzle();
+  const double safe = std::min(z_high_, std::max(from.z(), at.z() + lift_));
+  Move m;
+  m.kind = MoveKind::travel;
+  m.e = e_origin_;
+  m.feed = 0.5 * config_.motion.max_velocity_xy;
+  m.accel = config_.motion.accel_travel;
+  m.line = line;
+  const Eigen::Vector3d path[4] = {from, {from.x(), from.y(), safe}, {at.x(), at.y(), safe}, at};
+  for (int i = 0; i < 3; ++i) {
+    if ((path[i + 1] - path[i]).norm() < 1e-9) continue;
+    m.start = path[i];
+    m.end = path[i + 1];
+    planner_.add(m);
+  }
+  if (prime_ > 0) {
+    m.kind = MoveKind::unretract;
+    m.start = m.end = at;
+    m.de = prime_;
+    m.e = e_at;
+    m.feed = config_.gcode.retraction.unretract_speed;
+    m.accel = config_.motion.accel_retract;
+    planner_.add(m);
+  }
+}
+
 void GcodePlan::take(const gcode::Item& item) {
+  if (resume_ && item.type == gcode::Item::Type::move) {
+    const Move& m = item.move;
+    if (m.line < resume_->line) return;  // read as the machine would, not moved
+    // The move of the line under way that holds the point (an arc's chords share a line: the
+    // ones before it are done) goes on from there with the rest of its filament; with no
+    // point (--from-line), the line's first move from its start.
+    const bool inside = resume_->exact && m.line == resume_->line;
+    if (inside) {
+      const Eigen::Vector3d d = m.end - m.start;
+      const double f =
+          d.squaredNorm() > 0
+              ? std::clamp((resume_->nozzle - m.start).dot(d) / d.squaredNorm(), 0.0, 1.0)
+              : 0.0;
+      if ((m.start + f * d - resume_->nozzle).norm() > 1e-5) return;
+    }
+    Move first = m;
+    const Eigen::Vector3d at = inside ? resume_->nozzle : m.start;
+    const double e_at = inside ? resume_->e : m.e - m.de;
+    first.start = at;
+    first.de = m.e - e_at;
+    const std::uint64_t line = resume_->line;
+    resume_.reset();
+    approach(at, e_at, line);
+    take(gcode::Item{gcode::Item::Type::move, first, {}});
+    return;
+  }
+  if (resume_ && item.type == gcode::Item::Type::action) {
+    // Before the point: what sets the machine's state goes on (heaters, fans, limits, tools,
+    // an M112); waits, dwells and messages of the lines skipped do not.
+    const ActionKind k = item.action.kind;
+    if (k == ActionKind::layer_change) ++layer_;
+    if (k != ActionKind::temperature && k != ActionKind::fan && k != ActionKind::limits &&
+        k != ActionKind::tool_change && k != ActionKind::emergency_stop)
+      return;
+  }
   if (item.type == gcode::Item::Type::move) {
     const Move& m = item.move;
     if (m.end.z() < z_low_ - 1e-9 || m.end.z() > z_high_ + 1e-9)
@@ -67,6 +140,10 @@ bool GcodePlan::next(PlanPoint& out) {
       if (const gcode::Item* item = m112_ > 0 ? nullptr : reader_.next()) {
         take(*item);
       } else {
+        if (resume_)
+          throw InputError({reader_.name(), resume_->line, 1},
+                           "the job cannot go on from here: the file has no move at or after "
+                           "this line");
         planner_.finish();
         read_all_ = true;
       }
@@ -89,7 +166,7 @@ void GcodePlan::emit(const planner::Sample& a, const planner::Sample& b, PlanPoi
   out.line = a.line;
   out.nozzle = a.position;
   out.nozzle_fk = st.nozzle;
-  out.e = a.e;
+  out.e = a.e - e_origin_;
   out.q = st.q;
   out.command = st.command;
   out.ik = st.ik.status;

@@ -112,6 +112,11 @@ class ClosedLoop {
     if (!early && !buf_.empty()) push(buf_.back());  // the last point once more: reached
     rep_.interrupted = stopping();
     rep_.failure = failure_;
+    if (rep_.interrupted && !buf_.empty()) {
+      const PlanPoint here = at(phase_);  // where the plan's clock stood
+      if (here.line > 0 && !here.staging)
+        rep_.stopped = ResumePoint{here.line, true, here.nozzle, here.e, 0};
+    }
     // Stopping: the boards ramp every motor down (their acceleration register), then stop.
     machine_.stop(rep_.interrupted);
     machine_.settle();
@@ -523,7 +528,12 @@ PrintReport print(Plan& job, Machine& machine, const Config& config, const Print
   }
   if (const std::uint64_t line = plan.emergency_line(); line > 0 && !loop.stopping())
     loop.emergency_stop(fmt::format("M112 at line {}: emergency stop", line));
-  return loop.finish();
+  PrintReport r = loop.finish();
+  if (r.stopped) {  // the file's own filament count, and the layer reached
+    r.stopped->e += plan.e_origin();
+    r.stopped->layer = plan.layer();
+  }
+  return r;
 }
 
 PrintReport simulate(Plan& plan, const Config& config, const PrintOptions& options) {

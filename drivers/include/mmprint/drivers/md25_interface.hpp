@@ -31,7 +31,8 @@
 // counts the bytes asked for since its count last moved, signed (a byte flickering ±1 about a
 // stop asks for nothing), tell it from a slow motor: a working one shows a count for each. The
 // bytes' speed is taken as the board applies it, ramped by md25.acceleration steps every 25 ms
-// (its register 14).
+// (its register 14). After a reading late by more than three periods (a stalled link, during
+// which the bridge's watchdog may have stopped the motors) the silences start again.
 //
 // Reading: each wheel rolls 2π·r/N per count, the revolute joint turns 2π/(N·worm_ratio), each
 // leadscrew travels lead/N (N = motor.encoder_counts). The boards' 32-bit counters wrap: the
@@ -95,11 +96,12 @@ class Md25Interface {
   std::array<double, kMotors> steps_per_load_{};  // per N·m or N (unregulated only)
   std::array<double, kMotors> per_count_{};       // [m, m, rad, m, m] joint travel a count
   std::array<std::int32_t, kMotors> last_{};
-  std::array<std::int64_t, kMotors> counts_{};     // since the reset
-  std::array<double, kMotors> residual_{};         // [steps] the last bytes' rounding
-  double counts_per_step_;                         // [counts/s] a byte's step asks for
-  std::array<int, kMotors> steps_{};               // the last bytes, from 128
-  double ramp_;                                    // [steps/s] the boards' acceleration
+  std::array<std::int64_t, kMotors> counts_{};  // since the reset
+  std::array<double, kMotors> residual_{};      // [steps] the last bytes' rounding
+  double counts_per_step_;                      // [counts/s] a byte's step asks for
+  std::array<int, kMotors> steps_{};            // the last bytes, from 128
+  double ramp_;                                 // [steps/s] the boards' acceleration
+  double stale_;  // [s] a reading later than this after the last one: the link stalled
   std::array<double, kMotors> applied_{};          // [steps] as the boards ramp to steps_
   std::array<double, kMotors> asked_{}, quiet_{};  // since each count last moved
   std::array<double, kMotors> currents_{};

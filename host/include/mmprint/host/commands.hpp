@@ -44,6 +44,9 @@ struct PrintOptions {
   std::string method = "mmprint";  // --method: mmprint or thesis (as published)
   std::string firmware;            // --firmware ELF: with --sim, the bridge's own image
   bool no_vision = false;          // --no-vision: odometry alone, whatever vision.enabled says
+  bool resume = false;             // --resume [STATE]: from where FILE.resume (or STATE) says
+  std::string resume_state;
+  std::uint64_t from_line = 0;  // --from-line N (0: from the start)
   bool quiet = false;
 };
 // `cameras`: what this executable has of them (none in mmprint itself: a print that needs
@@ -83,9 +86,9 @@ int run_config_check(const std::string& config_file);
 // in mmprint-vision (calib3d, imgcodecs, videoio); mmprint hands the command over.
 struct CalibrateCamerasOptions {
   std::vector<std::string> left, right;  // image files of each camera, paired in order
-  bool live = false;     // --live: views taken from vision.cameras.*.source
-  int views = 15;        // --views: how many, live
-  double timeout = 120;  // [s] --timeout: live, give up without a new view for this long
+  bool live = false;                     // --live: views taken from vision.cameras.*.source
+  int views = 15;                        // --views: how many, live
+  double timeout = 120;    // [s] --timeout: live, give up without a new view for this long
   int cols = 9, rows = 6;  // --board COLSxROWS: inner corners
   double square = 0.025;   // [m] --square: a square's side
   std::string config;      // --config F: the configuration the calibration goes into

@@ -19,6 +19,7 @@
 #include "mmprint/kinematics/dls_ik.hpp"
 #include "mmprint/planner/joint_trajectory.hpp"
 #include "mmprint/planner/trajectory.hpp"
+#include "mmprint/runtime/resume.hpp"
 
 namespace mmprint::runtime {
 
@@ -52,6 +53,8 @@ class Plan {
   virtual int layer() const { return 0; }  // layer changes passed
   // The line of an M112 (the job ended there, every motor is to stop at once), or 0.
   virtual std::uint64_t emergency_line() const { return 0; }
+  // [m] the file's filament count at the plan's e = 0 (a resumed job's: resume.hpp).
+  virtual double e_origin() const { return 0; }
 };
 
 // A part's G-code. The reader outlives the plan.
@@ -66,6 +69,12 @@ class GcodePlan final : public Plan {
   std::optional<std::uint64_t> size() const override { return reader_.size(); }
   int layer() const override { return layer_; }
   std::uint64_t emergency_line() const override { return m112_; }
+  double e_origin() const override { return e_origin_; }
+
+  // Before the first next(): the job goes on from `point` (resume.hpp) — the lines before
+  // it read, not moved; the nozzle brought there `lift` above it, lowered, `prime` [m] of
+  // filament pushed. Next() throws InputError if the file has no move at or after its line.
+  void resume_from(const ResumePoint& point, double lift, double prime);
 
   const planner::PlannerStats& planner_stats() const { return planner_.stats(); }
   const planner::JointCaps& joint_caps() const { return planner_.joint_caps(); }
@@ -85,6 +94,10 @@ class GcodePlan final : public Plan {
   bool have_now_ = false, read_all_ = false, stood_ = false;
   int layer_ = 0;
   std::uint64_t m112_ = 0;
+  void approach(const Eigen::Vector3d& at, double e_at, std::uint64_t line);
+  std::optional<ResumePoint> resume_;  // until the job reaches it
+  double lift_ = 0, prime_ = 0;
+  double e_origin_ = 0;
 };
 
 // A joint-space plan (examples/thesis-trajectory.yaml): the nozzle is where q_d puts it, and

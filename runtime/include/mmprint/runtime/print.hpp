@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "mmprint/runtime/machine.hpp"
 #include "mmprint/runtime/operator.hpp"
 #include "mmprint/runtime/plan.hpp"
+#include "mmprint/runtime/resume.hpp"
 
 namespace mmprint::runtime {
 
@@ -54,15 +56,18 @@ struct PrintReport {
   bool bad_input = false;    // the failure is the file's (an InputError at its line)
   bool fault = false;        // the failure is a print fault: a following error, a lost estimate
   double fault_time = 0;     // [s] of the machine's clock, when it paused the print
+  // Stopped early inside the job: where the plan stood (the nozzle planned there, the file's
+  // filament count), for FILE.resume (resume.hpp).
+  std::optional<ResumePoint> stopped;
   std::vector<std::pair<std::string, std::string>> machine;  // the machine's own lines
   bool truth = false;                 // the figures below are against the simulator's truth
   double pose_rms = 0, pose_max = 0;  // [m] the platform's estimate against the truth
   double heading_rms = 0;             // [rad]
   std::string vision;                 // the cameras' figures ("" without them)
   std::uint64_t vision_applied = 0, vision_gated = 0;
-  std::uint64_t vision_relocalised = 0;    // times the cameras' pose replaced the estimate
-  std::uint64_t vision_inconsistent = 0;   // refused poses that disagreed with the one before
-  double vision_longest_refused = 0;       // [s]
+  std::uint64_t vision_relocalised = 0;   // times the cameras' pose replaced the estimate
+  std::uint64_t vision_inconsistent = 0;  // refused poses that disagreed with the one before
+  double vision_longest_refused = 0;      // [s]
   // [s] of the machine's clock: each stretch longer than kVisionGap without a pose fused (its
   // start: the last pose fused before it, or the print's start).
   std::vector<std::pair<double, double>> vision_gaps;

@@ -28,6 +28,7 @@ class StartMove final : public Plan {
   std::optional<std::uint64_t> size() const override { return plan_.size(); }
   int layer() const override { return plan_.layer(); }
   std::uint64_t emergency_line() const override { return plan_.emergency_line(); }
+  double e_origin() const override { return plan_.e_origin(); }
 
   double duration() const { return duration_; }  // [s] of the move before the plan
   // Whether the robot standing at `from` needs a move to start `plan` (1 mm, 1 mrad apart).

@@ -8,7 +8,7 @@
 
 #include "mmprint/gcode/interpreter.hpp"
 
-namespace mmprint::host {
+namespace mmprint::runtime {
 
 class DiagnosticLog {
  public:
@@ -35,4 +35,4 @@ class DiagnosticLog {
   std::uint64_t warnings_ = 0, notes_ = 0, dropped_ = 0;
 };
 
-}  // namespace mmprint::host
+}  // namespace mmprint::runtime

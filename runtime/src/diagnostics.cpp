@@ -1,10 +1,10 @@
-#include "mmprint/host/diagnostics.hpp"
+#include "mmprint/runtime/diagnostics.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 
-namespace mmprint::host {
+namespace mmprint::runtime {
 
 void DiagnosticLog::add(const gcode::Diagnostic& d) {
   const bool warning = d.severity == gcode::Diagnostic::Severity::warning;
@@ -55,4 +55,4 @@ std::string DiagnosticLog::notes_summary() const {
   return s;
 }
 
-}  // namespace mmprint::host
+}  // namespace mmprint::runtime
