@@ -112,6 +112,9 @@ def main():
     with open(base_file) as f:
         base = yaml.safe_load(f) or {}
     os.makedirs(work, exist_ok=True)
+    # A copy of the part: a print that stops early leaves PART.resume beside it.
+    import shutil
+    part = shutil.copy(part, os.path.join(work, os.path.basename(part)))
     faults, tried, refused = [], 0, 0
     for row in keys(mmprint):
         key = row["key"]

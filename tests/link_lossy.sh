@@ -11,6 +11,8 @@
 set -euo pipefail
 mmprint=$1 relay=$2 part=$3 config=$4 work=$5 runs=${6:-10}
 rm -rf "$work"; mkdir -p "$work"
+# A copy of the part: a print that stops leaves PART.resume beside it, not in the sources.
+cp "$part" "$work/part.gcode"; part=$work/part.gcode
 trap 'kill $(jobs -p) 2>/dev/null || true' EXIT
 fail() { echo "FAIL: $*" >&2; for f in "$work"/*.out; do echo "== $f" >&2; tail -n 5 "$f" >&2; done; exit 1; }
 wait_for() { for _ in $(seq 200); do [ -e "$1" ] && return; sleep 0.02; done; fail "no $1"; }
