@@ -234,6 +234,24 @@ TEST(SimFaults, AStalledMotorOrADeadEncoderPausesThePrintWithinHalfASecond) {
     }
 }
 
+TEST(SimFaults, AStalledWheelPausesThePrintWithinHalfASecond) {
+  // rail600 drives its platform along the rail at the printing speed, its wheels at two or
+  // three steps of the byte: the stall is told by the current the board drives into the held
+  // motor (measured: paused 0.40 s after it; at a fraction of a step, the speed between two
+  // moves, a wheel says too little to be told from a slow one for seconds).
+  Config c =
+      with_faults(default_config(), "    - {kind: stall, at: 20, for: 5, motor: right_wheel}\n");
+  const std::string part = std::string(MMPRINT_SOURCE_DIR) + "/examples/parts/rail600.gcode";
+  gcode::Reader reader(open_source(part), part, c);
+  runtime::GcodePlan plan(reader, c);
+  const runtime::PrintReport r = runtime::simulate(plan, c, {});
+  ASSERT_TRUE(r.fault) << r.failure;
+  EXPECT_GT(r.fault_time, 20.0);
+  EXPECT_LT(r.fault_time - 20.0, 0.5);
+  EXPECT_NE(r.failure.find("the right wheel's motor"), std::string::npos) << r.failure;
+  EXPECT_NE(r.failure.find("stalled"), std::string::npos) << r.failure;
+}
+
 TEST(SimFaults, WithoutFaultsNoMotorIsSilent) {
   // The healthy square, with and without cameras: no motor ever taken for stalled.
   for (const bool cameras : {false, true}) {
