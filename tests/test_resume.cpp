@@ -123,7 +123,9 @@ TEST(Resume, TheJobGoesOnFromThePointLiftedPrimedAndNothingBeforeIt) {
   // Then every period extruding lies on the rest of the job (X5 → X10 on line 6, lines 7, 8),
   // none on the half of line 6 printed before; the filament in all: the prime and 2.5 mm.
   for (std::size_t i = primed; i < plan.size(); ++i) {
-    if (plan[i].line == 6) EXPECT_GE(plan[i].nozzle.x(), 0.005 - 1e-9) << i;
+    if (plan[i].line == 6) {
+      EXPECT_GE(plan[i].nozzle.x(), 0.005 - 1e-9) << i;
+    }
     EXPECT_GE(plan[i].line, 6u);
   }
   EXPECT_NEAR(plan.back().e, c.print.pause_retract + 2.5e-3, 1e-9);

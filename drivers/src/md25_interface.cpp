@@ -9,11 +9,12 @@ namespace mmprint::drivers {
 Md25Interface::Md25Interface(const Config& c, Rounding rounding)
     : carry_(rounding == Rounding::carried),
       half_track_(0.5 * c.platform.track_width),
-      // A step is md25.speed_per_step regulated, 1/128 of the full duty (at most the no-load
-      // speed's share) unregulated.
-      counts_per_step_(
-          (c.md25.regulation != 0 ? c.md25.speed_per_step : c.motor.no_load_speed / 128) *
-          c.motor.encoder_counts / (2 * std::numbers::pi)),
+      // A step is md25.speed_per_step when the boards regulate; unregulated, a byte is a duty
+      // that also carries the loads (eq. 37: a held arm's weight), not a speed: no silence is
+      // judged.
+      counts_per_step_(c.md25.regulation != 0
+                           ? c.md25.speed_per_step * c.motor.encoder_counts / (2 * std::numbers::pi)
+                           : 0.0),
       ramp_(c.md25.acceleration / 0.025),
       stale_(std::max(0.05, 3 / c.control.rate_hz)) {
   settings_.acceleration = static_cast<std::uint8_t>(c.md25.acceleration);

@@ -40,7 +40,7 @@ struct RecordField {
   double min = 0, max = 0;
   bool required = false;
   double fallback = 0;               // a number not given (not required)
-  std::vector<std::string> choices;  // a text's values (the first: its fallback)
+  std::vector<std::string> choices = {};  // a text's values (the first: its fallback)
 };
 
 // One kind of record, `kind: NAME` in the mapping, and the fields it takes.

@@ -31,7 +31,8 @@
 // counts the bytes asked for since its count last moved, signed (a byte flickering ±1 about a
 // stop asks for nothing), tell it from a slow motor: a working one shows a count for each. The
 // bytes' speed is taken as the board applies it, ramped by md25.acceleration steps every 25 ms
-// (its register 14). After a reading late by more than three periods (a stalled link, during
+// (its register 14), with the boards regulating (md25.regulation 1; unregulated, the byte is a
+// duty that carries the loads too, and no silence is judged). After a reading late by more than three periods (a stalled link, during
 // which the bridge's watchdog may have stopped the motors) the silences start again.
 //
 // Reading: each wheel rolls 2π·r/N per count, the revolute joint turns 2π/(N·worm_ratio), each

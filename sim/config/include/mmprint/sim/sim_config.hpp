@@ -101,26 +101,22 @@ namespace mmprint::sim {
 // sim.faults: each kind and its fields (seconds of the job, metres, radians).
 inline const std::vector<RecordKind>& fault_kinds() {
   static const std::vector<std::string> kMotors = {"left_wheel", "right_wheel", "rot", "z", "r"};
+  const RecordField at{.name = "at", .unit = "s", .min = 0, .max = 1e7, .required = true};
+  const RecordField lasts{.name = "for", .unit = "s", .min = 0, .max = 1e6, .required = true};
+  const RecordField motor{.name = "motor", .unit = "text", .required = true, .choices = kMotors};
+  const auto push = [](const char* name, const char* unit, double most) {  // ± most
+    return RecordField{.name = name, .unit = unit, .min = -most, .max = most};
+  };
   static const std::vector<RecordKind> kinds = {
       {"slip",
-       {{"at", "s", 0, 1e7, true},
-        {"for", "s", 0, 1e6, true},
-        {"wheel", "text", 0, 0, true, 0, {"left", "right"}},
-        {"fraction", "1", 0, 1, true}}},
-      {"stall",
-       {{"at", "s", 0, 1e7, true},
-        {"for", "s", 0, 1e6, true},
-        {"motor", "text", 0, 0, true, 0, kMotors}}},
-      {"encoder_dead",
-       {{"at", "s", 0, 1e7, true},
-        {"for", "s", 0, 1e6, false, 0},
-        {"motor", "text", 0, 0, true, 0, kMotors}}},
-      {"camera_blackout", {{"at", "s", 0, 1e7, true}, {"for", "s", 0, 1e6, true}}},
-      {"bump",
-       {{"at", "s", 0, 1e7, true},
-        {"dx", "m", -1, 1, false, 0},
-        {"dy", "m", -1, 1, false, 0},
-        {"dtheta", "rad", -3.2, 3.2, false, 0}}},
+       {at,
+        lasts,
+        {.name = "wheel", .unit = "text", .required = true, .choices = {"left", "right"}},
+        {.name = "fraction", .unit = "1", .min = 0, .max = 1, .required = true}}},
+      {"stall", {at, lasts, motor}},
+      {"encoder_dead", {at, {.name = "for", .unit = "s", .min = 0, .max = 1e6}, motor}},
+      {"camera_blackout", {at, lasts}},
+      {"bump", {at, push("dx", "m", 1), push("dy", "m", 1), push("dtheta", "rad", 3.2)}},
   };
   return kinds;
 }
