@@ -181,7 +181,7 @@ void read_records(const YAML::Node& n, const ConfigEntry& f, const std::string& 
                       fmt::format("has {} entries: at most {} are allowed", n.size(), f.max_rows));
   out.clear();
   for (std::size_t r = 0; r < n.size(); ++r) {
-    const YAML::Node& row = n[r];
+    const YAML::Node row = n[r];
     const std::string at = fmt::format("{}[{}]", f.key, r);
     if (!row.IsMap())
       throw ConfigError(mark_of(row, file), at,
@@ -212,7 +212,7 @@ void read_records(const YAML::Node& n, const ConfigEntry& f, const std::string& 
         throw ConfigError(mark_of(it->first, file), where,
                           fmt::format("is not a field of a {} (its fields: {})", k->kind, fields));
       if (!x->choices.empty()) {
-        const YAML::Node& v = it->second;
+        const YAML::Node v = it->second;  // a copy: the iterator's pair is a temporary
         if (!v.IsScalar() ||
             std::find(x->choices.begin(), x->choices.end(), v.Scalar()) == x->choices.end())
           throw ConfigError(
