@@ -1,10 +1,11 @@
 #include "mmprint/control/pose_fusion.hpp"
 
 #include <Eigen/LU>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+
+#include "mmprint/core/units.hpp"
 
 namespace mmprint::control {
 
@@ -62,7 +63,7 @@ PoseFusion::Outcome PoseFusion::correct(double t, const Eigen::Vector3d& z,
   ++counts_.relocalised;
   counts_.relocalised_at = t;
   counts_.relocalised_by = z - estimate;
-  counts_.relocalised_by.z() = std::remainder(counts_.relocalised_by.z(), 2 * std::numbers::pi);
+  counts_.relocalised_by.z() = units::wrap_angle(counts_.relocalised_by.z());
   return Outcome::relocalised;
 }
 

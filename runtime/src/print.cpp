@@ -277,7 +277,7 @@ class ClosedLoop {
     // arm's reach, the revolute joint's over r_q.
     const double reach = std::hypot(b.nozzle.x() - q[0], b.nozzle.y() - q[1]);
     const double share[5] = {std::hypot(q[0] - a.q[0], q[1] - a.q[1]),
-                             reach * std::abs(std::remainder(q[2] - a.q[2], 2 * std::numbers::pi)),
+                             reach * std::abs(units::wrap_angle(q[2] - a.q[2])),
                              q[5] * std::abs(q[3] - a.q[3]), std::abs(q[4] - a.q[4]),
                              std::abs(q[5] - a.q[5])};
     static constexpr const char* kName[5] = {"the platform's position", "the platform's heading",
@@ -367,7 +367,7 @@ class ClosedLoop {
     if (truth) {  // the estimate against the truth
       const kinematics::Q qh = estimate_.q();
       const double e = (qh.head<2>() - truth->q.head<2>()).norm();
-      const double h = std::remainder(qh[2] - truth->q[2], 2 * std::numbers::pi);
+      const double h = units::wrap_angle(qh[2] - truth->q[2]);
       pose_sum2_ += e * e;
       heading_sum2_ += h * h;
       ++pose_n_;
