@@ -257,9 +257,11 @@ set_tests_properties(link_truth PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77 RUN_S
 # README.md's figures. print --port runs in real time in two processes, so its figure moves with
 # the machine's load: measured 0.069 … 0.074 mm over 8 runs on an idle machine, 0.073 … 0.082
 # with both cores busy, 0.096 once in a fresh clone's CI: quoted as the range 0.07-0.10. The
-# firmware's run is --fast (measured 0.088 mm).
+# firmware's run is --fast, but the emulated AVR runs on its own thread beside the host's, so
+# where its cycles fall against the host's periods varies from run to run: 0.067 … 0.092 mm
+# over 7 runs here (0.0674 in a fresh clone's CI), quoted as the range 0.07-0.09.
 if(NOT MMPRINT_SANITIZE)
-  set_tests_properties(link_truth PROPERTIES ENVIRONMENT "QUOTED_PORT_MM=0.07-0.10;QUOTED_FIRMWARE_MM=0.09")
+  set_tests_properties(link_truth PROPERTIES ENVIRONMENT "QUOTED_PORT_MM=0.07-0.10;QUOTED_FIRMWARE_MM=0.07-0.09")
 endif()
 # The simulator's cameras as MJPEG streams on 127.0.0.1, read by print --port's capture code.
 add_test(NAME link_cameras

@@ -570,8 +570,8 @@ std::vector<std::vector<double>> truth_rows(const fs::path& csv) {
 }  // namespace
 
 TEST(Cli, APrintStoppedWithSigintResumesWithTheWholePartOnce) {
-  // A 20-mm square, twelve layers, where the nozzle stands; printed with the cameras (about 4 s
-  // at --fast), stopped by SIGINT part-way, then resumed from FILE.resume. The two truths
+  // A 20-mm square, twelve layers, where the nozzle stands; printed with the cameras (90 s
+  // simulated), stopped by SIGINT part-way, then resumed from FILE.resume. The two truths
   // together: every point of the path printed (no gap over 1 mm), none printed twice (over
   // 1 mm), every extruding sample within print.tolerance.max of the path.
   const fs::path part = temp("resume_square.gcode");
@@ -587,16 +587,21 @@ TEST(Cli, APrintStoppedWithSigintResumesWithTheWholePartOnce) {
   const fs::path t1 = temp("resume_T1.csv"), t2 = temp("resume_T2.csv");
   const fs::path state = fs::path(part.string() + ".resume");
   fs::remove(state);
-  const std::string print = std::string(MMPRINT_BINARY) + " print -q --sim --fast --config " +
-                            cfg.string() + " " + part.string();
-  const Result first =
-      mmprint::testing::run_command("{ " + print + " --truth-log " + t1.string() +
-                                    " & p=$!; sleep 1.8; kill -INT $p; wait $p; }");
+  const auto print_at = [&](bool fast) {
+    return std::string(MMPRINT_BINARY) + " print -q --sim" + (fast ? " --fast" : "") +
+           " --config " + cfg.string() + " " + part.string();
+  };
+  // The first run in real time, stopped 40 s in (of its 90): the simulator paces itself by the
+  // clock, so a loaded or sanitized build stops at the same place, where at --fast a fixed
+  // sleep stopped wherever the machine had got to (in CI's sanitized suite, 47 samples in).
+  const Result first = mmprint::testing::run_command(
+      "{ " + print_at(false) + " --truth-log " + t1.string() +
+      " & p=$!; sleep 40; kill -INT $p; wait $p; }");
   ASSERT_EQ(first.code, 130) << first.err;
   ASSERT_TRUE(fs::exists(state)) << first.err;
   EXPECT_NE(first.err.find("--resume"), std::string::npos) << first.err;
   const Result second =
-      mmprint::testing::run_command(print + " --resume --truth-log " + t2.string());
+      mmprint::testing::run_command(print_at(true) + " --resume --truth-log " + t2.string());
   EXPECT_EQ(second.code, 0) << second.err << second.out;
 
   // The path: each layer's square, sampled every 0.25 mm.

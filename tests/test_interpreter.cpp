@@ -340,6 +340,12 @@ TEST(Interpreter, LayersFromSlicerTags) {
   ASSERT_EQ(l.size(), 3u);
   EXPECT_EQ(l[0].index, -1);  // a raft layer
   EXPECT_EQ(l[2].index, 1);
+  // A number beyond any part's counts on (the fuzzer's: UBSan's float-to-int overflow).
+  r = run(";LAYER:3\nG1 Z0.1\n;LAYER:20000000000000000000\nG1 Z0.2\n;LAYER:-99999999999\nG1 Z0.3\n");
+  l = r.actions(ActionKind::layer_change);
+  ASSERT_EQ(l.size(), 3u);
+  EXPECT_EQ(l[1].index, 4);
+  EXPECT_EQ(l[2].index, 5);
   // No tags (Slic3r): from the extrusion heights; travel Z hops do not count.
   r = run("G1 Z0.2\nG1 X100 E1\nG1 Z0.6\nG1 Z0.4\nG1 X200 E2\nG1 X300 E3\n");
   l = r.actions(ActionKind::layer_change);

@@ -140,6 +140,8 @@ std::optional<double> parse_leading_number(std::string_view s) {
 
 bool starts_with(std::string_view s, std::string_view p) { return s.substr(0, p.size()) == p; }
 
+constexpr double kMaxLayerTag = 1e6;  // Cura's ;LAYER:n beyond this is not a layer's number
+
 }  // namespace
 
 bool is_opaque(const Command& c) {
@@ -1049,8 +1051,11 @@ void Interpreter::comment(std::string_view s) {
         Action& a = push_action(ActionKind::layer_change);
         // Raft layers count below zero (";LAYER:-2"); the number is Cura's own.
         const bool below = s.size() > 6 && s[6] == '-';
+        // A number no part has (beyond a million layers: the fuzzer's 2e19) counts on as an
+        // untagged layer would, rather than overflowing the index.
         const auto n = parse_leading_number(s.substr(below ? 7 : 6));
-        layer_index_ = n ? static_cast<int>(below ? -*n : *n) : layer_index_ + 1;
+        const bool usable = n && *n <= kMaxLayerTag;
+        layer_index_ = usable ? static_cast<int>(below ? -*n : *n) : layer_index_ + 1;
         a.index = layer_index_;
         a.value = kNaN;
         layer_pending_ = false;
