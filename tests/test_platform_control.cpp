@@ -203,3 +203,78 @@ TEST(PlatformLaw, AboveGainSpeedTheLateralResponseKeepsItsTime) {
   // A quarter of the time, a little less with k5's share, which does not scale (measured 0.213).
   EXPECT_NEAR(settle(uncapped, 4 * gs) / at, 0.213, 0.02);
 }
+
+// Below one step of the byte: wheels that turn only at whole steps of 8 mm/s (rounded, as a
+// regulated MD25 makes them) end a 10° turn in 10 s — 0.4 step at most — within
+// settle_heading with SubStep once the reference stands; the law alone stops where its
+// command falls below half a step.
+TEST(PlatformLaw, BelowOneStepTheTurnEndsWithinItsSettleHeading) {
+  const Config c = default_config();
+  const double step = c.md25.speed_per_step * c.platform.wheel_radius;  // 8 mm/s
+  const double half_track = 0.5 * c.platform.track_width;
+  const PlatformTracking law = PlatformTracking::from_config(c);
+  const auto turn = [&](bool sub_step) {
+    SubStep s = SubStep::from_config(c);
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();
+    const double h = 0.01, target = 10 * std::numbers::pi / 180, duration = 10;
+    for (int i = 0; i < 1500; ++i) {
+      const double tau = std::min(1.0, i * h / duration);
+      PlatformReference r;
+      r.pose = {0, 0, target * (3 * tau * tau - 2 * tau * tau * tau)};
+      r.omega = tau < 1 ? target * 6 * tau * (1 - tau) / duration : 0.0;
+      PlatformCommand u = law.command(x, r);
+      if (sub_step) u = s.command(u, PlatformTracking::errors(x, r.pose), tau >= 1);
+      const auto whole = [&](double w) { return std::round(w / step) * step; };
+      const double left = whole(u.v - u.omega * half_track), right = whole(u.v + u.omega * half_track);
+      x = unicycle(x, 0.5 * (left + right), (right - left) / (2 * half_track), h);
+    }
+    return target - x[2];
+  };
+  const double alone = turn(false), with = turn(true);
+  EXPECT_GT(alone, 0.04);  // measured 0.0478 rad (2.7°): where the law's command fell below half a step
+  // Within its settle_heading, and held to a quarter of it: measured 0.45 mrad.
+  EXPECT_LT(std::abs(with), 0.25 * c.control.platform.settle_heading + 0.05e-3);
+}
+
+// SubStep's rules: one step where the reference stands, both wheels would round to a stop and
+// an error is past its threshold, held to a quarter of it or a change of sign, the threshold
+// doubled at each settling until the reference moves; the law's command otherwise; off where
+// the boards do not regulate (the byte is a duty, not a speed).
+TEST(PlatformLaw, SubStepGivesOneStepHoldsItAndStandsAside) {
+  Config c = default_config();
+  const double step = c.md25.speed_per_step * c.platform.wheel_radius;
+  const double half_track = 0.5 * c.platform.track_width;
+  SubStep s = SubStep::from_config(c);
+  const PlatformCommand slow{0.001, 0.002};
+  PlatformCommand u = s.command(slow, {0.0, 0.0, 3e-3}, true);
+  EXPECT_TRUE(s.engaged());
+  EXPECT_DOUBLE_EQ(u.v, 0.0);
+  EXPECT_NEAR(u.omega * half_track, step, 1e-12);  // the right wheel one step ahead
+  u = s.command(slow, {0.0, 0.0, 0.6e-3}, true);  // past a quarter of 2 mrad: held
+  EXPECT_NEAR(u.omega * half_track, step, 1e-12);
+  u = s.command(slow, {0.0, 0.0, 0.4e-3}, true);  // within it: the law's
+  EXPECT_FALSE(s.engaged());
+  EXPECT_DOUBLE_EQ(u.omega, slow.omega);
+  u = s.command(slow, {0.0, 0.0, -3e-3}, true);  // settled once: the window is 4 mrad now
+  EXPECT_FALSE(s.engaged());
+  u = s.command(slow, {0.0, 0.0, -4.5e-3}, true);
+  EXPECT_NEAR(u.omega * half_track, -step, 1e-12);
+  s.command(slow, {0.0, 0.0, -3e-3}, false);  // the reference moves: 2 mrad again
+  EXPECT_FALSE(s.engaged());
+  u = s.command(slow, {-1.5e-3, 0.0, 1e-3}, true);  // the heading within, the distance past
+  EXPECT_DOUBLE_EQ(u.v, -step);
+  EXPECT_DOUBLE_EQ(u.omega, 0.0);
+  u = s.command(slow, {0.1e-3, 0.0, 1e-3}, true);  // the distance's sign changed: the law's
+  EXPECT_DOUBLE_EQ(u.v, slow.v);
+  const PlatformCommand fast{0.6 * step, 0.0};  // half a step and more: the law's, always
+  u = s.command(fast, {0.0, 0.0, 0.05}, true);
+  EXPECT_DOUBLE_EQ(u.v, fast.v);
+  EXPECT_FALSE(s.engaged());
+  u = s.command(slow, {0.0, 0.0, 0.05}, false);  // a reference that moves: the law's
+  EXPECT_DOUBLE_EQ(u.omega, slow.omega);
+  EXPECT_FALSE(s.engaged());
+  c.md25.regulation = 0;
+  SubStep off = SubStep::from_config(c);
+  u = off.command(slow, {0.05, 0.0, 0.05}, true);
+  EXPECT_DOUBLE_EQ(u.omega, slow.omega);
+}
