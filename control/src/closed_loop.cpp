@@ -59,8 +59,6 @@ Controller::Controller(const Config& c, bool thesis_method)
       dynamics_(c.dynamics),
       platform_(thesis_method ? PlatformTracking(PlatformTracking::Law::thesis, c.control.platform)
                               : PlatformTracking::from_config(c)),
-      sub_step_(thesis_method ? SubStep(0.0, c.platform.track_width, c.control.platform)
-                              : SubStep::from_config(c)),
       nmpc_(ArmNmpc::from_config(c)),
       pi_(ArmPi::from_config(c)),
       law_(thesis_method ? 0 : c.control.arm.law),
@@ -86,9 +84,7 @@ JointCommand Controller::step(const JointReference& ref, const StateEstimator& e
   pr.pose = ref.q.head<3>();
   pr.v = ref.eta[kinematics::kV];
   pr.omega = ref.eta[kinematics::kOmega];
-  const PlatformCommand pc = sub_step_.command(platform_.command(q.head<3>(), pr),
-                                               PlatformTracking::errors(q.head<3>(), pr.pose),
-                                               pr.v == 0 && pr.omega == 0);
+  const PlatformCommand pc = platform_.command(q.head<3>(), pr);
 
   ArmState s;
   s.q = q.tail<3>();

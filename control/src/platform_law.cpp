@@ -42,48 +42,4 @@ PlatformCommand PlatformTracking::command(const Eigen::Vector3d& pose,
   return u;
 }
 
-SubStep::SubStep(double step, double track_width, const PlatformLawConfig& gains)
-    : step_(step),
-      half_track_(0.5 * track_width),
-      heading_(gains.settle_heading),
-      distance_(gains.settle_distance) {}
-
-SubStep SubStep::from_config(const Config& c) {
-  const double step = c.md25.regulation != 0 ? c.md25.speed_per_step * c.platform.wheel_radius : 0.0;
-  return SubStep(step, c.platform.track_width, c.control.platform);
-}
-
-PlatformCommand SubStep::command(const PlatformCommand& law, const PlatformErrors& e,
-                                 bool standing) {
-  if (!standing) widen_ = 1;  // re-armed by a reference that moves
-  const double half = 0.5 * step_;
-  const double left = law.v - law.omega * half_track_, right = law.v + law.omega * half_track_;
-  if (!(step_ > 0) || !standing || std::abs(left) >= half || std::abs(right) >= half) {
-    mode_ = Mode::none;
-    return law;
-  }
-  const auto holds = [&](double error, double threshold) {
-    return error * sign_ > 0.25 * threshold;
-  };
-  const Mode was = mode_;
-  if (mode_ == Mode::turn && !holds(e.theta, heading_)) mode_ = Mode::none;
-  if (mode_ == Mode::drive && !holds(e.d, distance_)) mode_ = Mode::none;
-  if (was != Mode::none && mode_ == Mode::none) widen_ *= 2;  // settled: the window widens
-  if (mode_ == Mode::none) {
-    if (heading_ > 0 && std::abs(e.theta) > widen_ * heading_) {
-      mode_ = Mode::turn;
-      sign_ = e.theta > 0 ? 1.0 : -1.0;
-    } else if (distance_ > 0 && std::abs(e.d) > widen_ * distance_) {
-      mode_ = Mode::drive;
-      sign_ = e.d > 0 ? 1.0 : -1.0;
-    }
-  }
-  switch (mode_) {
-    case Mode::turn: return {0.0, sign_ * step_ / half_track_};
-    case Mode::drive: return {sign_ * step_, 0.0};
-    case Mode::none: break;
-  }
-  return law;
-}
-
 }  // namespace mmprint::control

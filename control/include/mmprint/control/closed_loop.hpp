@@ -15,8 +15,7 @@
 //
 // Controller, per period:
 //   platform  the tracking law (platform_law.hpp) on the EKF's pose against the planned
-//             (x_q, y_q, θ_q, v, ω), with one step of the wheels' byte where the law asks
-//             less and the error is past control.platform.settle_* (SubStep);
+//             (x_q, y_q, θ_q, v, ω);
 //   arm       its reference is not the plan's arm joints but those that put the nozzle on
 //             the planned x_d from where the platform is (the estimate): the arm is a polar
 //             manipulator on the platform, so in closed form z_q = z − hplat + ee, r_q the
@@ -94,7 +93,6 @@ class Controller {
   bool started_ = false;
   ArmDynamics dynamics_;
   PlatformTracking platform_;
-  SubStep sub_step_;  // below one step of the wheels' byte (not the thesis' method)
   ArmNmpc nmpc_;
   ArmPi pi_;
   int law_;

@@ -59,43 +59,4 @@ class PlatformTracking {
   PlatformLawConfig k_;
 };
 
-// Below one step of the speed byte. A regulated MD25 makes its motor turn at a whole number
-// of steps, 0.16 rad/s each: 8 mm/s at a wheel's rim, a turn of 64 mrad/s with the wheels one
-// step apart. A law that asks both wheels for less than half a step is rounded to a stop, so
-// a slow reference is not followed until its error has grown to make half a step: 3.7° of
-// heading at k5 = 0.5/s, 1.3 mm along the driving direction at k1 = 3/s — the thesis' 10°
-// turn in 10 s asks 0.4 step at most and ended 2.4° short. Once the reference stands, where
-// the law's wheel speeds would both round to a stop, SubStep gives the platform one step,
-// turning in place while |e_θ| > settle_heading or else driving straight while
-// |e_D| > settle_distance, and holds it until the error is a quarter of its threshold or has
-// changed sign; the law's own command otherwise. Each time it settles, the thresholds double
-// until the reference moves again, as a servo's in-position window: a step overshoots (the
-// motor coasts past the last reading, and an odometry count moves the heading by 3.5 mrad),
-// and with fixed thresholds an overshoot past the threshold on the other side hunts from one
-// count to the next (tried on the thesis' experiment with odometry alone: the nozzle 1.5 mm
-// RMS off after the turn, where it was 0.3). The steps are whole, as the boards make
-// them, and the error is taken out in one motion, not while the reference still creeps: from
-// rest a board's regulator winds its duty up against the motor's static friction and breaks
-// away at up to twice the step's speed, so a platform given one step at a time starts and
-// stops by jumps (tried on the thesis' turn: the nozzle 4.6 mm off at the first, 0.54 against
-// 0.42 mm RMS over the experiment) — which is also why a sigma-delta of the fractions, a
-// motor flickering between a stop and a step, does not serve.
-class SubStep {
- public:
-  // step [m/s]: a wheel's rim speed of one step of the byte (0: no rounding to stop: off).
-  SubStep(double step, double track_width, const PlatformLawConfig& gains);
-  static SubStep from_config(const Config& config);  // off unless the boards regulate
-
-  // standing: the reference stands (v_d = ω_d = 0); a moving one is left to the law.
-  PlatformCommand command(const PlatformCommand& law, const PlatformErrors& errors, bool standing);
-  bool engaged() const { return mode_ != Mode::none; }
-
- private:
-  enum class Mode { none, turn, drive };
-  double step_, half_track_, heading_, distance_;
-  Mode mode_ = Mode::none;
-  double sign_ = 0;
-  double widen_ = 1;  // the thresholds' factor: doubled at each settling while the reference stands
-};
-
 }  // namespace mmprint::control

@@ -24,10 +24,6 @@ struct PlatformLawConfig {
   // k2 and k3 scale by (gain_speed/|v_d|)² and gain_speed/|v_d|. 0: derived from the arm
   // (PlatformTracking::derived_gain_speed).
   double gain_speed = 0;
-  // [rad, m] below one step of the wheels' speed byte, the heading and driving errors past
-  // which a standing platform is given one step (control/platform_law.hpp: SubStep); 0: none
-  double settle_heading = 2e-3;
-  double settle_distance = 1e-3;
 };
 
 // The arm joints' control law (control/arm_control.hpp).
@@ -125,24 +121,6 @@ inline const std::vector<ConfigKey<ControlConfig>>& control_keys() {
                  "heading corrections stay slow enough for the revolute joint to take them out of "
                  "the nozzle's path",
        .number = [](ControlConfig& s) { return &s.platform.gain_speed; }},
-      {.name = "platform.settle_heading",
-       .unit = "rad",
-       .min = 0.0,
-       .max = 0.1,
-       .source = "where the law asks both wheels for less than half a step of the speed byte "
-                 "(which rounds to a stop), a heading error past this turns the platform at one "
-                 "step until it is a quarter of it or changes sign; 0: never. 2 mrad (0.11 deg): "
-                 "above the 1.75 mrad a count on one wheel moves the odometry's heading by half, so "
-                 "that no count can leave it past the threshold on both sides (no limit cycle)",
-       .number = [](ControlConfig& s) { return &s.platform.settle_heading; }},
-      {.name = "platform.settle_distance",
-       .unit = "m",
-       .min = 0.0,
-       .max = 0.1,
-       .source = "the same along the driving direction: an error past this drives the platform "
-                 "at one step; 1 mm, above the 0.44 mm a count on either wheel moves the "
-                 "odometry's position by",
-       .number = [](ControlConfig& s) { return &s.platform.settle_distance; }},
       {.name = "arm.law",
        .unit = "1",
        .min = 0,
