@@ -341,7 +341,8 @@ TEST(Interpreter, LayersFromSlicerTags) {
   EXPECT_EQ(l[0].index, -1);  // a raft layer
   EXPECT_EQ(l[2].index, 1);
   // A number beyond any part's counts on (the fuzzer's: UBSan's float-to-int overflow).
-  r = run(";LAYER:3\nG1 Z0.1\n;LAYER:20000000000000000000\nG1 Z0.2\n;LAYER:-99999999999\nG1 Z0.3\n");
+  r = run(";LAYER:3\nG1 Z0.1\n;LAYER:20000000000000000000\nG1 Z0.2\n"
+          ";LAYER:-99999999999\nG1 Z0.3\n");
   l = r.actions(ActionKind::layer_change);
   ASSERT_EQ(l.size(), 3u);
   EXPECT_EQ(l[1].index, 4);

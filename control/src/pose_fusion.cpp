@@ -1,9 +1,9 @@
 #include "mmprint/control/pose_fusion.hpp"
 
 #include <Eigen/LU>
+
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "mmprint/core/units.hpp"
 
@@ -98,11 +98,11 @@ void PoseFusion::replay_from(std::deque<Step>::iterator it, double t, double a) 
 bool PoseFusion::refused(double t, const Eigen::Vector3d& z, const Eigen::Matrix3d& r,
                          const Eigen::Vector3d& estimate, double gate) {
   Eigen::Vector3d nu = z - estimate;
-  nu[2] = std::remainder(nu[2], 2 * std::numbers::pi);
+  nu[2] = units::wrap_angle(nu[2]);
   bool agrees = false;
   if (streak_) {
     Eigen::Vector3d d = nu - innovation_;
-    d[2] = std::remainder(d[2], 2 * std::numbers::pi);
+    d[2] = units::wrap_angle(d[2]);
     const Eigen::Matrix3d s = r + innovation_cov_;
     agrees = d.dot(s.inverse() * d) <= gate;  // false for a NaN
     if (!agrees) ++counts_.inconsistent;
