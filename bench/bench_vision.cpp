@@ -7,11 +7,13 @@
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <cmath>
 #include <vector>
 
 #include "mmprint/core/config.hpp"
 #include "mmprint/sim_camera/camera_renderer.hpp"
 #include "mmprint/sim_camera/chessboard_views.hpp"
+#include "mmprint/sim_camera/sim_frames.hpp"
 #include "mmprint/vision/calibration.hpp"
 #include "mmprint/vision/stereo_pose.hpp"
 
@@ -87,6 +89,27 @@ void BM_RenderPair(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RenderPair)->Unit(benchmark::kMillisecond);
+
+// What `print --sim --fast` renders for each pair (sim::SimFrames with `regions_only`: the
+// scene drawn, blurred and noised only around the targets in view), the platform walking
+// along the default map at the cube's pace (15 pairs a second).
+void BM_SimFramesRegionsPair(benchmark::State& state) {
+  const Config c = default_config();
+  double now = 0;
+  sim::SimFrames frames(
+      c, [&now] { return Eigen::Vector3d(-0.2 + 0.01 * now, 0.01 * std::sin(now), 0.02); },
+      true);
+  vision::FramePair pair;
+  std::size_t pairs = 0;
+  for (auto _ : state) {
+    // One exposure a call: the latency's pair comes out a call later.
+    now += 1.0 / c.sim.camera.fps;
+    if (frames.next(now, pair)) ++pairs;
+    benchmark::DoNotOptimize(pair);
+  }
+  state.counters["pairs"] = static_cast<double>(pairs);
+}
+BENCHMARK(BM_SimFramesRegionsPair)->Unit(benchmark::kMillisecond);
 
 // What `mmprint sim` does for each pair it serves: both images JPEG-encoded (quality 90, as
 // sim::CameraStream), and what the host then does to read one back (FFmpeg's decoding is the

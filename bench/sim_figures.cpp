@@ -102,7 +102,11 @@ int main() {
     const runtime::PrintReport placed_seen = print_part(cube, placed, with_cameras(placed));
     f.near("cube20 at the default placement, odometry alone: RMS", placed_alone.rms * 1e3, 1.06,
            "mm");
-    f.near("cube20 at the default placement, cameras: RMS", placed_seen.rms * 1e3, 0.24, "mm");
+    // One realisation of a figure that moves with the seed and with frames no eye could tell
+    // apart (0.15–0.39 mm over sim.seed 1–4, 2026-12-21; 0.24 before the search's windows and
+    // blur changed): where the platform stands and drives while the nozzle extrudes (issue 19
+    // point 1), a pose a hair different sends it elsewhere.
+    f.near("cube20 at the default placement, cameras: RMS", placed_seen.rms * 1e3, 0.30, "mm");
 
     double heading = 0, heading_thesis = 0;
     const runtime::PrintReport ours = thesis_experiment(placed, false, heading);

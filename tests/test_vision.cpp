@@ -6,13 +6,22 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <random>
+#include <stdexcept>
+#include <vector>
 
 #include "mmprint/core/config.hpp"
+#include "mmprint/core/side_by_side.hpp"
 #include "mmprint/sim_camera/camera_renderer.hpp"
+#include "mmprint/sim_camera/sim_frames.hpp"
 #include "mmprint/vision/disc_detector.hpp"
 #include "mmprint/vision/stereo_pose.hpp"
 #include "mmprint/vision/thesis_stereo.hpp"
@@ -38,6 +47,26 @@ cv::Point2d raw_pixel(const vision::CameraModel& cam, const Eigen::Vector3d& p) 
 }
 
 }  // namespace
+
+TEST(Vision, TheLensModelIsOpenCvs) {
+  // CameraModel::project writes out cv::projectPoints' model (k1, k2, p1, p2, k3): the same
+  // pixels, over the field and past its corners, for a barrel and a pincushion lens with
+  // decentring.
+  CameraConfig c;
+  for (const auto& d : {std::array<double, 5>{-0.28, 0.09, 1e-3, -6e-4, -0.012},
+                        std::array<double, 5>{0.12, -0.03, -2e-3, 1e-3, 0.004}}) {
+    std::copy(d.begin(), d.end(), c.distortion);
+    const vision::CameraModel cam = vision::CameraModel::from_config(c);
+    std::vector<cv::Point3d> pts;
+    for (double x = -0.8; x <= 0.8; x += 0.1)
+      for (double y = -0.6; y <= 0.6; y += 0.1) pts.emplace_back(x, y, 0.4 + 0.3 * (x + 1));
+    std::vector<cv::Point2d> ours, theirs;
+    cam.project(pts, ours);
+    cv::projectPoints(pts, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cam.k, cam.dist, theirs);
+    ASSERT_EQ(ours.size(), theirs.size());
+    for (std::size_t i = 0; i < ours.size(); ++i) EXPECT_LT(cv::norm(ours[i] - theirs[i]), 1e-9);
+  }
+}
 
 TEST(Vision, CameraAxesAreARotationLookingWhereTheyAreTold) {
   for (double yaw : {0.0, std::numbers::pi / 2, -2.0})
@@ -391,4 +420,59 @@ TEST(Vision, ACardSeenFromBehindItsWallIsNotDrawn) {
   ASSERT_LT(heading, 7.0);
   EXPECT_LT(darkest(Eigen::Vector3d(2.0, 0.0, heading)), 60.0);  // the disc: 30 levels
   EXPECT_GT(darkest(Eigen::Vector3d(0.0, 0.0, heading + std::numbers::pi)), 100.0);  // the wall
+}
+
+TEST(Vision, TheSearchGateFollowsThePredictionAndOpensWhenAPairGivesNoPose) {
+  // The simulator renders only the windows the search reads, around where the estimate puts
+  // the targets: from the truth, a pose and a gate of a few pixels; from an estimate 8 mm
+  // off (about 9 px, beyond that gate), no pose and the gate back at vision.match_gate; from
+  // the same estimate again, the pose found within it.
+  const Config c = default_config();
+  const Eigen::Vector3d truth(0.42, 0.01, 0.04);
+  vision::CameraPoseSource source(c.vision,
+                                  std::make_unique<sim::SimFrames>(c, [&] { return truth; }, true));
+  EXPECT_EQ(source.gate(), c.vision.match_gate);
+  std::vector<TimedPose> poses;
+  double t = 0;
+  const auto pair_from = [&](const Eigen::Vector3d& estimate) {
+    poses.clear();
+    const std::uint64_t before = source.pairs();
+    for (; source.pairs() == before; t += 0.01) source.poll(t, estimate, poses);
+    return poses.empty() ? std::optional<Eigen::Vector3d>() : poses.back().pose;
+  };
+  const auto first = pair_from(truth);
+  ASSERT_TRUE(first);
+  EXPECT_LT((first->head<2>() - truth.head<2>()).norm(), 2e-4);
+  EXPECT_LT(source.gate(), 3.0);  // 2 px and three times the targets' offsets (a few 0.01 px)
+  const Eigen::Vector3d off = truth + Eigen::Vector3d(0.008, 0, 0);
+  EXPECT_FALSE(pair_from(off));
+  EXPECT_EQ(source.gate(), c.vision.match_gate);
+  const auto again = pair_from(off);
+  ASSERT_TRUE(again);
+  EXPECT_LT((again->head<2>() - truth.head<2>()).norm(), 2e-4);
+  EXPECT_EQ(source.gate(), c.vision.match_gate);  // 2 + 3 × 9 px, at most the configured gate
+}
+
+TEST(Vision, SideBySideRunsBothHalvesAndPassesOnWhatTheyThrow) {
+  SideBySide& lanes = SideBySide::shared();
+  for (int round = 0; round < 200; ++round) {
+    int done[2] = {0, 0};
+    lanes.run([&](int k) { done[k] += k + 1; });
+    ASSERT_EQ(done[0], 1);
+    ASSERT_EQ(done[1], 2);
+  }
+  EXPECT_THROW(lanes.run([](int k) {
+    if (k == 1) throw std::runtime_error("the worker's half");
+  }),
+               std::runtime_error);
+  EXPECT_THROW(lanes.run([](int k) {
+    if (k == 0) throw std::invalid_argument("the caller's half");
+  }),
+               std::invalid_argument);
+  // Called again from inside a half (the worker taken): both halves there, in order.
+  std::vector<int> inner;
+  lanes.run([&](int k) {
+    if (k == 0) lanes.run([&](int j) { inner.push_back(j); });
+  });
+  EXPECT_EQ(inner, (std::vector<int>{0, 1}));
 }

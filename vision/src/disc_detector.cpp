@@ -1,9 +1,11 @@
 #include "mmprint/vision/disc_detector.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 namespace mmprint::vision {
 
@@ -13,15 +15,33 @@ namespace {
 // disc's size and shape; for each, the sub-pixel centroid of its darkness.
 void discs_in(const cv::Mat& window, cv::Point origin, double threshold, const DiscParams& p,
               std::vector<Disc>& out) {
-  cv::Mat dark, labels, stats, centroids;
+  cv::Mat dark, labels;
   cv::threshold(window, dark, threshold, 255, cv::THRESH_BINARY_INV);
-  const int n = cv::connectedComponentsWithStats(dark, labels, stats, centroids, 8, CV_32S);
+  const int n = cv::connectedComponents(dark, labels, 8, CV_32S);
+  // Each blob's area and box, in one pass (connectedComponentsWithStats takes six times as
+  // long as the labelling itself on a search window: bench_vision's BM_FindDisc).
+  struct Blob {
+    int area = 0, x0 = INT_MAX, y0 = INT_MAX, x1 = -1, y1 = -1;
+  };
+  std::vector<Blob> blobs(static_cast<std::size_t>(n));
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* lab = labels.ptr<int>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      if (lab[x] == 0) continue;
+      Blob& b = blobs[static_cast<std::size_t>(lab[x])];
+      ++b.area;
+      b.x0 = std::min(b.x0, x);
+      b.x1 = std::max(b.x1, x);
+      b.y0 = std::min(b.y0, y);
+      b.y1 = std::max(b.y1, y);
+    }
+  }
   const double min_area = std::numbers::pi * p.min_radius * p.min_radius;
   const double max_area = std::numbers::pi * p.max_radius * p.max_radius;
   for (int i = 1; i < n; ++i) {
-    const int x0 = stats.at<int>(i, cv::CC_STAT_LEFT), y0 = stats.at<int>(i, cv::CC_STAT_TOP);
-    const int w = stats.at<int>(i, cv::CC_STAT_WIDTH), h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
-    const double area = stats.at<int>(i, cv::CC_STAT_AREA);
+    const Blob& b = blobs[static_cast<std::size_t>(i)];
+    const int x0 = b.x0, y0 = b.y0, w = b.x1 - b.x0 + 1, h = b.y1 - b.y0 + 1;
+    const double area = b.area;
     if (area < min_area || area > max_area) continue;
     const double fill = area / (static_cast<double>(w) * h);
     if (fill < p.min_fill || fill > p.max_fill) continue;
@@ -78,14 +98,22 @@ void discs_in(const cv::Mat& window, cv::Point origin, double threshold, const D
 
 }  // namespace
 
+cv::Rect search_window(cv::Point2d expected, double radius, double gate, cv::Size size) {
+  // What discs_in reads of a disc found up to `gate` from `expected`: its box (r + 1 with the
+  // blur) and the card's ring around it (0.15 of the box: 0.3 r), and 3 px clear of the
+  // window's edge, which a blob must not touch. (1.6 r read 35 % more pixels: bench_print.)
+  const double half = gate + 1.35 * radius + 4;
+  if (!(std::abs(expected.x) < 1e6 && std::abs(expected.y) < 1e6 && half < 1e6)) return {};
+  return cv::Rect(static_cast<int>(std::floor(expected.x - half)),
+                  static_cast<int>(std::floor(expected.y - half)), static_cast<int>(2 * half) + 1,
+                  static_cast<int>(2 * half) + 1) &
+         cv::Rect(0, 0, size.width, size.height);
+}
+
 std::optional<Disc> find_disc(const cv::Mat& gray, cv::Point2d expected, double radius, double gate,
                               const DiscParams& p) {
   CV_Assert(gray.type() == CV_8UC1);
-  const double half = gate + 1.6 * radius + 4;
-  const cv::Rect box = cv::Rect(static_cast<int>(std::floor(expected.x - half)),
-                                static_cast<int>(std::floor(expected.y - half)),
-                                static_cast<int>(2 * half) + 1, static_cast<int>(2 * half) + 1) &
-                       cv::Rect(0, 0, gray.cols, gray.rows);
+  const cv::Rect box = search_window(expected, radius, gate, gray.size());
   if (box.width < 4 || box.height < 4) return std::nullopt;
   const cv::Mat window = gray(box);
   double lo = 0, hi = 0;

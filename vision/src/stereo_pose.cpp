@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -59,14 +60,20 @@ std::vector<StereoLocaliser::Expected> StereoLocaliser::expect(const Eigen::Vect
     ids.push_back(id);
     // The centre, then the outline (kOutline points on the disc's rim, in its wall's plane).
     const Eigen::Vector3d along(std::sin(yaw), -std::cos(yaw), 0), up(0, 0, 1);
+    static const std::array<Eigen::Vector2d, kOutline> rim = [] {
+      std::array<Eigen::Vector2d, kOutline> r;
+      for (int j = 0; j < kOutline; ++j) {
+        const double a = 2 * std::numbers::pi * j / kOutline;
+        r[static_cast<std::size_t>(j)] = {std::cos(a), std::sin(a)};
+      }
+      return r;
+    }();
     for (int k = 0; k < 2; ++k) {
       const CameraModel& model = k == 0 ? rig_.left() : rig_.right();
       auto& pts = k == 0 ? in_left : in_right;
       pts.emplace_back(cam[k].x(), cam[k].y(), cam[k].z());
-      for (int j = 0; j < kOutline; ++j) {
-        const double a = 2 * std::numbers::pi * j / kOutline;
-        const Eigen::Vector3d q =
-            model.to_camera(p + radius_ * (std::cos(a) * along + std::sin(a) * up));
+      for (const Eigen::Vector2d& on : rim) {
+        const Eigen::Vector3d q = model.to_camera(p + radius_ * (on.x() * along + on.y() * up));
         pts.emplace_back(q.x(), q.y(), std::max(q.z(), 1e-3));
       }
     }
@@ -191,21 +198,57 @@ std::optional<PoseFix> StereoLocaliser::fit(std::vector<Sighting> seen,
   }
 }
 
+SearchWindows StereoLocaliser::search_windows(const std::vector<Expected>& expected,
+                                              double gate) const {
+  gate = std::min(gate, gate_);
+  SearchWindows w;
+  for (const Expected& e : expected) {
+    w.left.push_back(search_window(e.left, e.radius, gate, rig_.left().size));
+    w.right.push_back(search_window(e.right, e.radius, gate, rig_.right().size));
+  }
+  return w;
+}
+
 std::optional<PoseFix> StereoLocaliser::locate(const cv::Mat& left, const cv::Mat& right,
                                                const Eigen::Vector3d& predicted,
                                                PairReport* report) const {
+  return locate(left, right, predicted, expect(predicted), gate_, report);
+}
+
+std::optional<PoseFix> StereoLocaliser::locate(const cv::Mat& left, const cv::Mat& right,
+                                               const Eigen::Vector3d& predicted,
+                                               const std::vector<Expected>& expected,
+                                               double gate, PairReport* report,
+                                               SideBySide* lanes) const {
   PairReport local;
   PairReport& rep = report ? *report : local;
   rep = {};
-  const std::vector<Expected> expected = expect(predicted);
+  gate = std::min(gate, gate_);
   rep.expected = static_cast<int>(expected.size());
   std::vector<Sighting> seen;
   std::vector<cv::Point2d> raw_l, raw_r;
-  for (const Expected& e : expected) {
-    const auto l = find_disc(left, e.left, e.radius, gate_);
-    if (!l) continue;
-    const auto r = find_disc(right, e.right, e.radius, gate_);
-    if (!r) continue;
+  // Each image's discs (with `lanes`, the two images at once), then the targets found in both.
+  std::vector<std::optional<Disc>> in[2];
+  const auto search = [&](int k) {
+    const cv::Mat& image = k == 0 ? left : right;
+    in[k].clear();
+    for (const Expected& e : expected)
+      in[k].push_back(find_disc(image, k == 0 ? e.left : e.right, e.radius, gate));
+  };
+  if (lanes) {
+    lanes->run(search);
+  } else {
+    search(0);
+    search(1);
+  }
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const Expected& e = expected[i];
+    const std::optional<Disc>& l = in[0][i];
+    const std::optional<Disc>& r = in[1][i];
+    if (!l || !r) continue;
+    rep.offset = std::max(
+        {rep.offset, cv::norm(l->centre - e.left - e.left_bias),
+         cv::norm(r->centre - e.right - e.right_bias)});
     Sighting s;
     s.id = e.id;
     s.left = l->centre - e.left_bias;

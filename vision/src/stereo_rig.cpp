@@ -45,10 +45,23 @@ CameraModel CameraModel::from_config(const CameraConfig& c) {
 
 void CameraModel::project(const std::vector<cv::Point3d>& points,
                           std::vector<cv::Point2d>& pixels) const {
-  pixels.clear();
-  if (points.empty()) return;
-  static const cv::Vec3d zero(0, 0, 0);
-  cv::projectPoints(points, zero, zero, k, dist, pixels);
+  // OpenCV's lens model (cv::projectPoints with no rotation or translation: the same figures
+  // to 1e-9 px, tests/test_vision.cpp), written out: projectPoints' conversions and checks
+  // cost ten times the arithmetic on a shape's few dozen points, and the simulator and the
+  // search project some forty shapes a pair.
+  const double k1 = dist[0], k2 = dist[1], p1 = dist[2], p2 = dist[3], k3 = dist[4];
+  const double fx = k(0, 0), skew = k(0, 1), cx = k(0, 2), fy = k(1, 1), cy = k(1, 2);
+  pixels.resize(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const cv::Point3d& q = points[i];
+    const double iz = q.z != 0 ? 1 / q.z : 1;
+    const double x = q.x * iz, y = q.y * iz;
+    const double r2 = x * x + y * y;
+    const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    const double xd = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x);
+    const double yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y;
+    pixels[i] = cv::Point2d(fx * xd + skew * yd + cx, fy * yd + cy);
+  }
 }
 
 namespace {

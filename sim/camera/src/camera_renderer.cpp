@@ -10,6 +10,7 @@
 namespace mmprint::sim {
 
 namespace {
+constexpr int kShift = 4;  // 1/16-pixel vertices
 constexpr double kWhite = 220, kBlack = 30, kWall = 150;  // grey levels at exposure 1
 
 // A flat polygon in the plane of a target: centre c, its face looking towards `yaw`, `pts`
@@ -30,6 +31,19 @@ std::vector<Eigen::Vector2d> circle(double r, int n = 64) {
     pts.emplace_back(r * std::cos(a), r * std::sin(a));
   }
   return pts;
+}
+
+// `out` = `scene` + the noise tile from `at` on, saturated to 8 bits (in one pass: convertTo,
+// add and convertTo again read and wrote each pixel three times).
+void add_noise(const cv::Mat& scene, const cv::Mat& noise, cv::Point at, cv::Mat out) {
+  for (int y = 0; y < scene.rows; ++y) {
+    const std::uint8_t* s = scene.ptr<std::uint8_t>(y);
+    const std::int16_t* n = noise.ptr<std::int16_t>(at.y + y) + at.x;
+    std::uint8_t* o = out.ptr<std::uint8_t>(y);
+    const int cols = scene.cols;  // a local count: the loop the compiler vectorises
+    for (int x = 0; x < cols; ++x)
+      o[x] = static_cast<std::uint8_t>(std::clamp(static_cast<int>(s[x]) + n[x], 0, 255));
+  }
 }
 
 // A rectangle's outline with each side cut in `k` (the lens bends straight edges).
@@ -138,21 +152,25 @@ CameraRenderer::CameraRenderer(const Config& config)
     width = std::max(width, cam.size.width);
     height = std::max(height, cam.size.height);
   }
+  // The optics' blur: a Gaussian of the width cv::GaussianBlur takes for 8-bit images (6 σ + 1
+  // taps, odd), its kernel made once (cv::GaussianBlur makes its own at each call, in
+  // software floating point: a fifth of a --fast print's time).
+  const int taps = std::max(3, cvRound(6 * c_.blur + 1) | 1);
+  blur_reach_ = taps / 2;
+  if (c_.blur > 0) blur_kernel_ = cv::getGaussianKernel(taps, c_.blur, CV_32F);
   noise_.create(2 * height, 2 * width, CV_16S);
   cv::RNG cv_rng(seed_ * 104729 + 3);
   cv_rng.fill(noise_, cv::RNG::NORMAL, 0.0, c_.noise);
 }
 
-void CameraRenderer::draw(int camera, const Eigen::Vector3d& pose, cv::Mat& img) const {
+std::vector<CameraRenderer::Drawn> CameraRenderer::project(
+    int camera, const Eigen::Vector3d& pose, const std::vector<cv::Rect>* windows) const {
   const vision::CameraModel& cam = cameras_[camera];
   const double e = c_.exposure;
-  img.create(cam.size, CV_8UC1);
-  img.setTo(cv::Scalar(std::min(255.0, wall_level_ * e)));
   const double c = std::cos(pose.z()), s = std::sin(pose.z());
+  std::vector<Drawn> out;
   std::vector<cv::Point3d> pts;
   std::vector<cv::Point2d> px;
-  std::vector<cv::Point> poly;
-  constexpr int kShift = 4;  // 1/16-pixel vertices
   // The lens model's field, with a margin for the distortion: a shape whose bounding sphere
   // lies outside it (or behind) is not projected at all.
   const double fx = cam.k(0, 0), fy = cam.k(1, 1), cx = cam.k(0, 2), cy = cam.k(1, 2);
@@ -172,6 +190,18 @@ void CameraRenderer::draw(int camera, const Eigen::Vector3d& pose, cv::Mat& img)
       const double margin = 1.3 * fx * sh.radius / q.z() + 0.25 * cam.size.width;
       if (u < -margin || v < -margin || u > cam.size.width + margin || v > cam.size.height + margin)
         continue;
+      if (windows) {
+        // Where the lens puts its centre, and twice its pinhole size around that (the lens
+        // stretches a shape by far less): a shape clear of every window is not drawn there.
+        std::vector<cv::Point2d> at;
+        cam.project({cv::Point3d(q.x(), q.y(), q.z())}, at);
+        const double reach = 2 * fx * sh.radius / q.z() + 8;
+        const cv::Rect around(static_cast<int>(at[0].x - reach), static_cast<int>(at[0].y - reach),
+                              static_cast<int>(2 * reach) + 1, static_cast<int>(2 * reach) + 1);
+        if (std::none_of(windows->begin(), windows->end(),
+                         [&](const cv::Rect& w) { return !(w & around).empty(); }))
+          continue;
+      }
     }
     pts.clear();
     bool visible = true;
@@ -187,20 +217,52 @@ void CameraRenderer::draw(int camera, const Eigen::Vector3d& pose, cv::Mat& img)
     }
     if (!visible) continue;
     cam.project(pts, px);
-    poly.clear();
+    Drawn d;
+    d.level = std::min(255.0, sh.level * e);
     bool near = false;
+    double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
     for (const cv::Point2d& p : px) {
       near = near ||
              (p.x > -50 && p.y > -50 && p.x < cam.size.width + 50 && p.y < cam.size.height + 50);
       // Far outside, the lens model folds back: clip there.
-      poly.emplace_back(
-          static_cast<int>(std::lround(std::clamp(p.x, -4000.0, 4000.0) * (1 << kShift))),
-          static_cast<int>(std::lround(std::clamp(p.y, -4000.0, 4000.0) * (1 << kShift))));
+      const double qx = std::clamp(p.x, -4000.0, 4000.0), qy = std::clamp(p.y, -4000.0, 4000.0);
+      x0 = std::min(x0, qx);
+      y0 = std::min(y0, qy);
+      x1 = std::max(x1, qx);
+      y1 = std::max(y1, qy);
+      d.polygon.emplace_back(static_cast<int>(std::lround(qx * (1 << kShift))),
+                             static_cast<int>(std::lround(qy * (1 << kShift))));
     }
     if (!near) continue;
-    cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly},
-                 cv::Scalar(std::min(255.0, sh.level * e)), cv::LINE_AA, kShift);
+    // The pixels its anti-aliased edge may touch.
+    d.box = cv::Rect(static_cast<int>(std::floor(x0)) - 1, static_cast<int>(std::floor(y0)) - 1,
+                     static_cast<int>(std::ceil(x1) - std::floor(x0)) + 3,
+                     static_cast<int>(std::ceil(y1) - std::floor(y0)) + 3);
+    out.push_back(std::move(d));
   }
+  return out;
+}
+
+void CameraRenderer::fill(const std::vector<Drawn>& shapes, cv::Mat& img, cv::Point origin) const {
+  img.setTo(cv::Scalar(std::min(255.0, wall_level_ * c_.exposure)));
+  const cv::Rect area(origin, img.size());
+  const cv::Point offset(-origin.x * (1 << kShift), -origin.y * (1 << kShift));
+  for (const Drawn& d : shapes) {
+    if ((d.box & area).empty()) continue;
+    const cv::Point* pts = d.polygon.data();
+    const int n = static_cast<int>(d.polygon.size());
+    cv::fillPoly(img, &pts, &n, 1, cv::Scalar(d.level), cv::LINE_AA, kShift, offset);
+  }
+}
+
+void CameraRenderer::draw(int camera, const Eigen::Vector3d& pose, cv::Mat& img) const {
+  img.create(cameras_[camera].size, CV_8UC1);
+  fill(project(camera, pose), img, {0, 0});
+}
+
+void CameraRenderer::blur(const cv::Mat& in, cv::Mat& out) const {
+  cv::sepFilter2D(in, out, CV_8U, blur_kernel_, blur_kernel_, cv::Point(-1, -1), 0,
+                  cv::BORDER_REFLECT_101);
 }
 
 cv::Rect CameraRenderer::noise_offset(int camera, std::uint64_t frame) const {
@@ -216,45 +278,52 @@ void CameraRenderer::render(int camera, const Eigen::Vector3d& pose, std::uint64
                             cv::Mat& out) const {
   cv::Mat img;
   draw(camera, pose, img);
-  if (c_.blur > 0) cv::GaussianBlur(img, img, cv::Size(0, 0), c_.blur);
+  if (c_.blur > 0) blur(img, img);
   if (c_.noise > 0) {
-    cv::Mat wide;
-    img.convertTo(wide, CV_16S);
-    wide += noise_(noise_offset(camera, frame));
-    wide.convertTo(out, CV_8U);
+    out.create(img.size(), CV_8UC1);
+    add_noise(img, noise_, noise_offset(camera, frame).tl(), out);
   } else {
     out = img;
   }
 }
 
 void CameraRenderer::render(int camera, const Eigen::Vector3d& pose, std::uint64_t frame,
-                            cv::Mat& out, const std::vector<cv::Rect>& regions) const {
-  cv::Mat img;
-  draw(camera, pose, img);
-  out = img.clone();
-  const cv::Rect all(0, 0, img.cols, img.rows);
+                            cv::Mat& out, const std::vector<cv::Rect>& regions,
+                            const std::vector<cv::Rect>* stale) const {
+  // The regions with the blur's reach around them: what is drawn.
+  const int pad = blur_reach_;
+  std::vector<cv::Rect> padded;
+  for (const cv::Rect& r : regions)
+    padded.emplace_back(r.x - pad, r.y - pad, r.width + 2 * pad, r.height + 2 * pad);
+  const std::vector<Drawn> shapes = project(camera, pose, &padded);
+  const cv::Scalar wall(std::min(255.0, wall_level_ * c_.exposure));
+  const cv::Rect all(0, 0, cameras_[camera].size.width, cameras_[camera].size.height);
+  if (stale && out.size() == all.size() && out.type() == CV_8UC1) {
+    for (const cv::Rect& r : *stale) out(r & all).setTo(wall);
+  } else {
+    out.create(all.size(), CV_8UC1);
+    out.setTo(wall);
+  }
   const cv::Rect tile = noise_offset(camera, frame);
-  const int pad = static_cast<int>(std::ceil(4 * c_.blur)) + 1;  // the blur's reach
-  cv::Mat blurred, wide;
+  cv::Mat scene, blurred;
   for (const cv::Rect& r0 : regions) {
     const cv::Rect r = r0 & all;
     if (r.empty()) continue;
-    // Blurred from the scene around it (the kernel reaches past the region's edge), so that
-    // the region is what the whole frame's blur gives there.
+    // Drawn with the scene around it (the blur's kernel reaches past the region's edge), so
+    // that the region is what the whole frame's blur gives there.
     const cv::Rect outer =
         cv::Rect(r.x - pad, r.y - pad, r.width + 2 * pad, r.height + 2 * pad) & all;
+    scene.create(outer.size(), CV_8UC1);
+    fill(shapes, scene, outer.tl());
     if (c_.blur > 0)
-      cv::GaussianBlur(img(outer), blurred, cv::Size(0, 0), c_.blur);
+      blur(scene, blurred);
     else
-      blurred = img(outer).clone();
+      blurred = scene;
     const cv::Rect inner(r.x - outer.x, r.y - outer.y, r.width, r.height);
-    if (c_.noise > 0) {
-      blurred(inner).convertTo(wide, CV_16S);
-      wide += noise_(cv::Rect(tile.x + r.x, tile.y + r.y, r.width, r.height));
-      wide.convertTo(out(r), CV_8U);
-    } else {
+    if (c_.noise > 0)
+      add_noise(blurred(inner), noise_, tile.tl() + r.tl(), out(r));
+    else
       blurred(inner).copyTo(out(r));
-    }
   }
 }
 

@@ -30,42 +30,69 @@ SimFrames::SimFrames(const Config& c, std::function<Eigen::Vector3d()> truth, bo
                                   c.vision.left.resolution[0], c.vision.left.resolution[1]));
 }
 
-bool SimFrames::next(double now, vision::FramePair& out) {
+void SimFrames::expose(double now) {
   // Called once a control period: a frame due by now is exposed now (at the period's edge).
-  if (now + 1e-9 >= next_exposure_) {
-    InFlight f;
-    f.arrival = now + latency_;
-    const Eigen::Vector3d pose = truth_();
-    if (regions_only_) {
+  if (now + 1e-9 < next_exposure_) return;
+  InFlight f;
+  f.arrival = now + latency_;
+  f.frame = frame_++;
+  f.dark = faults_.blackout(now);
+  f.truth = truth_();
+  in_flight_.push_back(std::move(f));
+  next_exposure_ += period_;
+  if (next_exposure_ < now) next_exposure_ = now + period_;  // fell behind: no burst
+}
+
+void SimFrames::render(const InFlight& f, const Windows* windows, vision::FramePair& out) {
+  const Eigen::Vector3d& pose = f.truth;
+  cv::Mat* image[2] = {&out.left, &out.right};
+  if (!regions_only_) {
+    lanes_.run([&](int k) { renderer_.render(k, pose, f.frame, *image[k]); });
+  } else {
+    vision::SearchWindows w;
+    if (windows && *windows) {
+      w = (*windows)();
+    } else {
       // Around each target in view, as far as a search from an estimate within the gate reads.
-      std::vector<cv::Rect> left, right;
       for (const auto& e : expect_.expect(pose)) {
         const double half = 2 * gate_ + 1.6 * e.radius + 8;
         const auto box = [half](cv::Point2d c) {
           return cv::Rect(static_cast<int>(c.x - half), static_cast<int>(c.y - half),
                           static_cast<int>(2 * half), static_cast<int>(2 * half));
         };
-        left.push_back(box(e.left));
-        right.push_back(box(e.right));
+        w.left.push_back(box(e.left));
+        w.right.push_back(box(e.right));
       }
-      renderer_.render(0, pose, frame_, f.pair.left, left);
-      renderer_.render(1, pose, frame_, f.pair.right, right);
-    } else {
-      renderer_.render(0, pose, frame_, f.pair.left);
-      renderer_.render(1, pose, frame_, f.pair.right);
     }
-    if (faults_.blackout(now)) {  // sim.faults: the lenses covered, the light gone
-      f.pair.left.setTo(cv::Scalar(0));
-      f.pair.right.setTo(cv::Scalar(0));
-    }
-    f.pair.truth = pose;
-    ++frame_;
-    in_flight_.push_back(std::move(f));
-    next_exposure_ += period_;
-    if (next_exposure_ < now) next_exposure_ = now + period_;  // fell behind: no burst
+    lanes_.run([&](int k) {  // each camera's image on a core of its own
+      std::vector<cv::Rect>& regions = k == 0 ? w.left : w.right;
+      // The image this source rendered last: the bare wall but for its regions then.
+      const bool ours = image[k]->data && image[k]->data == last_[k].data;
+      renderer_.render(k, pose, f.frame, *image[k], regions, ours ? &last_[k].regions : nullptr);
+      last_[k] = {image[k]->data, std::move(regions)};
+    });
   }
+  if (f.dark) {
+    for (int k = 0; k < 2; ++k) {
+      image[k]->setTo(cv::Scalar(0));
+      last_[k] = {};
+    }
+  }
+}
+
+bool SimFrames::next(double now, vision::FramePair& out) { return next(now, out, Windows()); }
+
+bool SimFrames::next(double now, vision::FramePair& out, const Windows& windows) {
+  expose(now);
   if (in_flight_.empty() || in_flight_.front().arrival > now + 1e-9) return false;
-  out = std::move(in_flight_.front().pair);
+  const InFlight& f = in_flight_.front();
+  // The scene stands still: the pair rendered now from its exposure's pose and noise is the
+  // one exposed then. Into `out`'s own buffers, when they are its alone and of the size: a
+  // fresh 300-kB frame a pair cost the print a fifth of its time in page faults.
+  for (cv::Mat* m : {&out.left, &out.right})
+    if (m->u && m->u->refcount > 1) m->release();
+  render(f, &windows, out);
+  out.truth = f.truth;
   // What the host knows: the arrival (now) and its configured latency.
   out.exposure = now - host_latency_;
   in_flight_.pop_front();

@@ -26,8 +26,18 @@ struct FramePair {
 class FrameSource {
  public:
   virtual ~FrameSource() = default;
-  // The next pair that has arrived by device time `now` (false: none yet).
+  // The next pair that has arrived by device time `now` (false: none yet). A source may
+  // reuse `out`'s images' buffers where nothing else holds them.
   virtual bool next(double now, FramePair& out) = 0;
+  // The same, told where the pair will be read: `windows()` (worked out only when called)
+  // gives the search's windows in each image. A source that can expose or deliver part of a
+  // frame — a sensor's region of interest, the simulator's --fast renderer — may leave the
+  // rest of it blank; by default, the whole pair.
+  using Windows = std::function<SearchWindows()>;
+  virtual bool next(double now, FramePair& out, const Windows& windows) {
+    (void)windows;
+    return next(now, out);
+  }
 };
 
 class CameraPoseSource : public PoseSource {
@@ -45,10 +55,15 @@ class CameraPoseSource : public PoseSource {
   const StereoLocaliser& localiser() const { return localiser_; }
   std::uint64_t pairs() const { return pairs_; }
   std::uint64_t poses() const { return poses_; }
+  double gate() const { return gate_; }  // [px] the next pair's search gate
 
  private:
   StereoLocaliser localiser_;
   std::unique_ptr<FrameSource> frames_;
+  FramePair pair_;  // kept: a source may reuse its buffers
+  SideBySide& lanes_ = SideBySide::shared();  // the two images searched at once
+  double gate_;     // [px] the next search's (camera_pose_source.cpp)
+  double gate_sum_ = 0;
   Observer observer_;
   std::uint64_t pairs_ = 0, poses_ = 0, rejected_ = 0, targets_ = 0;
   std::chrono::steady_clock::duration busy_{};

@@ -29,8 +29,12 @@ struct Disc {
   double contrast = 0;  // [grey levels] card minus disc
 };
 
+// The window find_disc reads in an image of `size`: the gate and the disc's reach around
+// `expected` (empty when that lies outside the image).
+cv::Rect search_window(cv::Point2d expected, double radius, double gate, cv::Size size);
+
 // The disc nearest `expected` within `gate` pixels, in an 8-bit grey image; `radius` is the
-// expected radius [px] (sets the window).
+// expected radius [px] (sets the window: search_window).
 std::optional<Disc> find_disc(const cv::Mat& gray, cv::Point2d expected, double radius, double gate,
                               const DiscParams& params = {});
 

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "mmprint/core/config.hpp"
+#include "mmprint/core/side_by_side.hpp"
 #include "mmprint/vision/disc_detector.hpp"
 #include "mmprint/vision/stereo_rig.hpp"
 
@@ -53,7 +54,15 @@ struct PairReport {
   int expected = 0;  // targets the predicted pose put in view of both cameras
   int found = 0;     // of those, seen in both images
   std::vector<Sighting> sightings;
+  // [px] The farthest a target found in both images lay from where it was expected (the
+  // prediction's error, as the pair saw it): what the next search's gate is set from.
+  double offset = 0;
   std::string why;  // why no pose ("" with one)
+};
+
+// Where a search reads a pair: in each image, the windows around the targets expected in view.
+struct SearchWindows {
+  std::vector<cv::Rect> left, right;
 };
 
 class StereoLocaliser {
@@ -81,10 +90,20 @@ class StereoLocaliser {
   // least, 43 such pairs gave none (at 3.5 m and more, small discs 10 cm apart).
   static constexpr double kFindableRadius = 3.0;
 
+  // The windows find_disc reads around `expected` within `gate` [px] (what locate reads).
+  SearchWindows search_windows(const std::vector<Expected>& expected, double gate) const;
+  double match_gate() const { return gate_; }  // [px] vision.match_gate: the widest gate
+
   // The whole pipeline on an 8-bit grey pair.
   std::optional<PoseFix> locate(const cv::Mat& left, const cv::Mat& right,
                                 const Eigen::Vector3d& predicted,
                                 PairReport* report = nullptr) const;
+  // The same with the targets `predicted` puts in view already expected (expect(predicted)),
+  // each looked for within `gate` [px] of where it is expected (at most vision.match_gate).
+  std::optional<PoseFix> locate(const cv::Mat& left, const cv::Mat& right,
+                                const Eigen::Vector3d& predicted,
+                                const std::vector<Expected>& expected, double gate,
+                                PairReport* report = nullptr, SideBySide* lanes = nullptr) const;
 
   // Steps 3 and 4 alone, from raw centroids (for the tests).
   bool triangulate(Sighting& s) const;

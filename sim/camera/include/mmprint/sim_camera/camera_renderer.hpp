@@ -35,8 +35,11 @@ class CameraRenderer {
   // The same, but the optics (blur) and the sensor (noise) only inside `regions` — all that a
   // tracking search reads, at a tenth of the cost; elsewhere the scene is left unblurred and
   // noiseless (not for pictures).
+  // `stale`, when given: `out` already holds the bare wall of this camera's size but for
+  // these regions (the last render into it), which are cleared rather than the whole frame.
   void render(int camera, const Eigen::Vector3d& pose, std::uint64_t frame, cv::Mat& out,
-              const std::vector<cv::Rect>& regions) const;
+              const std::vector<cv::Rect>& regions,
+              const std::vector<cv::Rect>* stale = nullptr) const;
 
  private:
   struct Shape {
@@ -46,12 +49,26 @@ class CameraRenderer {
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // [m] of its bounding sphere
     double radius = 0;                                 // [m]
   };
+  struct Drawn {  // a shape as one camera sees it
+    std::vector<cv::Point> polygon;  // [1/16 px]
+    cv::Rect box;                    // [px] the pixels it may touch
+    double level;                    // [grey] exposed
+  };
+  // The shapes in the camera's view from `pose` (and near one of `windows`, when given),
+  // projected.
+  std::vector<Drawn> project(int camera, const Eigen::Vector3d& pose,
+                             const std::vector<cv::Rect>* windows = nullptr) const;
+  // `img` (the view of the frame at `origin`) the wall with `shapes` on it.
+  void fill(const std::vector<Drawn>& shapes, cv::Mat& img, cv::Point origin) const;
   void draw(int camera, const Eigen::Vector3d& pose, cv::Mat& img) const;
   cv::Rect noise_offset(int camera, std::uint64_t frame) const;
+  void blur(const cv::Mat& in, cv::Mat& out) const;  // sim.camera.blur
   std::array<vision::CameraModel, 2> cameras_;
   std::vector<Shape> shapes_;  // back to front: the wall, clutter, cards, discs
   double wall_level_;
   SimCameraConfig c_;
+  cv::Mat blur_kernel_;  // sim.camera.blur's, one axis
+  int blur_reach_ = 1;   // [px] its half-width
   cv::Mat noise_;  // a tile of the pixels' noise, read from a different offset each frame
   std::uint64_t seed_;
 };

@@ -7,6 +7,7 @@
 #include <deque>
 #include <functional>
 
+#include "mmprint/core/side_by_side.hpp"
 #include "mmprint/sim/faults.hpp"
 #include "mmprint/sim_camera/camera_renderer.hpp"
 #include "mmprint/vision/camera_pose_source.hpp"
@@ -16,17 +17,25 @@ namespace mmprint::sim {
 class SimFrames : public vision::FrameSource {
  public:
   // `truth`: the platform's true pose (x_q, y_q, θ_q) now, in the simulator's clock `now`.
-  // `regions_only`: blur and noise only where the targets are (CameraRenderer's second
-  // render): what the tracking search reads, for --fast.
+  // `regions_only` (for --fast): only what the search reads is rendered, the rest of each
+  // frame left the bare wall. With the search's windows (the three-argument next), a pair is
+  // rendered when it arrives, from the pose and the noise of its exposure, in those windows
+  // alone; without, around where the targets truly are, as far as a search from an estimate
+  // within vision.match_gate reads.
   SimFrames(const Config& config, std::function<Eigen::Vector3d()> truth,
             bool regions_only = false);
   bool next(double now, vision::FramePair& out) override;
+  bool next(double now, vision::FramePair& out, const Windows& windows) override;
 
  private:
   struct InFlight {
     double arrival;
-    vision::FramePair pair;
+    std::uint64_t frame;
+    bool dark;              // sim.faults: the lenses covered, the light gone
+    Eigen::Vector3d truth;  // the pose of the exposure
   };
+  void expose(double now);
+  void render(const InFlight& f, const Windows* windows, vision::FramePair& out);
   CameraRenderer renderer_;
   Faults faults_;                   // sim.faults: the blackouts
   vision::StereoLocaliser expect_;  // where the targets are, for the regions
@@ -37,6 +46,12 @@ class SimFrames : public vision::FrameSource {
   double next_exposure_ = 0;
   std::uint64_t frame_ = 0;
   std::deque<InFlight> in_flight_;
+  struct Rendered {
+    const std::uint8_t* data = nullptr;  // the image's buffer
+    std::vector<cv::Rect> regions;       // what differs there from the bare wall
+  };
+  Rendered last_[2];
+  SideBySide& lanes_ = SideBySide::shared();  // the two cameras rendered at once
 };
 
 }  // namespace mmprint::sim

@@ -152,7 +152,9 @@ inline const std::vector<ConfigKey<VisionConfig>>& vision_keys() {
        .unit = "px",
        .min = 0.1,
        .max = 1000.0,
-       .source = "farthest a target's centroid may lie from where the predicted pose projects it",
+       .source = "farthest a target's centroid may lie from where the predicted pose projects "
+                 "it: the search's gate when the last pair gave no pose (acquisition, a bump); "
+                 "otherwise it follows the prediction's error (docs/vision.md)",
        .number = [](VisionConfig& s) { return &s.match_gate; }},
       {.name = "target_diameter",
        .unit = "m",
