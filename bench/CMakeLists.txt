@@ -53,6 +53,14 @@ add_executable(bench_vision bench_vision.cpp)
 target_link_libraries(bench_vision PRIVATE mmprint::vision mmprint::sim_camera opencv_imgcodecs
                                            benchmark::benchmark)
 
+# print --sim --fast with the cameras and with odometry alone, the binary as a user runs it
+# (issue 19 point 8).
+add_executable(bench_print bench_print.cpp)
+target_link_libraries(bench_print PRIVATE benchmark::benchmark fmt::fmt)
+target_compile_definitions(bench_print PRIVATE MMPRINT_BINARY="$<TARGET_FILE:mmprint>"
+                                               MMPRINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bench_print mmprint mmprint-vision)
+
 # The figures of README.md and docs/performance.md that these programs produce, checked by
 # ctest (label `figures`): each exits 1 when a figure misses its target. Real time or judged
 # by its accuracy: alone.
@@ -79,8 +87,16 @@ if(MMPRINT_BUILD_TESTS)
   add_test(NAME figures.bench_dryrun
            COMMAND ${_check} $<TARGET_FILE:bench_dryrun>
                    "BM_DryRun200kMoves:faster_than:BM_HostReference>=0.027")
+  # print --sim --fast of the cube with the cameras against odometry alone in the same run
+  # (issue 19 point 8, docs/performance.md): the real-time factor itself measured the
+  # machine's phase (69–147× on 2026-12-21, the odometry alone 590–780× beside it), the ratio
+  # the code, though less: the cameras' run on two cores, and the second comes and goes too.
+  # The ratio, odometry's time over the cameras', measured 0.115–0.16 (6.3–8.7 times as long).
+  add_test(NAME figures.bench_print
+           COMMAND ${_check} $<TARGET_FILE:bench_print>
+                   "BM_PrintCubeCameras:faster_than:BM_PrintCubeOdometry>=0.105")
   set_tests_properties(figures.sim figures.vision figures.link figures.link_firmware
                        figures.bench_gcode figures.bench_kinematics figures.bench_vision
-                       figures.bench_dryrun
+                       figures.bench_dryrun figures.bench_print
                        PROPERTIES LABELS figures RUN_SERIAL TRUE TIMEOUT 300)
 endif()
