@@ -41,7 +41,8 @@ Run print(const std::string& part, bool cameras) {
   if (!p) throw std::runtime_error("cannot run " + cmd);
   Run r;
   std::array<char, 4096> buf{};
-  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) r.summary.append(buf.data(), n);
+  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;)
+    r.summary.append(buf.data(), n);
   const int status = ::pclose(p);
   // 0, or 4 (outside print.tolerance: a verdict, not a failure of the run being timed).
   if (status == -1 || !WIFEXITED(status) || (WEXITSTATUS(status) != 0 && WEXITSTATUS(status) != 4))

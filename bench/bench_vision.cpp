@@ -5,9 +5,9 @@
 // round trip of `mmprint sim`'s streams, and calibrate-cameras' board detection.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <cmath>
 #include <vector>
 
 #include "mmprint/core/config.hpp"
@@ -97,8 +97,7 @@ void BM_SimFramesRegionsPair(benchmark::State& state) {
   const Config c = default_config();
   double now = 0;
   sim::SimFrames frames(
-      c, [&now] { return Eigen::Vector3d(-0.2 + 0.01 * now, 0.01 * std::sin(now), 0.02); },
-      true);
+      c, [&now] { return Eigen::Vector3d(-0.2 + 0.01 * now, 0.01 * std::sin(now), 0.02); }, true);
   vision::FramePair pair;
   std::size_t pairs = 0;
   for (auto _ : state) {

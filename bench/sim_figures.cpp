@@ -92,8 +92,8 @@ int main() {
     const runtime::PrintReport published = print_part(cube, here, thesis);
     f.near("cube20 where it stands, cameras: true nozzle vs plan, RMS", seen.rms * 1e3, 0.20, "mm");
     f.near("cube20 where it stands, odometry alone: RMS", alone.rms * 1e3, 0.21, "mm");
-    f.near("cube20 where it stands, the thesis' method as published: RMS", published.rms * 1e3,
-           8.8, "mm");
+    f.near("cube20 where it stands, the thesis' method as published: RMS", published.rms * 1e3, 8.8,
+           "mm");
     // The design target of the comparison (docs/performance.md): ours at most half of it.
     f.at_most("cube20 where it stands: ours against the thesis' method (RMS ratio)",
               alone.rms / published.rms, 0.5, "");

@@ -429,8 +429,8 @@ TEST(Vision, TheSearchGateFollowsThePredictionAndOpensWhenAPairGivesNoPose) {
   // the same estimate again, the pose found within it.
   const Config c = default_config();
   const Eigen::Vector3d truth(0.42, 0.01, 0.04);
-  vision::CameraPoseSource source(c.vision,
-                                  std::make_unique<sim::SimFrames>(c, [&] { return truth; }, true));
+  vision::CameraPoseSource source(c.vision, std::make_unique<sim::SimFrames>(
+                                                c, [&] { return truth; }, true));
   EXPECT_EQ(source.gate(), c.vision.match_gate);
   std::vector<TimedPose> poses;
   double t = 0;

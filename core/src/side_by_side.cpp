@@ -1,24 +1,21 @@
 #include "mmprint/core/side_by_side.hpp"
 
-#include <chrono>
-
 namespace mmprint {
 
 namespace {
-// Spins until `ready()` or `for_us` microseconds have passed; whether it became ready.
+// A few microseconds' spin for `ready()` before the caller sleeps on it: whether it became
+// ready. (Spins of 50 to 500 µs, meant to save a sleeping thread's wake-up, made
+// print --sim --fast no faster and kept the second core busy.)
 template <typename Ready>
-bool spin(Ready ready, int for_us) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(for_us);
-  for (int i = 0;; ++i) {
+bool spin(Ready ready) {
+  for (int i = 0; i < 64; ++i) {
     if (ready()) return true;
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_ia32_pause();
 #endif
-    if ((i & 63) == 63 && std::chrono::steady_clock::now() > until) return ready();
   }
+  return ready();
 }
-constexpr int kWorkerSpin = 0;     // [µs] the worker's wait for its next job before it sleeps
-constexpr int kCallerSpin = 0;     // [µs] the caller's for the worker's half
 }  // namespace
 
 SideBySide::SideBySide() : worker_([this] { serve(); }) {}
@@ -35,7 +32,7 @@ void SideBySide::serve() {
     const auto called = [this] {
       return busy_.load(std::memory_order_acquire) || quit_.load(std::memory_order_acquire);
     };
-    if (!spin(called, kWorkerSpin)) {
+    if (!spin(called)) {
       std::unique_lock lock(mutex_);
       wake_.wait(lock, called);
     }
@@ -78,7 +75,7 @@ void SideBySide::run(const std::function<void(int)>& work) {
     mine = std::current_exception();
   }
   const auto finished = [this] { return !busy_.load(std::memory_order_acquire); };
-  if (!spin(finished, kCallerSpin)) {
+  if (!spin(finished)) {
     std::unique_lock lock(mutex_);
     done_.wait(lock, finished);
   }

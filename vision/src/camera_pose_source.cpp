@@ -31,9 +31,7 @@ void CameraPoseSource::poll(double now, const Eigen::Vector3d& estimate,
     }
     return *expected;
   };
-  const FrameSource::Windows windows = [&] {
-    return localiser_.search_windows(expect(), gate_);
-  };
+  const FrameSource::Windows windows = [&] { return localiser_.search_windows(expect(), gate_); };
   while (frames_->next(now, pair, windows)) {
     expect();
     const auto start = std::chrono::steady_clock::now();

@@ -217,9 +217,8 @@ std::optional<PoseFix> StereoLocaliser::locate(const cv::Mat& left, const cv::Ma
 
 std::optional<PoseFix> StereoLocaliser::locate(const cv::Mat& left, const cv::Mat& right,
                                                const Eigen::Vector3d& predicted,
-                                               const std::vector<Expected>& expected,
-                                               double gate, PairReport* report,
-                                               SideBySide* lanes) const {
+                                               const std::vector<Expected>& expected, double gate,
+                                               PairReport* report, SideBySide* lanes) const {
   PairReport local;
   PairReport& rep = report ? *report : local;
   rep = {};
@@ -246,9 +245,8 @@ std::optional<PoseFix> StereoLocaliser::locate(const cv::Mat& left, const cv::Ma
     const std::optional<Disc>& l = in[0][i];
     const std::optional<Disc>& r = in[1][i];
     if (!l || !r) continue;
-    rep.offset = std::max(
-        {rep.offset, cv::norm(l->centre - e.left - e.left_bias),
-         cv::norm(r->centre - e.right - e.right_bias)});
+    rep.offset = std::max({rep.offset, cv::norm(l->centre - e.left - e.left_bias),
+                           cv::norm(r->centre - e.right - e.right_bias)});
     Sighting s;
     s.id = e.id;
     s.left = l->centre - e.left_bias;

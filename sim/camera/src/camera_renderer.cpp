@@ -10,7 +10,7 @@
 namespace mmprint::sim {
 
 namespace {
-constexpr int kShift = 4;  // 1/16-pixel vertices
+constexpr int kShift = 4;                                 // 1/16-pixel vertices
 constexpr double kWhite = 220, kBlack = 30, kWall = 150;  // grey levels at exposure 1
 
 // A flat polygon in the plane of a target: centre c, its face looking towards `yaw`, `pts`

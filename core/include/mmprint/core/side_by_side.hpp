@@ -6,9 +6,6 @@
 //
 // One worker for the process (shared(): the second core), the simulator's cameras and the
 // host's search taking turns on it; a caller that finds it taken does both halves itself.
-// Each side waits for the other by spinning a little before it sleeps: a sleeping thread took
-// tens of microseconds to wake on this machine, a tenth of a pair's work, and under
-// `print --fast` the next job comes within that.
 #pragma once
 
 #include <atomic>
@@ -40,11 +37,11 @@ class SideBySide {
   std::mutex mutex_;
   std::condition_variable wake_, done_;
   const std::function<void(int)>* job_ = nullptr;
-  std::exception_ptr error_;          // the worker's, published with busy_ = false
-  std::atomic<bool> busy_{false};     // a job is the worker's
+  std::exception_ptr error_;       // the worker's, published with busy_ = false
+  std::atomic<bool> busy_{false};  // a job is the worker's
   std::atomic<bool> quit_{false};
-  std::atomic<bool> taken_{false};    // a caller has the worker
-  std::thread worker_;  // last: started once the rest is there
+  std::atomic<bool> taken_{false};  // a caller has the worker
+  std::thread worker_;              // last: started once the rest is there
 };
 
 }  // namespace mmprint

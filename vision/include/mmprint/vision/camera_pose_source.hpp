@@ -60,9 +60,9 @@ class CameraPoseSource : public PoseSource {
  private:
   StereoLocaliser localiser_;
   std::unique_ptr<FrameSource> frames_;
-  FramePair pair_;  // kept: a source may reuse its buffers
+  FramePair pair_;                            // kept: a source may reuse its buffers
   SideBySide& lanes_ = SideBySide::shared();  // the two images searched at once
-  double gate_;     // [px] the next search's (camera_pose_source.cpp)
+  double gate_;                               // [px] the next search's (camera_pose_source.cpp)
   double gate_sum_ = 0;
   Observer observer_;
   std::uint64_t pairs_ = 0, poses_ = 0, rejected_ = 0, targets_ = 0;

@@ -43,13 +43,13 @@ class CameraRenderer {
 
  private:
   struct Shape {
-    std::vector<Eigen::Vector3d> outline;              // [m] world, a closed polygon
-    double level;                                      // [grey] before exposure
+    std::vector<Eigen::Vector3d> outline;  // [m] world, a closed polygon
+    double level;                          // [grey] before exposure
     double yaw = 0;  // [rad] where the wall it hangs on faces: seen from behind, the wall hides it
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // [m] of its bounding sphere
     double radius = 0;                                 // [m]
   };
-  struct Drawn {  // a shape as one camera sees it
+  struct Drawn {                     // a shape as one camera sees it
     std::vector<cv::Point> polygon;  // [1/16 px]
     cv::Rect box;                    // [px] the pixels it may touch
     double level;                    // [grey] exposed
@@ -69,7 +69,7 @@ class CameraRenderer {
   SimCameraConfig c_;
   cv::Mat blur_kernel_;  // sim.camera.blur's, one axis
   int blur_reach_ = 1;   // [px] its half-width
-  cv::Mat noise_;  // a tile of the pixels' noise, read from a different offset each frame
+  cv::Mat noise_;        // a tile of the pixels' noise, read from a different offset each frame
   std::uint64_t seed_;
 };
 
