@@ -280,8 +280,13 @@ void CameraRenderer::render(int camera, const Eigen::Vector3d& pose, std::uint64
   draw(camera, pose, img);
   if (c_.blur > 0) blur(img, img);
   if (c_.noise > 0) {
-    out.create(img.size(), CV_8UC1);
-    add_noise(img, noise_, noise_offset(camera, frame).tl(), out);
+    // A whole frame through OpenCV's own loops (the same sums as add_noise): under the
+    // sanitizers an instrumented loop over 300 000 pixels made `mmprint sim`'s streams late
+    // (CameraStream.IsReadByTheCaptureCodeAtTheRightTime: 25 ms on average).
+    cv::Mat wide;
+    img.convertTo(wide, CV_16S);
+    wide += noise_(noise_offset(camera, frame));
+    wide.convertTo(out, CV_8U);
   } else {
     out = img;
   }
