@@ -91,19 +91,26 @@ void BM_RenderPair(benchmark::State& state) {
 BENCHMARK(BM_RenderPair)->Unit(benchmark::kMillisecond);
 
 // What `print --sim --fast` renders for each pair (sim::SimFrames with `regions_only`: the
-// scene drawn, blurred and noised only around the targets in view), the platform walking
-// along the default map at the cube's pace (15 pairs a second).
+// scene drawn, blurred and noised only in the search's windows, told by the host), the
+// platform walking along the default map at the cube's pace (15 pairs a second), searched
+// within the cube's average gate (2.3 px: its print's summary).
 void BM_SimFramesRegionsPair(benchmark::State& state) {
   const Config c = default_config();
   double now = 0;
-  sim::SimFrames frames(
-      c, [&now] { return Eigen::Vector3d(-0.2 + 0.01 * now, 0.01 * std::sin(now), 0.02); }, true);
+  const auto pose = [&now] {
+    return Eigen::Vector3d(-0.2 + 0.01 * now, 0.01 * std::sin(now), 0.02);
+  };
+  sim::SimFrames frames(c, pose, true);
+  const vision::StereoLocaliser loc(c.vision);
+  const vision::FrameSource::Windows windows = [&] {
+    return loc.search_windows(loc.expect(pose()), 2.3);
+  };
   vision::FramePair pair;
   std::size_t pairs = 0;
   for (auto _ : state) {
     // One exposure a call: the latency's pair comes out a call later.
     now += 1.0 / c.sim.camera.fps;
-    if (frames.next(now, pair)) ++pairs;
+    if (frames.next(now, pair, windows)) ++pairs;
     benchmark::DoNotOptimize(pair);
   }
   state.counters["pairs"] = static_cast<double>(pairs);

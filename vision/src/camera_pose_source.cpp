@@ -9,8 +9,9 @@ namespace {
 // farthest a target lay from where it was expected, and 2 px for what the platform moves
 // between a pair's exposure and the estimate it is searched from; at most vision.match_gate,
 // which a pair that gives no pose opens again (acquisition, a bump, the light back on). Where
-// the prediction is good, the windows read (and, with the simulator, rendered) are a third
-// smaller: bench_vision's BM_LocatePair against BM_LocatePairFullGate.
+// the prediction is good the windows read (and, with the simulator, rendered) shrink: on the
+// cube the gate averages 2.3 px (the print's summary), a pair's windows 41 000 pixels where
+// the 20-px gate's were 86 000 (measured with windows of 1.6 r; docs/performance.md).
 constexpr double kGateFactor = 3.0, kGateMargin = 2.0;
 }  // namespace
 

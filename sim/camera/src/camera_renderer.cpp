@@ -193,10 +193,10 @@ std::vector<CameraRenderer::Drawn> CameraRenderer::project(
       if (windows) {
         // Where the lens puts its centre, and twice its pinhole size around that (the lens
         // stretches a shape by far less): a shape clear of every window is not drawn there.
-        std::vector<cv::Point2d> at;
-        cam.project({cv::Point3d(q.x(), q.y(), q.z())}, at);
+        pts.assign(1, cv::Point3d(q.x(), q.y(), q.z()));
+        cam.project(pts, px);
         const double reach = 2 * fx * sh.radius / q.z() + 8;
-        const cv::Rect around(static_cast<int>(at[0].x - reach), static_cast<int>(at[0].y - reach),
+        const cv::Rect around(static_cast<int>(px[0].x - reach), static_cast<int>(px[0].y - reach),
                               static_cast<int>(2 * reach) + 1, static_cast<int>(2 * reach) + 1);
         if (std::none_of(windows->begin(), windows->end(),
                          [&](const cv::Rect& w) { return !(w & around).empty(); }))

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "mmprint/core/error.hpp"
+#include "mmprint/vision/disc_detector.hpp"
 
 namespace mmprint::sim {
 
@@ -53,15 +54,13 @@ void SimFrames::render(const InFlight& f, const Windows* windows, vision::FrameP
     if (windows && *windows) {
       w = (*windows)();
     } else {
-      // Around each target in view, as far as a search from an estimate within the gate reads.
+      // Around each target in view, as far as a search from an estimate within the gate
+      // reads: its window, around a place up to the gate from the truth.
       for (const auto& e : expect_.expect(pose)) {
-        const double half = 2 * gate_ + 1.6 * e.radius + 8;
-        const auto box = [half](cv::Point2d c) {
-          return cv::Rect(static_cast<int>(c.x - half), static_cast<int>(c.y - half),
-                          static_cast<int>(2 * half), static_cast<int>(2 * half));
-        };
-        w.left.push_back(box(e.left));
-        w.right.push_back(box(e.right));
+        w.left.push_back(
+            vision::search_window(e.left, e.radius, 2 * gate_, expect_.rig().left().size));
+        w.right.push_back(
+            vision::search_window(e.right, e.radius, 2 * gate_, expect_.rig().right().size));
       }
     }
     lanes_.run([&](int k) {  // each camera's image on a core of its own
