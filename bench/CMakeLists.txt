@@ -1,7 +1,7 @@
 find_package(benchmark REQUIRED)
 
-add_library(mmprint_bench_support STATIC gcode_generator.cpp)
-target_link_libraries(mmprint_bench_support PUBLIC fmt::fmt)
+add_library(mmprint_bench_support STATIC gcode_generator.cpp host_reference.cpp)
+target_link_libraries(mmprint_bench_support PUBLIC fmt::fmt benchmark::benchmark)
 target_include_directories(mmprint_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_executable(bench_gcode bench_gcode.cpp)
@@ -73,8 +73,13 @@ if(MMPRINT_BUILD_TESTS)
   # The benchmarks' design targets (docs/performance.md: far enough from what was measured
   # that a slower machine meets them too; the figures themselves are the benchmark runs').
   set(_check /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_targets.py)
+  # The reader's speed in lines per host reference job, the job timed between the reader's
+  # iterations (host_reference.hpp): lines/s alone measured the machine's phase (3.0 … 5.5 M
+  # lines/s over twelve runs on 2026-12-21, 2.9 M in one CI run; 9.8 M in docs/performance.md's
+  # fast phase), lines/reference 60 … 72 k over eighteen such runs, 56 k in a full run at the
+  # reference's slowest (20.9 ns a call).
   add_test(NAME figures.bench_gcode
-           COMMAND ${_check} $<TARGET_FILE:bench_gcode> "BM_ReaderFromFile:lines/s>=3e6")
+           COMMAND ${_check} $<TARGET_FILE:bench_gcode> "BM_ReaderFromFile:lines/reference>=4.5e4")
   add_test(NAME figures.bench_kinematics
            COMMAND ${_check} $<TARGET_FILE:bench_kinematics> "BM_IkStep:time<=500"
                    "BM_IkStep:faster_than:BM_IkStep_KdlWdls>=5")

@@ -8,7 +8,6 @@
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
-#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <unistd.h>
@@ -17,6 +16,7 @@
 #include <string>
 
 #include "gcode_generator.hpp"
+#include "host_reference.hpp"
 #include "mmprint/runtime/dry_run.hpp"
 
 namespace {
@@ -72,26 +72,8 @@ BENCHMARK(BM_DryRun200kMoves)
     ->MeasureProcessCPUTime()
     ->MinTime(2.0);
 
-// The host's own speed, in the same run: a fixed single-threaded job (libm's sincos over a
-// sweep of angles). The project's machine is a shared virtual one whose speed comes and goes
-// by a third within an hour; this line says which phase the figures above were measured in
-// (about 11 ns a call in its fast phase, 14 … 15 ns in its slow one).
-void BM_HostReference(benchmark::State& state) {
-  double acc = 0;
-  std::int64_t calls = 0;
-  for (auto _ : state) {
-    for (int i = 0; i < 1000000; ++i) {
-      double s, c;
-      ::sincos(0.3 + i * 1e-7, &s, &c);
-      acc += s * c;
-    }
-    calls += 1000000;
-    benchmark::DoNotOptimize(acc);
-  }
-  state.counters["ns/sincos"] = benchmark::Counter(
-      static_cast<double>(calls), benchmark::Counter::kIsRate | benchmark::Counter::kInvert,
-      benchmark::Counter::kIs1000);
-}
+// The host's own speed in the same run (host_reference.hpp): the target is a ratio to it.
+void BM_HostReference(benchmark::State& state) { mmprint::bench::host_reference(state); }
 BENCHMARK(BM_HostReference)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 }  // namespace

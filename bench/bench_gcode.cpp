@@ -2,12 +2,14 @@
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 
 #include <cstdio>
 #include <string>
 
 #include "gcode_generator.hpp"
+#include "host_reference.hpp"
 #include "mmprint/core/config.hpp"
 #include "mmprint/gcode/lexer.hpp"
 #include "mmprint/gcode/reader.hpp"
@@ -63,14 +65,26 @@ void BM_ReaderFromFile(benchmark::State& state) {
     std::fclose(f);
   }
   const mmprint::Config config = mmprint::default_config();
+  // The host's reference job between the iterations, outside the timing: the machine's speed
+  // changes within seconds, so its time is taken beside each of the reader's.
+  double read_s = 0, reference_s = 0;
   for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
     mmprint::gcode::Reader reader(mmprint::open_source(path), path, config);
     while (const mmprint::gcode::Item* it = reader.next()) benchmark::DoNotOptimize(it);
+    read_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    state.PauseTiming();
+    reference_s += mmprint::bench::host_reference_job();
+    state.ResumeTiming();
   }
   std::remove(path.c_str());
   const double lines = static_cast<double>(count_lines(text));
   state.counters["lines/s"] =
       benchmark::Counter(lines * state.iterations(), benchmark::Counter::kIsRate);
+  // Lines read in the time the reference job takes (host_reference.hpp).
+  state.counters["lines/reference"] = lines * static_cast<double>(state.iterations()) *
+                                      (reference_s / static_cast<double>(state.iterations())) /
+                                      read_s;
   state.SetBytesProcessed(static_cast<int64_t>(text.size()) * state.iterations());
 }
 BENCHMARK(BM_ReaderFromFile)->Unit(benchmark::kMillisecond)->MinTime(2.0);
@@ -96,6 +110,12 @@ void BM_LexerOnly(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(lines), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_LexerOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// The host's own speed (host_reference.hpp), to say which of the machine's phases this run's
+// rates were measured in; BM_ReaderFromFile's lines/reference times the job between its own
+// iterations instead.
+void BM_HostReference(benchmark::State& state) { mmprint::bench::host_reference(state); }
+BENCHMARK(BM_HostReference)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 }  // namespace
 
