@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <random>
 #include <vector>
 
 #include "mmprint/drivers/bridge_link.hpp"
@@ -120,6 +121,8 @@ struct Rig {
   int now = 0;
   bool host_alive = true;
   bool cut = false;                // the line carries nothing, either way
+  int host_busy_until = 0;         // the host's thread does not run (a loaded machine)
+  std::vector<std::uint8_t> held;  // what arrived for the host meanwhile, read when it runs
   std::vector<std::uint8_t> sent;  // every byte the host put on the line
 
   explicit Rig(const Faults& f = {}, unsigned seed = 1)
@@ -129,7 +132,8 @@ struct Rig {
   }
   // One millisecond of both sides.
   void step() {
-    if (host_alive) {
+    const bool host_runs = host_alive && now >= host_busy_until;
+    if (host_runs) {
       std::uint8_t out[256];
       while (!down.busy(now)) {
         const std::size_t n = link.output(out, sizeof out, static_cast<std::uint32_t>(now));
@@ -149,8 +153,11 @@ struct Rig {
     }
     extruder.ms();
     const std::vector<std::uint8_t> in = up.arrive(now);
-    if (host_alive && !in.empty())
-      link.on_bytes(in.data(), in.size(), static_cast<std::uint32_t>(now));
+    if (host_alive) held.insert(held.end(), in.begin(), in.end());
+    if (host_runs && !held.empty()) {
+      link.on_bytes(held.data(), held.size(), static_cast<std::uint32_t>(now));
+      held.clear();
+    }
     ++now;
   }
   void run(int ms) {
@@ -218,22 +225,30 @@ TEST(BridgeLink, EveryCommandOnceInOrderAndTheEncodersUnwrapped) {
   EXPECT_NEAR(t.time, 5.0, 0.1);
 }
 
-// The issue's line (1 % of the bytes lost, 0.1 % of the bits flipped, 50-byte bursts, 200-ms
-// stalls) with set-points at 100 Hz: a set-point that waits is replaced by the next, so none
+// The issue's line: 1 % of the bytes lost, 0.1 % of the bits flipped, a 50-byte burst and a
+// 200-ms stall every so often.
+static Faults issue_line(int burst_every_ms, int stall_every_ms) {
+  Faults f;
+  f.byte_loss = 0.01;
+  f.bit_error = 0.001;
+  f.burst_every_ms = burst_every_ms;
+  f.stall_every_ms = stall_every_ms;
+  return f;
+}
+
+// That line with set-points at 100 Hz: a set-point that waits is replaced by the next, so none
 // queues behind its successors and the link never gives up; those that go are applied in
 // order, none twice; and the extruder's running total arrives to the step, whatever was
 // replaced or resent.
 TEST(BridgeLink, AFaultyLineLowersTheRateAndLosesNoExtruderStep) {
-  Faults all;
-  all.byte_loss = 0.01;
-  all.bit_error = 0.001;
-  all.burst_every_ms = 1100;
-  all.stall_every_ms = 2700;
+  const Faults all = issue_line(1100, 2700);
   std::uint64_t replaced = 0;
   for (unsigned seed = 1; seed <= 5; ++seed) {
     Rig r(all, seed);
     r.link.configure({});
-    r.run(300);
+    // Up within a second (a lost reset or answer costs an attempt, 250 ms; 20 seeds measured
+    // 11 … 1 011 ms).
+    while (!r.link.connected() && r.now < 1500) r.run(1);
     ASSERT_TRUE(r.link.connected()) << seed;
     const int n = 1000;
     std::int64_t total = 0;
@@ -266,6 +281,55 @@ TEST(BridgeLink, AFaultyLineLowersTheRateAndLosesNoExtruderStep) {
     replaced += h.commands_replaced;
   }
   EXPECT_GT(replaced, 0u) << "no set-point was ever replaced: this tests nothing";
+}
+
+// The same line with the host on a loaded machine: its thread now and then does not run for
+// up to half a second (what arrives meanwhile is read when it does), and the print starts
+// writing set-points at once, before the link is up; the set-points come irregularly, as a
+// late control loop sends them. A host held up while it connects starts another attempt, and
+// the bridge's answers to the one before are still on their way: taken for this session's,
+// their acks acknowledged its `hello` (protocol 3; 4 of these 200 seeds then saw a bridge
+// "restart" and lost 115 … 152 steps: what link_lossy showed now and then on a loaded machine).
+// Every extruder step is made once, over 200 seeds, and the bridge never seems to restart.
+TEST(BridgeLink, AHostThatFallsBehindLosesNoExtruderStep) {
+  const Faults all = issue_line(700, 1500);  // tests/link_lossy.sh's periods
+  std::uint64_t replaced = 0, hiccups = 0;
+  int late = 0;  // seeds where the bridge's answers to an attempt before came late
+  for (unsigned seed = 1; seed <= 200; ++seed) {
+    Rig r(all, seed);
+    std::mt19937 rng(seed * 31 + 5);
+    r.link.configure({});
+    const int n = 600;
+    std::int64_t total = 0;
+    for (int i = 1; i <= n; ++i) {
+      drivers::MotorCommand c = numbered(i);
+      c.extruder = static_cast<std::int16_t>(i % 9 == 0 ? -40 : 7);
+      total += c.extruder;
+      r.link.write(c);
+      if (rng() % 40 == 0) {
+        r.host_busy_until = r.now + 20 + static_cast<int>(rng() % 480);
+        ++hiccups;
+      }
+      r.run(5 + static_cast<int>(rng() % 11));
+    }
+    r.run(3000);
+    const drivers::LinkHealth h = r.link.health();
+    EXPECT_FALSE(h.lost) << "seed " << seed << ": " << h.lost_why;
+    EXPECT_EQ(h.extruder_steps, total) << seed;
+    EXPECT_EQ(r.extruder.made, total)
+        << "seed " << seed << ": " << r.extruder.made << " made of " << total << "; watchdog stops "
+        << r.bridge->stats().watchdog_stops << ", bridge restarts " << h.bridge_restarts
+        << ", dropped " << h.extruder_dropped;
+    EXPECT_EQ(h.bridge_restarts, 0u) << seed;
+    replaced += h.commands_replaced;
+    // One is the bridge's announcement of its start; more, an attempt's answers heard late.
+    if (h.frames_before > 1) ++late;
+  }
+  EXPECT_GT(replaced, 0u);
+  EXPECT_GT(hiccups, 0u);
+  // Measured: 13 of the 200.
+  EXPECT_GE(late, 10) << "the bridge's answers to an attempt before were seldom heard late: "
+                         "this tests little";
 }
 
 // A line that carries nothing at all is lost after the link's bound (3 s), and said so; one

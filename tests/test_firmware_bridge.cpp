@@ -91,7 +91,7 @@ TEST(FirmwareBridge, AnswersTheHandshakeWithItsVersionAndAllThreeBoards) {
   ASSERT_TRUE(h.connected) << r.bridge.last_log();
   ASSERT_TRUE(h.bridge.has_value());
   EXPECT_EQ(h.bridge->firmware[0], 0);
-  EXPECT_EQ(h.bridge->firmware[1], 8);
+  EXPECT_EQ(h.bridge->firmware[1], 9);  // 0.9: protocol 4
   EXPECT_EQ(h.bridge->boards_found, 0b111) << "all three MD25s answer on the emulated bus";
   EXPECT_EQ(h.bridge->watchdog_ms, 200);
   ASSERT_TRUE(h.status.has_value());

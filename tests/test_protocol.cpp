@@ -226,15 +226,24 @@ TEST(FrameCodec, ControlFramesCarryNoPayloadOrSequence) {
     return cobs_on_the_wire(raw);
   };
   // ctrl = kind << 5 | length: an ack with a payload, a datagram with a sequence number, kind
-  // 7, a data frame whose ctrl says 2 bytes but carries 1.
-  for (const auto& raw : std::vector<std::vector<std::uint8_t>>{
-           {0x61, 0, 1, 0x42}, {0x41, 7, 1, 0x90}, {0xE0, 0, 0}, {0x22, 1, 0, 0x10}}) {
+  // 7, a data frame whose ctrl says 2 bytes but carries 1, an ack with a sequence number, a
+  // reset with a payload.
+  for (const auto& raw : std::vector<std::vector<std::uint8_t>>{{0x61, 0, 1, 0x42},
+                                                                {0x41, 7, 1, 0x90},
+                                                                {0xE0, 0, 0},
+                                                                {0x22, 1, 0, 0x10},
+                                                                {0x60, 7, 1},
+                                                                {0xA1, 3, 0, 0x42}}) {
     FrameDecoder d;
     EXPECT_TRUE(feed(d, raw_frame(raw)).empty());
     EXPECT_EQ(d.counters().malformed, 1u);
   }
-  FrameDecoder d;  // the same construction accepts a proper one
+  FrameDecoder d;  // the same construction accepts a proper one, and a reset's number
   EXPECT_EQ(feed(d, raw_frame({0x21, 7, 1, 0x15})).size(), 1u);
+  const std::vector<Frame> reset = feed(d, raw_frame({0xA0, 9, 0}));
+  ASSERT_EQ(reset.size(), 1u);
+  EXPECT_EQ(reset[0].kind, FrameKind::reset);
+  EXPECT_EQ(reset[0].seq, 9);
 }
 
 TEST(FrameCodec, ALostTrailingZeroIsRefusedWhereTheCrcCannotSeeIt) {
@@ -443,11 +452,14 @@ TEST(FrameCodec, DecodesFramesWrittenByAnIndependentEncoder) {
   EXPECT_EQ(b.beta[3], 255);
   EXPECT_EQ(b.extruder, 931);
   got = feed(d, read("acks.bin"));
-  ASSERT_EQ(got.size(), 3u);
+  ASSERT_EQ(got.size(), 4u);
   EXPECT_EQ(got[0].kind, FrameKind::ack);
   EXPECT_EQ(got[0].ack, 5);
   EXPECT_EQ(got[1].kind, FrameKind::nak);
   EXPECT_EQ(got[2].kind, FrameKind::reset);
+  EXPECT_EQ(got[2].seq, 0);
+  EXPECT_EQ(got[3].kind, FrameKind::reset);
+  EXPECT_EQ(got[3].seq, 7);
   got = feed(d, read("encoders.bin"));
   ASSERT_EQ(got.size(), 1u);
   Encoders e;
@@ -458,8 +470,12 @@ TEST(FrameCodec, DecodesFramesWrittenByAnIndependentEncoder) {
   EXPECT_EQ(e.counts[4], -32768);
   got = feed(d, read("hello_identify.bin"));
   ASSERT_EQ(got.size(), 2u);
+  Hello hello;
+  ASSERT_TRUE(decode(got[0].payload, got[0].length, hello));
+  EXPECT_EQ(hello.protocol_version, kProtocolVersion);
   Identify id;
   ASSERT_TRUE(decode(got[1].payload, got[1].length, id));
+  EXPECT_EQ(id.protocol_version, kProtocolVersion);
   EXPECT_EQ(id.boards_found, 7);
   EXPECT_EQ(id.watchdog_ms, 200);
 }

@@ -52,6 +52,8 @@ BridgeLink::BridgeLink(const BridgeLinkOptions& options) : o_(options), session_
 void BridgeLink::start_session(std::uint32_t now_ms) {
   session_.restart();
   reset_due_ = true;
+  session_number_ = static_cast<std::uint8_t>(session_number_ == 255 ? 1 : session_number_ + 1);
+  answered_ = false;
   connected_ = false;
   health_.connected = false;
   hello_at_ = now_ms;
@@ -62,10 +64,8 @@ void BridgeLink::start_session(std::uint32_t now_ms) {
   // on count from here (the steps in flight in the session before are void with it).
   zero_total_ = handed_total_ = extruder_total_;
   progress_at_ = now_ms;
-  // Only `hello` goes until the bridge has answered: nothing may be applied in a session the
-  // bridge might not have started.
-  std::uint8_t b[p::kMaxPayload];
-  session_.send(b, static_cast<std::uint8_t>(p::encode(p::Hello{}, b)));
+  // `hello` goes when the bridge has sent our reset back, and nothing else until it answers:
+  // nothing may be applied in a session the bridge might not have started.
 }
 
 void BridgeLink::reconnect(std::uint32_t now_ms) {
@@ -216,6 +216,19 @@ void BridgeLink::on_bytes(const std::uint8_t* data, std::size_t n, std::uint32_t
 }
 
 void BridgeLink::handle(const p::Frame& f, std::uint32_t now_ms) {
+  if (!answered_) {
+    // Until the bridge sends our reset back, what it sends is of a session before ours (an
+    // earlier attempt's answers, acks of frames we no longer have): dropped unread.
+    if (f.kind != p::FrameKind::reset || f.seq != session_number_) {
+      ++health_.frames_before;
+      return;
+    }
+    session_.receive(f, now_ms);  // the session starts over both ways
+    answered_ = true;
+    std::uint8_t b[p::kMaxPayload];
+    session_.send(b, static_cast<std::uint8_t>(p::encode(p::Hello{}, b)));
+    return;
+  }
   const std::uint8_t in_flight = session_.in_flight();
   const p::Session::Event event = session_.receive(f, now_ms);
   if (session_.in_flight() < in_flight) progress_at_ = now_ms;  // new data acknowledged
@@ -223,14 +236,9 @@ void BridgeLink::handle(const p::Frame& f, std::uint32_t now_ms) {
     case p::Session::Event::reset:
     case p::Session::Event::out_of_step:
       if (!connected_) {
-        // While connecting: the bridge announcing its start, or acks of a session before
-        // ours. Not a restart to report. After a reset the session starts over both ways, so
-        // `hello` goes again — without a reset of ours, which would start the race anew.
-        if (session_.in_flight() == 0) {
-          std::uint8_t b[p::kMaxPayload];
-          session_.send(b, static_cast<std::uint8_t>(p::encode(p::Hello{}, b)));
-          hello_at_ = now_ms;
-        }
+        // After the bridge answered our reset, before `identify`: it started again (its
+        // announcement), or lost step. Not a restart to report: the session starts anew.
+        start_session(now_ms);
         return;
       }
       // The bridge restarted (power, brown-out, its watchdog) and stopped every motor: what
@@ -305,7 +313,7 @@ std::size_t BridgeLink::output(std::uint8_t* out, std::size_t room, std::uint32_
   if (reset_due_ && room - n >= p::kMaxFrame) {
     // A 0x00 first ends whatever partial frame the bridge holds, then the reset.
     out[n++] = 0x00;
-    n += put(session_.reset_frame(), out + n, room - n);
+    n += put(p::Session::reset_frame(session_number_), out + n, room - n);
     reset_due_ = false;
   }
   if (connected_) {

@@ -48,6 +48,7 @@ void BridgeCore::start(uint32_t now_ms, uint16_t reset_flags) {
   watchdog_tripped_ = true;  // stopped, and nothing to report: no command came yet
   watchdog_event_ = false;
   announce_ = true;
+  answer_reset_ = 0;
 }
 
 void BridgeCore::zero_extruder() {
@@ -269,6 +270,7 @@ void BridgeCore::receive(uint8_t byte, uint32_t now_ms) {
       // needs no announcement of ours any more (one sent after its reset would read as a
       // restart of the bridge).
       announce_ = false;
+      answer_reset_ = f.seq;  // its number goes back: from there on, all we send is this session's
       applied_ = 0;
       reply_count_ = 0;
       telemetry_length_ = 0;
@@ -288,7 +290,12 @@ uint8_t BridgeCore::transmit(uint8_t* out, uint32_t now_ms) {
   if (announce_) {
     announce_ = false;
     session_.restart();
-    return static_cast<uint8_t>(encode_frame(session_.reset_frame(), out));
+    return static_cast<uint8_t>(encode_frame(Session::reset_frame(0), out));
+  }
+  if (answer_reset_ != 0) {
+    const Frame f = Session::reset_frame(answer_reset_);
+    answer_reset_ = 0;
+    return static_cast<uint8_t>(encode_frame(f, out));
   }
   while (reply_count_ > 0 && session_.free_slots() > 0) {
     session_.send(replies_[reply_head_], reply_length_[reply_head_]);

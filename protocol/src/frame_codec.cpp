@@ -21,7 +21,7 @@ size_t encode_frame(const Frame& f, uint8_t* out) {
   if (f.length > kMaxPayload) return 0;
   uint8_t raw[kFrameRaw + kMaxPayload];
   raw[0] = static_cast<uint8_t>((static_cast<uint8_t>(f.kind) << 5) | f.length);
-  raw[1] = f.kind == FrameKind::data ? f.seq : 0;
+  raw[1] = f.kind == FrameKind::data || f.kind == FrameKind::reset ? f.seq : 0;
   raw[2] = f.ack;
   for (uint8_t i = 0; i < f.length; ++i) raw[kFrameHeader + i] = f.payload[i];
   const size_t n = kFrameHeader + f.length;
@@ -95,9 +95,10 @@ bool FrameDecoder::finish() {
   }
   const FrameKind kind = static_cast<FrameKind>(raw[0] >> 5);
   const uint8_t length = static_cast<uint8_t>(o - kFrameRaw);
-  // Only data and datagrams carry a payload; only data a sequence number.
+  // Only data and datagrams carry a payload; only data a sequence number, and a reset its
+  // session's number.
   if ((kind != FrameKind::data && kind != FrameKind::datagram && length != 0) ||
-      (kind != FrameKind::data && raw[1] != 0)) {
+      (kind != FrameKind::data && kind != FrameKind::reset && raw[1] != 0)) {
     ++counters_.malformed;
     return false;
   }

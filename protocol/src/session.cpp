@@ -193,9 +193,10 @@ Frame Session::datagram(const uint8_t* payload, uint8_t length) {
   return f;
 }
 
-Frame Session::reset_frame() {
+Frame Session::reset_frame(uint8_t number) {
   Frame f;
   f.kind = FrameKind::reset;
+  f.seq = number;
   f.ack = 0;
   return f;
 }

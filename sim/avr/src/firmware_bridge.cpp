@@ -222,7 +222,7 @@ struct FirmwareBridge::Impl {
     if (out) out->push_back(b);
     if (!departures.push(b)) return;
     const protocol::Frame& f = departures.frame();
-    if (f.kind == protocol::FrameKind::reset) {
+    if (f.kind == protocol::FrameKind::reset && f.seq == 0) {  // its start, not an answer
       if (announced) ++figures.resets;
       announced = true;
     }

@@ -3,8 +3,12 @@
 // driver (serial_device.hpp) runs it on a real port; tests run it against the bridge's own
 // logic (protocol::BridgeCore) through a simulated line.
 //
-// The session: a reset frame, then `hello`; the bridge answers `identify`, and the link is up
-// (its protocol version checked). configure() sends the boards' settings and resets the
+// The session: a reset frame carrying the session's number (1 … 255, a new one at each
+// attempt); the bridge sends the number back in a reset of its own, and from then on all it
+// sends belongs to this session — until then the link takes nothing it hears, since what the
+// bridge sent in a session before may still be on its way (its acks would acknowledge frames
+// of this one). Then `hello`; the bridge answers `identify`, and the link is up (its protocol
+// version checked). configure() sends the boards' settings and resets the
 // encoders; each write() is a set-point (the five speed bytes and the extruder's running
 // total): it replaces the one still waiting for room in the session's window, if any, since
 // a newer set-point makes an older one obsolete — so a slow or lossy line lowers the rate at
@@ -65,6 +69,7 @@ struct LinkHealth {
   bool lost = false;                    // nothing acknowledged for silence_ms (or the queue full)
   std::string lost_why;                 // … in words
   std::uint32_t bridge_restarts = 0;    // resets the bridge announced, or out-of-step acks
+  std::uint64_t frames_before = 0;      // heard before the bridge answered our reset: dropped
   std::string last_error;               // the bridge's latest `error`, in words ("" if none)
   protocol::SessionCounters session;
   protocol::FrameDecoder::Counters frames;
@@ -130,6 +135,8 @@ class BridgeLink : public Device {
   protocol::FrameDecoder decoder_;
   std::deque<Message> queue_;
   bool reset_due_ = true, connected_ = false;
+  std::uint8_t session_number_ = 0;  // the latest reset's (1 … 255)
+  bool answered_ = false;            // the bridge sent it back: what it sends is this session's
   std::uint32_t hello_at_ = 0, status_at_ = 0, sent_at_ = 0;
   std::uint32_t progress_at_ = 0;  // [ms] the last acknowledgement of new data (or window opened)
   // The extruder: the total written; the one of the last set_beta handed to the session; the

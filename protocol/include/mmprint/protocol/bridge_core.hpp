@@ -124,6 +124,8 @@ class BridgeCore {
   uint16_t reset_flags_ = 0;
   uint8_t boards_found_ = 0;
   bool announce_ = false;
+  // The number of the host's latest reset, to send back in a reset of ours (0: none due).
+  uint8_t answer_reset_ = 0;
   // The newest encoder reading, to go as a datagram (a newer one replaces it).
   uint8_t telemetry_[kMaxPayload];
   uint8_t telemetry_length_ = 0;

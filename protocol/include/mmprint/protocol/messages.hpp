@@ -16,7 +16,7 @@
 namespace mmprint {
 namespace protocol {
 
-constexpr uint8_t kProtocolVersion = 3;
+constexpr uint8_t kProtocolVersion = 4;
 constexpr uint8_t kBridgeMotors = 5;  // left wheel, right wheel, revolute, vertical, horizontal
 constexpr uint8_t kBoards = 3;        // MD25: wheels; revolute; the two leadscrews
 

@@ -15,7 +15,9 @@
 //   sets it: SRTT and RTTVAR from each sample of a frame sent once (Karn: a resent frame's
 //   round trip is ambiguous), RTO = SRTT + 4·RTTVAR, clamped.
 // - A `reset` frame starts a session over, both ways: the side that sends it has restarted,
-//   the side that receives it restarts (sequence numbers 0, nothing in flight).
+//   the side that receives it restarts (sequence numbers 0, nothing in flight). The host
+//   numbers its resets and the bridge sends each number back in a reset of its own: what the
+//   host hears before that answer belongs to a session before (bridge_link.hpp).
 #pragma once
 
 #include <stdint.h>
@@ -77,9 +79,11 @@ class Session {
   // The next frame due now, if any: a data frame (new, or again after a nak or a timeout),
   // else a nak or an ack owed. Call until it returns false.
   bool next_frame(uint32_t now_ms, Frame& out);
-  // A datagram or a reset to send now, carrying the current ack (which is then not owed).
+  // A datagram to send now, carrying the current ack (which is then not owed).
   Frame datagram(const uint8_t* payload, uint8_t length);
-  Frame reset_frame();
+  // A reset to send: `number` in its seq byte — the host's session number (1 … 255), which
+  // the bridge sends back in a reset of its own; 0 in the bridge's announcement of its start.
+  static Frame reset_frame(uint8_t number = 0);
 
   // --- state
   uint16_t rto() const { return rto_; }                                 // [ms] the current timeout

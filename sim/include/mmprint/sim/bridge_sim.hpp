@@ -15,7 +15,7 @@ namespace mmprint::sim {
 class BridgeSim : public SimulatedBridge {
  public:
   // The firmware version the simulated bridge reports.
-  static constexpr std::uint8_t kFirmware[3] = {0, 8, 0};
+  static constexpr std::uint8_t kFirmware[3] = {0, 9, 0};  // the firmware's (firmware/src/main.cpp)
 
   explicit BridgeSim(const Config& config);
 
