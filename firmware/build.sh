@@ -3,7 +3,9 @@
 # (ATmega328P) and Mega (ATmega2560) with Debian's gcc-avr — firmware/src and the protocol's
 # own sources (protocol), every warning an error — and checks that it fits: flash
 # below the board's minus its bootloader (Optiboot 512 B, the Mega's 8 KB), static RAM leaving
-# at least 512 B for the stack. Prints flash and RAM use.
+# at least 512 B for the stack. Prints flash and RAM use; with QUOTED=FILE in the environment,
+# also fails when FILE's quote of the Uno's figures ("(N B) of 31.5 KB flash, M B of 2 KB static
+# RAM", firmware/README.md) is more than 1 % from what was built.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
@@ -30,6 +32,19 @@ for spec in atmega328p:32256:2048 atmega2560:253952:8192; do
   if [ "$flash" -gt "$flash_max" ] || [ $((ram - static_ram)) -lt 512 ]; then
     echo "$mcu: does not fit" >&2
     status=1
+  fi
+  if [ "$mcu" = atmega328p ] && [ -n "${QUOTED:-}" ]; then
+    quote=$(grep -Eo '\([0-9 ]+ B\) of 31.5 KB flash, [0-9 ]+ B of 2 KB static RAM' "$QUOTED" | head -n 1 | tr -d ' ')
+    q_flash=$(sed -E 's/^\(([0-9]+)B\).*/\1/' <<< "$quote")
+    q_ram=$(sed -E 's/.*flash,([0-9]+)Bof2KB.*/\1/' <<< "$quote")
+    if [ -z "$quote" ]; then
+      echo "$QUOTED quotes no flash and RAM figures of the $mcu" >&2
+      status=1
+    elif [ $((100 * (flash - q_flash))) -gt "$q_flash" ] || [ $((100 * (q_flash - flash))) -gt "$q_flash" ] ||
+      [ $((100 * (static_ram - q_ram))) -gt "$q_ram" ] || [ $((100 * (q_ram - static_ram))) -gt "$q_ram" ]; then
+      echo "$QUOTED quotes $q_flash B of flash and $q_ram B of static RAM for the $mcu; it built to $flash and $static_ram" >&2
+      status=1
+    fi
   fi
 done
 exit $status

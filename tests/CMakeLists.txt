@@ -97,6 +97,9 @@ add_test(NAME protocol_builds_for_avr
 add_test(NAME firmware_builds
          COMMAND ${PROJECT_SOURCE_DIR}/firmware/build.sh ${CMAKE_CURRENT_BINARY_DIR}/firmware
                  "${MMPRINT_AVR_GXX}")
+# … and firmware/README.md quotes its size as built.
+set_tests_properties(firmware_builds PROPERTIES ENVIRONMENT
+                     "QUOTED=${PROJECT_SOURCE_DIR}/firmware/README.md")
 # What each folder may not do (docs/architecture.md), checked on the sources.
 add_test(NAME layout COMMAND ${PROJECT_SOURCE_DIR}/tests/check_layout.sh ${PROJECT_SOURCE_DIR})
 mmprint_test(test_cli test_cli.cpp)
