@@ -16,6 +16,8 @@ if ! command -v "$gxx" >/dev/null || ! command -v avr-objcopy >/dev/null; then
   exit 1
 fi
 mkdir -p "$out"
+# Whether $1 is more than 1 % away from $2.
+off() { [ $((100 * ($1 - $2))) -gt "$2" ] || [ $((100 * ($2 - $1))) -gt "$2" ]; }
 status=0
 for spec in atmega328p:32256:2048 atmega2560:253952:8192; do
   IFS=: read -r mcu flash_max ram <<< "$spec"
@@ -40,8 +42,7 @@ for spec in atmega328p:32256:2048 atmega2560:253952:8192; do
     if [ -z "$quote" ]; then
       echo "$QUOTED quotes no flash and RAM figures of the $mcu" >&2
       status=1
-    elif [ $((100 * (flash - q_flash))) -gt "$q_flash" ] || [ $((100 * (q_flash - flash))) -gt "$q_flash" ] ||
-      [ $((100 * (static_ram - q_ram))) -gt "$q_ram" ] || [ $((100 * (q_ram - static_ram))) -gt "$q_ram" ]; then
+    elif off "$flash" "$q_flash" || off "$static_ram" "$q_ram"; then
       echo "$QUOTED quotes $q_flash B of flash and $q_ram B of static RAM for the $mcu; it built to $flash and $static_ram" >&2
       status=1
     fi

@@ -45,7 +45,6 @@ namespace {
 
 using namespace mmprint::protocol;
 
-constexpr uint8_t kFirmwareVersion[3] = {0, 9, 0};             // 0.9: protocol 4
 constexpr uint8_t kMd25Address[kBoards] = {0x58, 0x59, 0x5A};  // 7-bit (0xB0, 0xB2, 0xB4)
 
 // --- the millisecond clock

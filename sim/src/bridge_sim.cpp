@@ -12,7 +12,7 @@ namespace mmprint::sim {
 namespace {
 protocol::BridgeSetup setup() {
   protocol::BridgeSetup s;
-  for (int i = 0; i < 3; ++i) s.firmware[i] = BridgeSim::kFirmware[i];
+  for (int i = 0; i < 3; ++i) s.firmware[i] = protocol::kFirmwareVersion[i];
   return s;
 }
 }  // namespace

@@ -56,6 +56,10 @@ class Extruder {
   ~Extruder() = default;
 };
 
+// The bridge firmware's version (firmware/), which the simulated bridge reports too: 0.9 is the
+// first to speak protocol 4.
+constexpr uint8_t kFirmwareVersion[3] = {0, 9, 0};
+
 struct BridgeSetup {
   uint8_t firmware[3] = {0, 0, 0};  // major, minor, patch
   uint16_t watchdog_ms = 200;       // [ms] until `configure` sets another

@@ -14,9 +14,6 @@ namespace mmprint::sim {
 
 class BridgeSim : public SimulatedBridge {
  public:
-  // The firmware version the simulated bridge reports.
-  static constexpr std::uint8_t kFirmware[3] = {0, 9, 0};  // the firmware's (firmware/src/main.cpp)
-
   explicit BridgeSim(const Config& config);
 
   const protocol::BridgeCore& core() const { return *core_; }
