@@ -82,9 +82,7 @@ void BM_ReaderFromFile(benchmark::State& state) {
   state.counters["lines/s"] =
       benchmark::Counter(lines * state.iterations(), benchmark::Counter::kIsRate);
   // Lines read in the time the reference job takes (host_reference.hpp).
-  state.counters["lines/reference"] = lines * static_cast<double>(state.iterations()) *
-                                      (reference_s / static_cast<double>(state.iterations())) /
-                                      read_s;
+  state.counters["lines/reference"] = lines * reference_s / read_s;
   state.SetBytesProcessed(static_cast<int64_t>(text.size()) * state.iterations());
 }
 BENCHMARK(BM_ReaderFromFile)->Unit(benchmark::kMillisecond)->MinTime(2.0);
